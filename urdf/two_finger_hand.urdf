@@ -1,0 +1,1 @@
+../src/graspopt/urdf/two_finger_hand.urdf
