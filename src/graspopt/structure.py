@@ -1,0 +1,186 @@
+"""Recognise a paper-structured finger in a Pinocchio model and read its geometry.
+
+A paper-structured finger (model.md, "A paper-structured finger") has exactly four revolute
+joints on a fixed base: joint 1 turns about the yaw axis ``e_z``; joints 2–4 turn about axes
+parallel to one flexion axis ``e_y`` perpendicular to ``e_z``; joints 2, 3, 4 and the contact
+point all lie in the finger plane spanned by ``e_z`` and ``e_x = e_y × e_z`` (no sideways
+offset along ``e_y``). Everything the closed form needs is read here from the model — link
+lengths, offsets, zero angles, axis signs — never from constants.
+
+Conventions (all in the *finger frame* F, which is joint 1's frame, yawed by θ1):
+
+- ``e_z``: joint 1's axis as written in the model (so θ1 > 0 turns e_x towards e_y).
+- ``e_y``: joint 2's axis as written in the model (so ``s2 = +1``); ``e_x = e_y × e_z``.
+  A positive turn about ``e_y`` moves ``e_z`` towards ``e_x``: the *front* of the finger
+  (the side it flexes towards, where its pad faces) is ``+e_x``.
+- In-plane angles are measured in the (e_x, e_z) plane from ``e_x`` towards ``e_z``.
+  A joint k whose axis is ``s_k e_y`` (s_k = ±1) changes them by ``−s_k θ_k``; so the angle of
+  link L_k is ``ψ_k − Σ_{j<=k} s_j θ_j`` with ``ψ_k`` its angle at zero joint values.
+- ω, the distal angle of eqs. (1)–(3), is the in-plane angle of L4 (joint 4 → contact).
+  With this convention eq. (8) ``θ4 = −ω − θ2 − θ3`` of the paper holds for links that stand
+  along +z at zero angles only up to the constant ``ψ4 = π/2``: the general form is
+  ``θ4 = s4 (ψ4 − ω − θ2 − s3 θ3)`` (see :mod:`graspopt.closed_form`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import UnsupportedFingerStructure
+
+__all__ = ["PaperFinger", "analyse_paper_finger", "joint_axis"]
+
+#: Tolerance on unit-vector dot products and lateral offsets when recognising the structure.
+_TOL = 1e-9
+
+_REVOLUTE = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
+
+
+@dataclass(frozen=True, eq=False)
+class PaperFinger:
+    """The geometry of a paper-structured finger, read from its Pinocchio model.
+
+    Attributes:
+        name: Finger name.
+        base_rotation: Rotation of joint 1's frame at θ1 = 0 in the world frame (3, 3).
+        base_translation: Origin of joint 1's frame in the world frame (3,) [m].
+        e_x: Front (radial) axis of the finger plane, in joint 1's frame (3,).
+        e_y: Flexion axis (joint 2's axis), in joint 1's frame (3,).
+        e_z: Yaw axis (joint 1's axis), in joint 1's frame (3,).
+        p2: Joint 2's position in the finger plane, ``(u, v)`` along (e_x, e_z) [m].
+        lengths: ``(L2, L3, L4)`` [m].
+        zero_angles: ``(ψ2, ψ3, ψ4)``, in-plane angles of L2, L3, L4 at zero joints [rad].
+        signs: ``(s2, s3, s4)``, sign of joints 2–4's axes along ``e_y`` (s2 is always +1).
+    """
+
+    name: str
+    base_rotation: np.ndarray
+    base_translation: np.ndarray
+    e_x: np.ndarray
+    e_y: np.ndarray
+    e_z: np.ndarray
+    p2: tuple[float, float]
+    lengths: tuple[float, float, float]
+    zero_angles: tuple[float, float, float]
+    signs: tuple[int, int, int]
+
+
+def joint_axis(model: pin.Model, joint_id: int) -> np.ndarray:
+    """Unit axis of a revolute joint in its own frame, read from the model."""
+    joint = model.joints[joint_id]
+    short = joint.shortname()
+    if short == "JointModelRevoluteUnaligned":
+        axis = np.asarray(joint.extract().axis, dtype=float)
+    else:
+        axis = np.zeros(3)
+        axis["XYZ".index(short[-1])] = 1.0
+    return axis / np.linalg.norm(axis)
+
+
+def analyse_paper_finger(
+    model: pin.Model, name: str, joint_ids: tuple[int, ...], contact_frame_id: int
+) -> PaperFinger:
+    """Read the paper structure of one finger, or raise why it does not have it.
+
+    Args:
+        model: The hand's Pinocchio model.
+        name: Finger name (for messages).
+        joint_ids: The finger's joint ids from the base outwards.
+        contact_frame_id: The contact frame's id.
+
+    Raises:
+        UnsupportedFingerStructure: naming the joint that breaks the structure.
+    """
+    names = [model.names[j] for j in joint_ids]
+    if len(joint_ids) != 4:
+        last = names[-1] if names else model.frames[contact_frame_id].name
+        raise UnsupportedFingerStructure(
+            name, last, f"ends a chain of {len(joint_ids)} joints ({', '.join(names)}); "
+            "the closed form needs exactly 4 revolute joints"
+        )
+    for j, jn in zip(joint_ids, names, strict=True):
+        if model.joints[j].shortname() not in _REVOLUTE:
+            raise UnsupportedFingerStructure(
+                name, jn, f"is a {model.joints[j].shortname()}; the closed form needs revolute joints"
+            )
+    j1 = joint_ids[0]
+    if model.parents[j1] != 0:
+        raise UnsupportedFingerStructure(
+            name, names[0], f"is mounted on the moving joint {model.names[model.parents[j1]]!r}; "
+            "the closed form needs a finger on a fixed base"
+        )
+    for a, b in zip(joint_ids[:-1], joint_ids[1:], strict=True):
+        if model.parents[b] != a:
+            raise UnsupportedFingerStructure(name, model.names[b], "is not the child of the previous finger joint")
+
+    # Placements of joints 2..4 and the contact frame in joint 1's frame F, at zero angles.
+    placements = [pin.SE3.Identity()]
+    for j in joint_ids[1:]:
+        placements.append(placements[-1] * model.jointPlacements[j])
+    frame = model.frames[contact_frame_id]
+    if frame.parentJoint != joint_ids[-1]:
+        raise UnsupportedFingerStructure(
+            name, model.names[frame.parentJoint], f"carries the contact frame {frame.name!r} instead of the last finger joint"
+        )
+    p_contact = (placements[-1] * frame.placement).translation
+
+    e_z = joint_axis(model, j1)
+    axes = [placements[k].rotation @ joint_axis(model, joint_ids[k]) for k in range(1, 4)]
+    e_y = axes[0]
+    if abs(float(e_y @ e_z)) > _TOL:
+        angle = math.degrees(math.acos(min(1.0, abs(float(e_y @ e_z)))))
+        raise UnsupportedFingerStructure(
+            name, names[1], f"has an axis at {angle:.3f} deg to the yaw axis of {names[0]!r}; "
+            "the closed form needs it perpendicular (90 deg)"
+        )
+    signs = [1]
+    for k in (1, 2):
+        d = float(axes[k] @ e_y)
+        if abs(abs(d) - 1.0) > _TOL:
+            angle = math.degrees(math.acos(min(1.0, abs(d))))
+            raise UnsupportedFingerStructure(
+                name, names[k + 1], f"has an axis at {angle:.3f} deg to the flexion axis of {names[1]!r}; "
+                "the closed form needs all flexion axes parallel (0 deg)"
+            )
+        signs.append(1 if d > 0 else -1)
+    e_x = np.cross(e_y, e_z)
+
+    points = [placements[k].translation for k in range(1, 4)] + [p_contact]
+    labels = names[1:] + [frame.name]
+    for point, label in zip(points, labels, strict=True):
+        lateral = float(point @ e_y)
+        if abs(lateral) > _TOL:
+            raise UnsupportedFingerStructure(
+                name, label, f"lies {1e3 * lateral:.6f} mm off the finger plane along the flexion axis; "
+                "the closed form needs 0 mm (the finger plane must contain the yaw axis)"
+            )
+    uv = [(float(p @ e_x), float(p @ e_z)) for p in points]
+    lengths, zeros = [], []
+    for k in range(3):
+        du, dv = uv[k + 1][0] - uv[k][0], uv[k + 1][1] - uv[k][1]
+        length = math.hypot(du, dv)
+        if length < 1e-6:
+            raise UnsupportedFingerStructure(
+                name, labels[k + 1], f"is {1e3 * length:.6f} mm from {labels[k]!r}; "
+                "the closed form needs links of non-zero length (>= 0.001 mm)"
+            )
+        lengths.append(length)
+        zeros.append(math.atan2(dv, du))
+
+    base = model.jointPlacements[j1]
+    return PaperFinger(
+        name=name,
+        base_rotation=np.array(base.rotation),
+        base_translation=np.array(base.translation),
+        e_x=e_x,
+        e_y=e_y,
+        e_z=e_z,
+        p2=uv[0],
+        lengths=(lengths[0], lengths[1], lengths[2]),
+        zero_angles=(zeros[0], zeros[1], zeros[2]),
+        signs=(signs[0], signs[1], signs[2]),
+    )
