@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import os
+import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -318,7 +319,36 @@ def _discover_fingers(model: pin.Model, tips: Mapping[str, str] | Sequence[str] 
     return fingers
 
 
+def _check_urdf_text(xml: str, where: str) -> None:
+    """Name what is wrong in the malformed URDFs Pinocchio only calls "not a valid URDF model"."""
+    try:
+        root = ET.fromstring(xml)
+    except ET.ParseError as exc:
+        raise HandModelError(f"{where}: not well-formed XML: {exc}") from None
+    if root.tag != "robot":
+        raise HandModelError(f"{where}: expected a <robot> root element, got <{root.tag}>")
+    links = {link.get("name", "") for link in root.findall("link")}
+    for joint in root.findall("joint"):
+        name = joint.get("name", "")
+        for role in ("parent", "child"):
+            element = joint.find(role)
+            link = "" if element is None else element.get("link", "")
+            if link not in links:
+                raise FrameNotFound(f"{where}: joint {name!r}: {role} link", link, links)
+        kind = joint.get("type", "")
+        if kind in ("revolute", "prismatic") and joint.find("limit") is None:
+            raise HandModelError(f"{where}: joint {name!r} is {kind} but has no <limit> (lower, upper, effort, velocity)")
+    children = {child.get("link", "") for child in root.findall("joint/child")}
+    roots = sorted(links - children)
+    if len(roots) > 1:
+        raise HandModelError(
+            f"{where}: links {', '.join(map(repr, roots))} have no parent joint; "
+            "a URDF has exactly one root link (is a joint missing?)"
+        )
+
+
 def _build_model(xml: str, where: str) -> pin.Model:
+    _check_urdf_text(xml, where)
     try:
         model = pin.buildModelFromXML(xml)
     except (RuntimeError, ValueError) as exc:
@@ -348,7 +378,7 @@ def load_hand(
 
     Raises:
         HandModelError: the URDF cannot be read or parsed, or has no usable finger.
-        FrameNotFound: a named tip frame does not exist.
+        FrameNotFound: a named tip frame, or a link a joint refers to, does not exist.
     """
     urdf: Path | None
     if isinstance(source, HandParameters):
