@@ -110,10 +110,13 @@ class HandParameters:
 #   phalanx bent well inside its range.
 # - l1 = 20 mm: room for the out-of-plane motor below the flexion joints (as in Fig. 6).
 # - base_radius = 75 mm: with the distal phalanges parallel (vertical) and the fingertips on
-#   the 70 mm sphere's equator, each contact lies 40 mm inboard of its finger's base, so the
-#   wrist (joint 4) sits mid-way in the L2-L3 annulus [10, 90] mm; every task of Fig. 10
-#   (±20 mm along x, +15 mm along z, ±15° about y) then keeps the wrist at least 8 mm
-#   inside it (tests/test_hands.py checks the tasks' joint values against these limits).
+#   the 70 mm sphere's equator, each contact lies 40 mm inboard of its finger's base; at the
+#   start height that `grasp.initial_grasp` picks (COM 105.5 mm above the bases) each wrist
+#   (joint 4) sits mid-way in the L2-L3 annulus [10, 90] mm, and every task of Fig. 10
+#   (+20 mm along x, +15 mm along z, 15 deg about y, and 15 deg with +10 mm along z) stays
+#   inside the joint limits below (tests/test_tasks.py checks it).
+# - fingertip_radius = 10 mm: the paper's pads are semi-cylinders as wide as the distal link
+#   (Fig. 6, Fig. 11); a 10 mm radius covers the 16 mm wide link.
 # - limits: θ1 ±60° covers the widest θ1 domain of Table I (±42°); θ2 [-45°, 90°],
 #   θ3 [-20°, 120°], θ4 [-120°, 20°] are the ranges of a flexing finger (θ3 > 0 is the
 #   paper's used "second" elbow branch), which keep the other elbow branch out of reach.

@@ -1,0 +1,311 @@
+"""The ``graspopt`` command line: subcommands over the library.
+
+Millimetres and degrees on the command line and in tables; SI units (m, rad) in ``--json``.
+Errors print one line ``graspopt: error: ...`` and exit with status 1 (usage errors: 2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+from . import __version__
+from .errors import GraspoptError, InvalidInput
+from .units import deg, from_deg, from_mm, mm
+
+__all__ = ["main"]
+
+_AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+
+
+def _hand_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--hand", default="prototype", help="prototype | allegro-right | allegro-left | PATH.urdf (default: prototype)")
+
+
+def _json_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units) instead of tables")
+
+
+def _progress(enabled: bool, total: int, label: str):  # noqa: ANN202
+    """A minimal progress bar on stderr when it is a terminal (never in JSON mode)."""
+    show = enabled and sys.stderr.isatty()
+    state = {"n": 0}
+
+    def tick() -> None:
+        state["n"] += 1
+        if show:
+            k = state["n"]
+            bar = "#" * int(30 * k / total)
+            sys.stderr.write(f"\r{label} [{bar:<30}] {k}/{total}")
+            if k == total:
+                sys.stderr.write("\n")
+            sys.stderr.flush()
+
+    return tick
+
+
+# ---------------------------------------------------------------------------------- commands
+def _cmd_hand(args: argparse.Namespace) -> int:
+    from .hand import load_hand
+    from .hands import PROTOTYPE, write_hand_urdf
+
+    if args.generate:
+        changes = {k: from_mm(v) for k, v in (("base_radius", args.base_radius), ("l1", args.l1), ("l2", args.l2),
+                                                ("l3", args.l3), ("l4", args.l4), ("fingertip_radius", args.fingertip_radius)) if v is not None}
+        params = PROTOTYPE.with_(n_fingers=args.fingers, name=args.name, **changes)
+        path = write_hand_urdf(args.generate, params)
+        print(f"wrote {path.resolve()} ({params.n_fingers} fingers)")
+        return 0
+    hand = load_hand(args.hand)
+    rows = []
+    for f in hand.fingers:
+        rows.append({
+            "name": f.name,
+            "joints": list(f.joint_names),
+            "contact_frame": f.contact_frame,
+            "closed_form": hand.is_paper_structured(f),
+        })
+    if args.json:
+        print(json.dumps({"urdf": str(hand.urdf) if hand.urdf else None, "nq": hand.nq,
+                          "joint_names": list(hand.joint_names), "fingers": rows}))
+        return 0
+    from .report import table
+
+    print(f"{hand.urdf}  ({hand.nq} joints)")
+    print(table(["finger", "joints", "contact frame", "closed form"],
+                [[r["name"], " ".join(r["joints"]), r["contact_frame"], "yes" if r["closed_form"] else "no (NLP only)"] for r in rows]))
+    return 0
+
+
+def _cmd_materials(args: argparse.Namespace) -> int:
+    from .materials import clearance_radius, materials
+
+    rows = []
+    for m in materials():
+        rows.append({
+            "name": m.name, "display_name": m.display_name, "hardness": m.hardness,
+            "youngs_modulus": m.youngs_modulus, "friction_coefficient": m.friction_coefficient,
+            "friction_angle": m.friction_angle, "clearance_radius": clearance_radius(m), "sources": dict(m.sources),
+        })
+    if args.json:
+        print(json.dumps({"materials": rows}))
+        return 0
+    from .report import table
+
+    print(table(["material", "hardness", "E [MPa]", "mu", "lambda [deg]", "r [mm]"],
+                [[r["name"], r["hardness"], (r["youngs_modulus"] or math.nan) / 1e6, r["friction_coefficient"],
+                  deg(r["friction_angle"]), mm(r["clearance_radius"])] for r in rows]))
+    print("\nSources:")
+    for r in rows:
+        for key, src in r["sources"].items():
+            print(f"  {r['name']}.{key}: {src}")
+    return 0
+
+
+def _displacement(args: argparse.Namespace):  # noqa: ANN202
+    from .objects import Displacement
+
+    t = from_mm(np.asarray(args.translate, dtype=float))
+    rot = np.zeros(3)
+    for axis, angle in args.rotate or ():
+        if axis not in _AXES:
+            raise InvalidInput(f"--rotate: expected an axis x, y or z, got {axis!r}")
+        rot = rot + np.asarray(_AXES[axis]) * from_deg(float(angle))
+    return Displacement(translation=t, rotation_vector=rot)
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from .grasp import initial_grasp
+    from .hand import load_hand
+    from .objects import parse_object
+    from .planner import plan
+    from .report import plan_json, table
+
+    hand = load_hand(args.hand)
+    obj = parse_object(args.object)
+    grasp = initial_grasp(hand, obj)
+    p = plan(hand, grasp, _displacement(args), args.material, solver=args.solver, steps=args.steps)
+    if args.plot:
+        from .plots import plot_plan
+
+        plot_plan(p, args.plot)
+    if args.json:
+        print(json.dumps(plan_json(p)))
+    else:
+        print(f"{hand.urdf.name if hand.urdf else 'hand'}: {obj.label}, {args.material}, solver {p.solver}, "
+              f"{len(p.steps)}/{p.n_steps} steps, {p.status} ({1e3 * p.seconds:.1f} ms)")
+        rows = []
+        for s in p.steps[:: max(1, len(p.steps) // 10)] + ((p.steps[-1],) if p.steps else ()):
+            rows.append([s.index, *[f"{deg(v):.3f}" for v in s.q], f"{mm(s.max_contact_error):.2e}",
+                         "yes" if s.equilibrium.holds else "NO", f"{deg(float(s.equilibrium.margin)):.2f}"])
+        print(table(["step", *hand.joint_names, "contact err [mm]", "holds", "margin [deg]"], rows))
+        if args.plot:
+            print(f"figure: {args.plot}")
+    if not p.ok:
+        print(f"graspopt: error: step {p.failed_step} of {p.n_steps} failed: {p.reason}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _cmd_equilibrium(args: argparse.Namespace) -> int:
+    from .grasp_equilibrium import equilibrium
+    from .grasp import initial_grasp
+    from .hand import load_hand
+    from .objects import parse_object
+
+    hand = load_hand(args.hand)
+    if args.q is not None:
+        q = from_deg(np.asarray(args.q, dtype=float))
+    else:
+        q = initial_grasp(hand, parse_object(args.object)).q
+    e = equilibrium(hand, q, args.material)
+    data = e.as_json()
+    if args.json:
+        print(json.dumps({"q": [float(v) for v in q], **data}))
+        return 0
+    print(f"grasp {'holds' if e.holds else 'FAILS'}: margin {deg(float(e.margin)):.3f} deg, "
+          f"{int(e.pair.holding.sum())} of 16 lines hold (pair {e.fingers[0]}-{e.fingers[1]})")
+    return 0
+
+
+def _cmd_domain(args: argparse.Namespace) -> int:
+    from .domain import analytic_domain
+    from .grasp import initial_grasp
+    from .hand import load_hand
+    from .objects import parse_object
+
+    hand = load_hand(args.hand)
+    grasp = initial_grasp(hand, parse_object(args.object))
+    finger = args.finger or grasp.fingers[0]
+    a = analytic_domain(hand, grasp, args.material, finger)
+    cont = None
+    if args.method in ("continuation", "both"):
+        from .continuation import continuation_domain
+
+        cont = continuation_domain(hand, grasp, args.material, finger, progress=_progress(not args.json, 2, "continuation"))
+    if args.json:
+        print(json.dumps({
+            "finger": finger, "material": args.material,
+            "analytic": {"sub": list(a.sub) if a.sub else None, "main": list(a.main) if a.main else None},
+            "continuation": (list(cont.main) if cont and cont.main else None),
+        }))
+        return 0
+    fmt = lambda r: f"[{deg(r[0]):+.2f}, {deg(r[1]):+.2f}] deg" if r else "empty"  # noqa: E731
+    print(f"finger {finger}, {args.material}: analytic sub {fmt(a.sub)}, main {fmt(a.main)}")
+    if cont is not None:
+        print(f"continuation (some equilibrium): {fmt(cont.main)}")
+    return 0
+
+
+def _cmd_tasks(args: argparse.Namespace) -> int:
+    from .hand import load_hand
+    from .report import task_rows, task_table
+    from .tasks import run_task
+
+    hand = load_hand(args.hand)
+    combos = [(t, o, m) for t in args.task for o in args.object for m in args.material]
+    tick = _progress(not args.json, len(combos), "tasks")
+    results = []
+    for t, o, m in combos:
+        results.append(run_task(hand, t, o, m, solver=args.solver, steps=args.steps))
+        tick()
+    rows = task_rows(results)
+    if args.plot_dir:
+        from .plots import plot_task
+
+        for r in results:
+            plot_task(r, args.plot_dir)
+    if args.json:
+        print(json.dumps({"tasks": rows}))
+    else:
+        print(task_table(rows))
+        if args.plot_dir:
+            print(f"\nfigures in {args.plot_dir}")
+    failed = [r for r in rows if r["status"] != "ok"]
+    for r in failed:
+        print(f"graspopt: error: task {r['task']} ({r['object']}, {r['material']}) failed: {r['reason']}", file=sys.stderr)
+    return 1 if failed else 0
+
+
+# ---------------------------------------------------------------------------------- parser
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``graspopt``."""
+    from .materials import materials
+
+    names = [m.name for m in materials()]
+    parser = argparse.ArgumentParser(prog="graspopt", description="In-hand manipulation planning with soft fingertips.")
+    parser.add_argument("--version", action="version", version=f"graspopt {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("hand", help="list the fingers of a hand, or generate a hand URDF from parameters")
+    _hand_arg(p)
+    _json_arg(p)
+    p.add_argument("--generate", metavar="FILE.urdf", help="write a generated hand's URDF instead")
+    p.add_argument("--fingers", type=int, default=2, help="number of fingers of the generated hand (default 2)")
+    p.add_argument("--name", default="generated_hand", help="robot name of the generated hand")
+    for key in ("base_radius", "l1", "l2", "l3", "l4", "fingertip_radius"):
+        p.add_argument(f"--{key.replace('_', '-')}", type=float, metavar="MM", help=f"{key} [mm] (default: the prototype's)")
+    p.set_defaults(func=_cmd_hand)
+
+    p = sub.add_parser("materials", help="the fingertip materials and their sources")
+    _json_arg(p)
+    p.set_defaults(func=_cmd_materials)
+
+    def grasp_args(p: argparse.ArgumentParser) -> None:
+        _hand_arg(p)
+        p.add_argument("--material", default="ecoflex-00-30", help=f"one of {', '.join(names)} (default ecoflex-00-30)")
+        p.add_argument("--object", default="sphere:70", help="sphere:MM | cube:MM (default sphere:70)")
+        _json_arg(p)
+
+    p = sub.add_parser("plan", help="plan a displacement of the grasped object")
+    grasp_args(p)
+    p.add_argument("--translate", nargs=3, type=float, default=(0.0, 0.0, 0.0), metavar=("X", "Y", "Z"), help="translation [mm]")
+    p.add_argument("--rotate", nargs=2, action="append", metavar=("AXIS", "DEG"), help="rotation about x|y|z [deg] (repeatable)")
+    p.add_argument("--solver", default="auto", choices=("auto", "closed-form", "casadi"))
+    p.add_argument("--steps", type=int, default=None, help="number of steps (default: 1 mm / 1 deg per step)")
+    p.add_argument("--plot", metavar="FILE.png", help="draw the plan like the paper's Fig. 10")
+    p.set_defaults(func=_cmd_plan)
+
+    p = sub.add_parser("equilibrium", help="the grasp equilibrium at a configuration (default: the paper's start)")
+    grasp_args(p)
+    p.add_argument("--q", nargs="+", type=float, metavar="DEG", help="hand configuration [deg], Pinocchio order")
+    p.set_defaults(func=_cmd_equilibrium)
+
+    p = sub.add_parser("domain", help="the θ1 domain at the paper's start (analytic and continuation)")
+    grasp_args(p)
+    p.add_argument("--finger", default=None, help="finger whose θ1 turns (default: the first)")
+    p.add_argument("--method", default="both", choices=("analytic", "continuation", "both"))
+    p.set_defaults(func=_cmd_domain)
+
+    p = sub.add_parser("tasks", help="the paper's four manipulation tasks (Fig. 10, Table III)")
+    _hand_arg(p)
+    _json_arg(p)
+    p.add_argument("--task", nargs="+", default=["a", "b", "c", "d"], choices=("a", "b", "c", "d"))
+    p.add_argument("--object", nargs="+", default=["sphere", "cube"], choices=("sphere", "cube"))
+    p.add_argument("--material", nargs="+", default=names, help="materials (default: all)")
+    p.add_argument("--solver", default="auto", choices=("auto", "closed-form", "casadi"))
+    p.add_argument("--steps", type=int, default=None, help="steps per task (default: 1 mm / 1 deg per step)")
+    p.add_argument("--plot-dir", metavar="DIR", default=None, help="write a Fig. 10-like figure per task into DIR")
+    p.set_defaults(func=_cmd_tasks)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status (the console script exits with it)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except GraspoptError as exc:
+        print(f"graspopt: error: {exc}", file=sys.stderr)
+        return 1
+
+
+def run() -> None:
+    """Entry point of the ``graspopt`` console script."""
+    sys.exit(main())

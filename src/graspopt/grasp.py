@@ -1,0 +1,222 @@
+"""The initial grasp and the fixed-β constraint (model.md, "Keeping the initial grasp").
+
+β is the angle between the distal link L4 and the vector from the contact c to the centre of
+mass m, measured in the distal link's motion plane (spanned by the distal direction d and the
+pad normal n) in the in-plane angle sense of :mod:`graspopt.structure`:
+``β = atan2(−n·u, d·u)`` with ``u = m − c``. On a paper-structured finger that plane is the
+finger plane, so the in-plane angle of ``u`` is ``ω + β``; keeping β while the object moves
+gives the distal angle of position 2 as ``ω2 = ang2(m2 − c2) − β1`` (the general form of
+eq. (1), ``ω = β1 + α1``), with ``ang2`` taken in the finger plane at position 2's θ1. On a
+finger of another structure (the Allegro thumb) the same definition keeps the distal link's
+angle to the contact-to-COM vector in the plane the last joint moves the link in.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import numpy as np
+
+from .closed_form import closed_form
+from .errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
+from .hand import Finger, Hand
+from .objects import GraspedObject, Sphere
+
+__all__ = ["Grasp", "beta", "distal_angle_keeping_beta", "initial_grasp"]
+
+
+def beta(hand: Hand, finger: str | Finger, q: object, com: object) -> float:
+    """β of a finger at ``q`` for a centre of mass ``com`` (world frame, [m]) [rad]."""
+    f = hand.finger(finger)
+    c = hand.contact_points(q)[f.name]
+    u = np.asarray(com, dtype=float) - c
+    d = hand.distal_direction(f, q)
+    n = hand.pad_normal(f, q)
+    return math.atan2(-float(n @ u), float(d @ u))
+
+
+def distal_angle_keeping_beta(hand: Hand, finger: str | Finger, contact: object, com: object, beta1: float, reach: int = 1) -> float:
+    """ω of position 2 that keeps β = ``beta1``, for a contact target and COM [rad].
+
+    Uses the finger plane at the θ1 that eq. (10) gives for ``contact`` on the ``reach``
+    branch (+1: contact in front of the yaw axis). Paper-structured fingers only.
+    """
+    pf = hand.paper_finger(finger)
+    c = np.asarray(contact, dtype=float)
+    R = pf.base_rotation
+    ex0, ey0, ez = R @ pf.e_x, R @ pf.e_y, R @ pf.e_z
+    rel = c - pf.base_translation
+    theta1 = math.atan2(float(rel @ ey0), float(rel @ ex0))
+    ex = reach * (math.cos(theta1) * ex0 + math.sin(theta1) * ey0)
+    u = np.asarray(com, dtype=float) - c
+    return math.atan2(float(u @ ez), float(u @ ex)) - beta1
+
+
+@dataclass(frozen=True, eq=False)
+class Grasp:
+    """A grasp: a hand configuration holding an object.
+
+    Attributes:
+        hand: The hand.
+        obj: The object, with its centre of mass at the start.
+        q: Hand configuration [rad] (all joints, Pinocchio order).
+        fingers: Names of the fingers in contact.
+        contacts: Finger -> contact point, world frame [m] (FK of ``q``).
+        betas: Finger -> β at ``q`` [rad].
+    """
+
+    hand: Hand
+    obj: GraspedObject
+    q: np.ndarray
+    fingers: tuple[str, ...]
+    contacts: Mapping[str, np.ndarray]
+    betas: Mapping[str, float]
+
+    @property
+    def com(self) -> np.ndarray:
+        """The object's centre of mass at the start, world frame [m]."""
+        return self.obj.com
+
+
+def _make(hand: Hand, obj: GraspedObject, q: np.ndarray, fingers: Sequence[str]) -> Grasp:
+    contacts = hand.contact_points(q)
+    return Grasp(
+        hand=hand,
+        obj=obj,
+        q=q,
+        fingers=tuple(fingers),
+        contacts=MappingProxyType({f: contacts[f] for f in fingers}),
+        betas=MappingProxyType({f: beta(hand, f, q, obj.com) for f in fingers}),
+    )
+
+
+def initial_grasp(
+    hand: Hand,
+    obj: GraspedObject | None = None,
+    *,
+    q: object = None,
+    fingers: Sequence[str] | None = None,
+    height: float | None = None,
+    contact_tolerance: float = 1e-6,
+) -> Grasp:
+    """The grasp the manipulation starts from.
+
+    Two ways:
+
+    - ``q`` given: the user's configuration; ``obj.com`` must be where the object's centre
+      of mass is. Each contact must lie on the object's surface to ``contact_tolerance`` [m].
+    - ``q`` not given: the paper's start (sec. IV-A) for two paper-structured fingers facing
+      each other (the prototype): the object between the fingertips, distal phalanges
+      parallel (along each finger's yaw axis, ω = π/2), the centre of mass midway between
+      the fingertips on the line joining the finger bases, raised by ``height`` [m] above
+      them. Without ``height``, the height whose start is farthest from the workspace's edges
+      is used: it maximises the smaller of (a) each joint's distance to its limits and (b)
+      each wrist's distance to the edges of its L2–L3 annulus, both as fractions of their
+      ranges — so the object can move the most in every direction.
+
+    Args:
+        hand: The hand.
+        obj: The object (default: the paper's 70 mm sphere). Its ``com`` is ignored for the
+            paper's start and replaced by the computed one.
+        q: A user-given configuration [rad], or None for the paper's start.
+        fingers: The fingers in contact (default: all fingers of the hand).
+        height: COM height above the finger bases for the paper's start [m].
+        contact_tolerance: Accepted distance of a user-given contact from the surface [m].
+
+    Raises:
+        UnsupportedFingerStructure: the paper's start asked of fingers that do not have the
+            paper's structure or do not face each other.
+        InvalidInput: a contact off the object's surface, bad shapes.
+        UnreachableTarget / OutsideJointLimits: the paper's start is out of reach.
+    """
+    obj = Sphere() if obj is None else obj
+    names = tuple(hand.finger(f).name for f in (fingers if fingers is not None else [f.name for f in hand.fingers]))
+    if q is not None:
+        qq = hand.check_q(q)
+        contacts = hand.contact_points(qq)
+        for f in names:
+            gap = float(obj.surface_distance(contacts[f]))
+            if abs(gap) > contact_tolerance:
+                raise InvalidInput(
+                    f"finger {f!r}: contact is {1e3 * gap:+.3f} mm from the {obj.label}'s surface; expected "
+                    f"within {1e3 * contact_tolerance:g} mm (move the object's com or the configuration)"
+                )
+        return _make(hand, obj, qq, names)
+    if len(names) != 2:
+        raise InvalidInput(f"the paper's start needs two fingers, got {len(names)} ({', '.join(names)}); give q")
+    pa, pb = (hand.paper_finger(f) for f in names)
+    fronts = [pf.base_rotation @ pf.e_x for pf in (pa, pb)]
+    ups = [pf.base_rotation @ pf.e_z for pf in (pa, pb)]
+    gap = pb.base_translation - pa.base_translation
+    span = float(np.linalg.norm(gap))
+    if not (
+        span > 0
+        and np.allclose(fronts[0], gap / span, atol=1e-9)
+        and np.allclose(fronts[1], -gap / span, atol=1e-9)
+        and np.allclose(ups[0], ups[1], atol=1e-9)
+    ):
+        raise UnsupportedFingerStructure(
+            names[1], hand.finger(names[1]).joint_names[0],
+            f"does not face finger {names[0]!r} across a common yaw direction; the paper's start needs two "
+            "opposed fingers (give q for other hands)",
+        )
+    up = ups[0]
+    middle = 0.5 * (pa.base_translation + pb.base_translation)
+    w = obj.half_width
+
+    def start(h: float) -> np.ndarray:
+        com = middle + h * up
+        qq = hand.neutral()
+        for f, front in zip(names, fronts, strict=True):
+            sol = closed_form(hand, f, com - w * front, math.pi / 2, q_near=qq).solution
+            qq = sol.apply(hand, qq)
+        return qq
+
+    if height is None:
+        height = _best_height(hand, names, start)
+    qq = start(float(height))
+    return _make(hand, obj.moved_to(middle + float(height) * up), qq, names)
+
+
+def _wrist_margin(hand: Hand, finger: str, q: np.ndarray) -> float:
+    """Distance of the wrist (joint 4) to the edges of the L2–L3 annulus, as a fraction."""
+    pf = hand.paper_finger(finger)
+    L2, L3, _ = pf.lengths
+    f = hand.finger(finger)
+    hand.frame_placement(f.contact_frame, q)  # runs FK once
+    data = hand._data  # noqa: SLF001 - FK just ran on it
+    r = float(np.linalg.norm(data.oMi[f.joint_ids[3]].translation - data.oMi[f.joint_ids[1]].translation))
+    inner, outer = abs(L2 - L3), L2 + L3
+    return min(r - inner, outer - r) / (outer - inner)
+
+
+def _best_height(hand: Hand, names: Sequence[str], start) -> float:  # noqa: ANN001
+    """The COM height whose start is farthest from the workspace's edges (golden section)."""
+    idx = [i for f in names for i in hand.finger(f).q_indices]
+    lo_q, hi_q = hand.lower[idx], hand.upper[idx]
+
+    def margin(h: float) -> float:
+        try:
+            q = start(h)
+        except GraspoptError:  # unreachable or out of limits at this height: no margin
+            return -math.inf
+        limits = float(np.min(np.minimum(q[idx] - lo_q, hi_q - q[idx]) / (hi_q - lo_q)))
+        return min(limits, *(_wrist_margin(hand, f, q) for f in names))
+
+    grid = np.linspace(0.0, 0.5, 201)  # [m]: up to half a metre above the bases
+    values = [margin(h) for h in grid]
+    k = int(np.argmax(values))
+    if not math.isfinite(values[k]):
+        raise InvalidInput("the paper's start is out of reach at every height from 0 to 0.5 m; give q")
+    a, b = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    for _ in range(40):
+        c, d = b - g * (b - a), a + g * (b - a)
+        if margin(c) >= margin(d):
+            b = d
+        else:
+            a = c
+    return 0.5 * (a + b)

@@ -1,0 +1,101 @@
+"""Grasp equilibrium of a hand at a configuration: ``graspopt.equilibrium(hand, q, material)``.
+
+The hand-level wrapper of :mod:`graspopt.equilibrium`: contact frames by forward kinematics
+(:mod:`graspopt.fingertips`), the clearance radius r and friction coefficient μ from the
+material (:mod:`graspopt.materials`), then the 16-line test of section II for every pair of
+grasping fingers. Vectorised over a batch of configurations.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .equilibrium import PairEquilibrium, PairwiseEquilibrium, pair_equilibrium, pairwise_equilibrium
+from .errors import InvalidInput
+from .fingertips import contact_frames
+from .hand import Hand
+from .materials import Material, SoftContact, resolve_contact
+
+__all__ = ["GraspEquilibrium", "equilibrium"]
+
+
+@dataclass(frozen=True, eq=False)
+class GraspEquilibrium:
+    """The equilibrium of a grasp at one configuration or a batch.
+
+    For two fingers, ``pair`` is their :class:`~graspopt.equilibrium.PairEquilibrium`
+    (A = ``fingers[0]``, B = ``fingers[1]``): its 16 lines, which lie in both cones, the margin.
+    For more fingers, ``pairwise`` holds every pair and the grasp holds when some pair does
+    (what that does and does not guarantee: :func:`graspopt.equilibrium.pairwise_equilibrium`);
+    ``pair`` is then the best pair's result.
+
+    Attributes:
+        fingers: The grasping fingers.
+        contact: The soft-contact parameters (r, μ) used.
+        holds: Whether the grasp is in equilibrium, shape ``()`` or ``(N,)``.
+        margin: The best line's signed margin [rad], negative when the grasp fails.
+        pair: The pair result (best pair for more than two fingers; for a batch of a
+            multi-finger hand, the first configuration's best pair).
+        pairwise: Every pair's result, or None for two fingers.
+    """
+
+    fingers: tuple[str, ...]
+    contact: SoftContact
+    holds: np.ndarray
+    margin: np.ndarray
+    pair: PairEquilibrium
+    pairwise: PairwiseEquilibrium | None
+
+    def as_json(self) -> dict:
+        """A JSON-ready summary (SI units)."""
+        out = {
+            "fingers": list(self.fingers),
+            "material": self.contact.material.name,
+            "clearance_radius": self.contact.clearance_radius,
+            "friction_coefficient": self.contact.friction_coefficient,
+            "holds": np.asarray(self.holds).tolist(),
+            "margin": np.asarray(self.margin).tolist(),
+        }
+        if self.pair.batch_shape == ():
+            out["holding_lines"] = np.flatnonzero(self.pair.holding).tolist()
+        return out
+
+
+def equilibrium(
+    hand: Hand,
+    q: object,
+    material: str | Material | SoftContact,
+    *,
+    fingers: Sequence[str] | None = None,
+) -> GraspEquilibrium:
+    """Whether the grasp at ``q`` is in equilibrium (paper section II).
+
+    Args:
+        hand: The hand.
+        q: Configuration ``(nq,)`` or batch ``(N, nq)`` [rad].
+        material: Fingertip material (name or :class:`Material`) or a resolved contact.
+        fingers: The grasping fingers (default: all fingers of the hand; at least two).
+
+    Raises:
+        InvalidInput: fewer than two fingers, a bad ``q`` (shape, NaN), μ <= 0 or r < 0.
+        UnknownMaterial: an unknown material name (the message lists the known ones).
+    """
+    contact = resolve_contact(material)
+    names = tuple(hand.finger(f).name for f in (fingers if fingers is not None else [f.name for f in hand.fingers]))
+    if len(names) < 2:
+        raise InvalidInput(f"fingers: expected at least two grasping fingers, got {list(names)}")
+    frames = contact_frames(hand, q, names)
+    mu, r = contact.friction_coefficient, contact.clearance_radius
+    if len(names) == 2:
+        pair = pair_equilibrium(frames[names[0]], frames[names[1]], mu, r)
+        return GraspEquilibrium(names, contact, pair.holds, pair.margin, pair, None)
+    every = pairwise_equilibrium(frames, mu, r)
+    best = np.asarray(every.best_pair)
+    first = int(best.flat[0]) if best.ndim else int(best)
+    pair = every.per_pair.select(first)
+    if pair.batch_shape:
+        pair = pair.select(0)
+    return GraspEquilibrium(names, contact, every.any_holds, np.max(every.margin, axis=-1), pair, every)

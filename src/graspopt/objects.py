@@ -1,0 +1,165 @@
+"""Grasped objects and their small rigid displacements (model.md, "Units and frames").
+
+The object frame O has its origin at the object's centre of mass m and axes parallel to the
+world frame W at the start. A :class:`Displacement` acts in O: its rotation turns about the
+centre of mass with world-parallel axes, its translation is world-parallel. A point p fixed
+to the object moves to ``m + R (p − m) + t``, and the centre of mass to ``m + t``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import InvalidInput
+
+__all__ = ["Cube", "Displacement", "GraspedObject", "Sphere", "parse_object"]
+
+
+def _vector3(name: str, value: object) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    if arr.shape != (3,) or not np.isfinite(arr).all():
+        raise InvalidInput(f"{name}: expected 3 finite values, got {value!r}")
+    return arr
+
+
+def _positive(name: str, value: object, unit: str) -> float:
+    v = float(value)  # type: ignore[arg-type]
+    if not (math.isfinite(v) and v > 0):
+        raise InvalidInput(f"{name}: expected a finite value > 0 {unit}, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class GraspedObject:
+    """Common part of a grasped object: its centre of mass at the start, world frame [m]."""
+
+    com: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    def moved_to(self, com: object) -> GraspedObject:
+        """The same object with its centre of mass at ``com`` [m]."""
+        return type(self)(**{**self.__dict__, "com": _vector3("com", com)})
+
+    @property
+    def half_width(self) -> float:
+        """Distance from the centre of mass to the surface along a world axis [m]."""
+        raise NotImplementedError
+
+    def surface_distance(self, points: object) -> np.ndarray:
+        """Signed distance of world points ``(..., 3)`` to the surface at the start [m]."""
+        raise NotImplementedError
+
+    @property
+    def label(self) -> str:
+        """Short label, e.g. ``"sphere 70 mm"``."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Sphere(GraspedObject):
+    """A sphere of ``diameter`` [m], centre of mass at its centre."""
+
+    diameter: float = 0.070  # the paper's 70 mm sphere (sec. IV)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "diameter", _positive("diameter", self.diameter, "m"))
+        object.__setattr__(self, "com", _vector3("com", self.com))
+
+    @property
+    def half_width(self) -> float:  # noqa: D102
+        return 0.5 * self.diameter
+
+    def surface_distance(self, points: object) -> np.ndarray:  # noqa: D102
+        p = np.asarray(points, dtype=float)
+        return np.linalg.norm(p - self.com, axis=-1) - 0.5 * self.diameter
+
+    @property
+    def label(self) -> str:  # noqa: D102
+        return f"sphere {1e3 * self.diameter:g} mm"
+
+
+@dataclass(frozen=True)
+class Cube(GraspedObject):
+    """A cube of edge ``size`` [m], faces parallel to the world axes at the start."""
+
+    size: float = 0.070  # the paper's 70 mm cube (sec. IV-B)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "size", _positive("size", self.size, "m"))
+        object.__setattr__(self, "com", _vector3("com", self.com))
+
+    @property
+    def half_width(self) -> float:  # noqa: D102
+        return 0.5 * self.size
+
+    def surface_distance(self, points: object) -> np.ndarray:  # noqa: D102
+        d = np.abs(np.asarray(points, dtype=float) - self.com) - 0.5 * self.size
+        outside = np.linalg.norm(np.maximum(d, 0.0), axis=-1)
+        return outside + np.minimum(np.max(d, axis=-1), 0.0)
+
+    @property
+    def label(self) -> str:  # noqa: D102
+        return f"cube {1e3 * self.size:g} mm"
+
+
+def parse_object(text: str) -> GraspedObject:
+    """Parse ``"sphere:70"`` / ``"cube:70"`` (size in millimetres) into an object."""
+    kind, _, size = text.partition(":")
+    kinds = {"sphere": Sphere, "cube": Cube}
+    if kind not in kinds:
+        raise InvalidInput(f"object: expected 'sphere:SIZE_MM' or 'cube:SIZE_MM', got {text!r}")
+    try:
+        value = float(size) if size else 70.0
+    except ValueError:
+        raise InvalidInput(f"object: expected a size in mm after ':', got {size!r}") from None
+    return Sphere(diameter=value / 1000.0) if kind == "sphere" else Cube(size=value / 1000.0)
+
+
+@dataclass(frozen=True)
+class Displacement:
+    """A rigid displacement of the object in its frame O.
+
+    Attributes:
+        translation: World-parallel translation of the centre of mass [m].
+        rotation_vector: Rotation about the centre of mass, axis × angle, world-parallel
+            axes [rad] (right-handed: a positive angle about +y turns +z towards +x).
+    """
+
+    translation: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    rotation_vector: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "translation", _vector3("translation", self.translation))
+        object.__setattr__(self, "rotation_vector", _vector3("rotation_vector", self.rotation_vector))
+
+    @classmethod
+    def from_axis_angle(cls, axis: object, angle: float, translation: object = (0.0, 0.0, 0.0)) -> Displacement:
+        """A rotation by ``angle`` [rad] about the unit ``axis`` plus a translation [m]."""
+        a = _vector3("axis", axis)
+        norm = float(np.linalg.norm(a))
+        if norm == 0.0:
+            raise InvalidInput("axis: expected a non-zero vector, got (0, 0, 0)")
+        return cls(translation=np.asarray(translation, dtype=float), rotation_vector=a / norm * float(angle))
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """The rotation matrix R (3, 3)."""
+        return np.array(pin.exp3(self.rotation_vector))
+
+    @property
+    def angle(self) -> float:
+        """Rotation angle [rad]."""
+        return float(np.linalg.norm(self.rotation_vector))
+
+    def fraction(self, s: float) -> Displacement:
+        """The displacement scaled by ``s`` ∈ [0, 1] along its screw-free path (t s, θ s)."""
+        return Displacement(self.translation * s, self.rotation_vector * s)
+
+    def apply(self, points: object, com: object) -> np.ndarray:
+        """Move object-fixed world points ``(..., 3)`` with the object whose COM is ``com``."""
+        p = np.asarray(points, dtype=float)
+        m = _vector3("com", com)
+        return m + (p - m) @ self.rotation.T + self.translation

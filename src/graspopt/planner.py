@@ -1,0 +1,261 @@
+"""The in-hand manipulation planner: carry a grasped object along a displacement.
+
+The displacement is split into ``steps`` equal fractions. Each step's contact targets follow
+the object rigidly from the *initial* grasp (``c = m1 + R(s)(c1 − m1) + s t``), so errors do
+not accumulate; each step is solved from the previous step's configuration, which picks the
+branch (closed form) or warm-starts the optimiser (CasADi). Every step is checked by forward
+kinematics of its joints: the contacts FK gives, the β error per finger, and the grasp
+equilibrium of :func:`graspopt.equilibrium.equilibrium`.
+
+A step that cannot be solved ends the plan: the :class:`Plan` then says which step, why, and
+keeps every step solved before it. Nothing raises from inside the planner except bad input.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import numpy as np
+
+from .closed_form import closed_form
+from .domain import Theta1Domain, analytic_domain
+from .grasp_equilibrium import GraspEquilibrium, equilibrium
+from .errors import GraspoptError, InvalidInput
+from .grasp import Grasp, beta, distal_angle_keeping_beta
+from .hand import Hand
+from .materials import Material, SoftContact, resolve_contact
+from .objects import Displacement
+
+__all__ = ["DEFAULT_STEP_ANGLE", "DEFAULT_STEP_LENGTH", "Plan", "PlanStep", "default_steps", "plan"]
+
+#: Largest translation of one default step [m] and largest rotation [rad]: 1 mm and 1°, small
+#: against the 70 mm object so that each step is "a small transformation T" (sec. III).
+DEFAULT_STEP_LENGTH = 0.001
+DEFAULT_STEP_ANGLE = math.radians(1.0)
+SOLVERS = ("auto", "closed-form", "casadi")
+
+
+def default_steps(displacement: Displacement) -> int:
+    """Number of steps so that none moves more than 1 mm or turns more than 1°."""
+    n = max(
+        float(np.linalg.norm(displacement.translation)) / DEFAULT_STEP_LENGTH,
+        displacement.angle / DEFAULT_STEP_ANGLE,
+    )
+    return max(1, math.ceil(n - 1e-9))
+
+
+@dataclass(frozen=True, eq=False)
+class PlanStep:
+    """One solved step of a plan.
+
+    Attributes:
+        index: Step number, 1 … steps.
+        fraction: Fraction of the displacement reached at this step.
+        q: Hand configuration [rad] (Pinocchio order).
+        com: Target centre of mass, world frame [m].
+        targets: Finger -> target contact point, world frame [m].
+        contacts: Finger -> contact point by FK of ``q``, world frame [m].
+        beta_error: Finger -> β(q) − β at the initial grasp [rad].
+        branch: Finger -> (reach, elbow) of the closed-form branch, or None (CasADi).
+        equilibrium: The grasp equilibrium at ``q``.
+        theta1_in_domain: Finger -> whether θ1 stays in the analytic sub domain (keeps the
+            initial grasp equilibrium), for paper-structured fingers.
+    """
+
+    index: int
+    fraction: float
+    q: np.ndarray
+    com: np.ndarray
+    targets: Mapping[str, np.ndarray]
+    contacts: Mapping[str, np.ndarray]
+    beta_error: Mapping[str, float]
+    branch: Mapping[str, tuple[int, int] | None]
+    equilibrium: GraspEquilibrium
+    theta1_in_domain: Mapping[str, bool]
+
+    @property
+    def max_contact_error(self) -> float:
+        """Largest distance between a target and its FK contact [m]."""
+        return max(float(np.linalg.norm(self.targets[f] - self.contacts[f])) for f in self.targets)
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """A manipulation plan.
+
+    Attributes:
+        grasp: The initial grasp.
+        displacement: The commanded displacement of the object.
+        contact: The soft-contact parameters (r, μ) used.
+        solver: The solver used per step (``closed-form`` or ``casadi``).
+        steps: The solved steps, in order.
+        n_steps: The number of steps asked for.
+        status: ``"ok"`` or ``"failed"``.
+        failed_step: The index of the step that could not be solved, or None.
+        reason: Why it could not (the error's message), or "".
+        best_partial: The best configuration found for the failed step, or None.
+        domains: Finger -> analytic θ1 domain of the initial grasp.
+        seconds: Wall time of the planning [s].
+    """
+
+    grasp: Grasp
+    displacement: Displacement
+    contact: SoftContact
+    solver: str
+    steps: tuple[PlanStep, ...]
+    n_steps: int
+    status: str
+    failed_step: int | None
+    reason: str
+    best_partial: np.ndarray | None
+    domains: Mapping[str, Theta1Domain]
+    seconds: float
+
+    @property
+    def ok(self) -> bool:
+        """Whether every step was solved."""
+        return self.status == "ok"
+
+    @property
+    def final_q(self) -> np.ndarray:
+        """The configuration of the last solved step (the initial one if none was)."""
+        return self.steps[-1].q if self.steps else self.grasp.q
+
+    @property
+    def holds_throughout(self) -> bool:
+        """Whether the grasp equilibrium holds at every solved step."""
+        return all(bool(s.equilibrium.holds) for s in self.steps)
+
+
+def _pick_solver(hand: Hand, grasp: Grasp, solver: str) -> str:
+    if solver not in SOLVERS:
+        raise InvalidInput(f"solver: expected one of {', '.join(SOLVERS)}, got {solver!r}")
+    if solver != "auto":
+        if solver == "closed-form":
+            for f in grasp.fingers:
+                hand.paper_finger(f)  # raises, naming the joint, if the closed form cannot
+        return solver
+    return "closed-form" if all(hand.is_paper_structured(f) for f in grasp.fingers) else "casadi"
+
+
+def _closed_form_step(hand: Hand, grasp: Grasp, targets: Mapping[str, np.ndarray], com: np.ndarray, q_prev: np.ndarray):  # noqa: ANN202
+    q = q_prev.copy()
+    branches = {}
+    for f in grasp.fingers:
+        finger = hand.finger(f)
+        # Keep the reach branch of the previous step (θ1 continuity).
+        pf = hand.paper_finger(f)
+        theta1 = q_prev[finger.q_indices[0]]
+        front = pf.base_rotation @ pf.e_x
+        side = pf.base_rotation @ pf.e_y
+        e_x_prev = math.cos(theta1) * front + math.sin(theta1) * side
+        reach = 1 if float((targets[f] - pf.base_translation) @ e_x_prev) >= 0.0 else -1
+        omega = distal_angle_keeping_beta(hand, f, targets[f], com, grasp.betas[f], reach)
+        sol = closed_form(hand, f, targets[f], omega, q_near=q).solution
+        q = sol.apply(hand, q)
+        branches[f] = (sol.reach, sol.elbow)
+    return q, branches
+
+
+def plan(
+    hand: Hand,
+    grasp: Grasp,
+    displacement: Displacement,
+    material: str | Material | SoftContact,
+    *,
+    solver: str = "auto",
+    steps: int | None = None,
+) -> Plan:
+    """Plan the joint motion that carries the grasped object along ``displacement``.
+
+    Args:
+        hand: The hand.
+        grasp: The initial grasp (:func:`graspopt.grasp.initial_grasp`).
+        displacement: The object's displacement, in its frame O (world-parallel axes, about
+            the centre of mass).
+        material: Fingertip material (name or :class:`Material`) or resolved contact.
+        solver: ``"closed-form"`` (paper-structured fingers), ``"casadi"`` (any finger) or
+            ``"auto"`` (closed form when every grasping finger allows it).
+        steps: Number of equal steps (default :func:`default_steps`).
+
+    Returns:
+        A :class:`Plan`; a step that cannot be solved ends it with ``status == "failed"``.
+
+    Raises:
+        InvalidInput: a bad solver name or step count.
+        UnknownMaterial: an unknown material name.
+        UnsupportedFingerStructure: ``solver="closed-form"`` for a finger it cannot solve.
+    """
+    t0 = time.perf_counter()
+    contact = resolve_contact(material)
+    chosen = _pick_solver(hand, grasp, solver)
+    n = default_steps(displacement) if steps is None else int(steps)
+    if n < 1:
+        raise InvalidInput(f"steps: expected an integer >= 1, got {steps!r}")
+    domains = {
+        f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers if hand.is_paper_structured(f)
+    }
+    nlp = None
+    if chosen == "casadi":
+        from .nlp import StepProblem  # the optimiser is built once per hand and grasp
+
+        nlp = StepProblem(hand, grasp, contact)
+    q = grasp.q.copy()
+    solved: list[PlanStep] = []
+    failed, reason, partial = None, "", None
+    for k in range(1, n + 1):
+        s = k / n
+        step = displacement.fraction(s)
+        com = grasp.com + step.translation
+        targets = {f: step.apply(grasp.contacts[f], grasp.com) for f in grasp.fingers}
+        try:
+            if nlp is None:
+                q_new, branches = _closed_form_step(hand, grasp, targets, com, q)
+            else:
+                result = nlp.solve(targets, com, q)
+                if not result.success:
+                    failed, reason, partial = k, result.message, result.q
+                    break
+                q_new, branches = result.q, dict.fromkeys(grasp.fingers)
+        except GraspoptError as exc:
+            failed, reason, partial = k, str(exc), None
+            break
+        contacts = hand.contact_points(q_new)
+        solved.append(
+            PlanStep(
+                index=k,
+                fraction=s,
+                q=q_new,
+                com=com,
+                targets=MappingProxyType(targets),
+                contacts=MappingProxyType({f: contacts[f] for f in grasp.fingers}),
+                beta_error=MappingProxyType({
+                    f: math.remainder(beta(hand, f, q_new, com) - grasp.betas[f], 2.0 * math.pi) for f in grasp.fingers
+                }),
+                branch=MappingProxyType(branches),
+                equilibrium=equilibrium(hand, q_new, contact, fingers=grasp.fingers),
+                theta1_in_domain=MappingProxyType({
+                    f: d.sub_contains(q_new[hand.finger(f).q_indices[0]] - grasp.q[hand.finger(f).q_indices[0]])
+                    for f, d in domains.items()
+                }),
+            )
+        )
+        q = q_new
+    return Plan(
+        grasp=grasp,
+        displacement=displacement,
+        contact=contact,
+        solver=chosen,
+        steps=tuple(solved),
+        n_steps=n,
+        status="ok" if failed is None else "failed",
+        failed_step=failed,
+        reason=reason,
+        best_partial=partial,
+        domains=MappingProxyType(domains),
+        seconds=time.perf_counter() - t0,
+    )
