@@ -1,5 +1,18 @@
-"""graspopt: in-hand manipulation planning for redundant fingers with soft fingertips."""
+"""graspopt: in-hand manipulation planning for redundant fingers with soft fingertips.
 
+The data flows one way, one module per concept::
+
+    hands (URDF generation) -> hand (Pinocchio model, fingers) -> structure (paper finger)
+    chain -> kinematics (numpy FK) / symbolic (CasADi FK)
+    materials -> contact, affine -> equilibrium -> fingertips -> grasp_equilibrium
+    closed_form, nlp -> grasp -> planner -> domain, continuation -> tasks -> report, plots, cli
+
+SI units everywhere (m, rad, N); millimetres and degrees only at the command line and in
+study tables (:mod:`graspopt.units`).
+"""
+
+from .closed_form import ClosedFormBatch, ClosedFormResult, FingerSolution, closed_form, closed_form_batch
+from .domain import Theta1Domain, analytic_domain
 from .errors import (
     FrameNotFound,
     GraspoptError,
@@ -11,6 +24,55 @@ from .errors import (
     UnreachableTarget,
     UnsupportedFingerStructure,
 )
+from .grasp import Grasp, beta, initial_grasp
+from .grasp_equilibrium import GraspEquilibrium, equilibrium
+from .hand import Finger, Hand, load_hand
 from .hands import PROTOTYPE, HandParameters, hand_urdf, write_hand_urdf
+from .materials import Material, SoftContact, get_material, materials, register_material, resolve_contact
+from .objects import Cube, Displacement, Sphere
+from .planner import Plan, PlanStep, plan
 
 __version__ = "0.1.0"
+
+__all__ = [
+    "PROTOTYPE",
+    "ClosedFormBatch",
+    "ClosedFormResult",
+    "Cube",
+    "Displacement",
+    "Finger",
+    "FingerSolution",
+    "FrameNotFound",
+    "Grasp",
+    "GraspEquilibrium",
+    "GraspoptError",
+    "Hand",
+    "HandModelError",
+    "HandParameters",
+    "InvalidInput",
+    "Material",
+    "OutsideJointLimits",
+    "Plan",
+    "PlanStep",
+    "SoftContact",
+    "SolverFailed",
+    "Sphere",
+    "Theta1Domain",
+    "UnknownMaterial",
+    "UnreachableTarget",
+    "UnsupportedFingerStructure",
+    "analytic_domain",
+    "beta",
+    "closed_form",
+    "closed_form_batch",
+    "equilibrium",
+    "get_material",
+    "hand_urdf",
+    "initial_grasp",
+    "load_hand",
+    "materials",
+    "plan",
+    "register_material",
+    "resolve_contact",
+    "write_hand_urdf",
+]

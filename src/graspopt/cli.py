@@ -140,10 +140,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         print(f"{hand.urdf.name if hand.urdf else 'hand'}: {obj.label}, {args.material}, solver {p.solver}, "
               f"{len(p.steps)}/{p.n_steps} steps, {p.status} ({1e3 * p.seconds:.1f} ms)")
         rows = []
-        for s in p.steps[:: max(1, len(p.steps) // 10)] + ((p.steps[-1],) if p.steps else ()):
+        shown = list(p.steps[:: max(1, len(p.steps) // 10)])
+        if p.steps and shown[-1] is not p.steps[-1]:
+            shown.append(p.steps[-1])
+        for s in shown:
             rows.append([s.index, *[f"{deg(v):.3f}" for v in s.q], f"{mm(s.max_contact_error):.2e}",
                          "yes" if s.equilibrium.holds else "NO", f"{deg(float(s.equilibrium.margin)):.2f}"])
-        print(table(["step", *hand.joint_names, "contact err [mm]", "holds", "margin [deg]"], rows))
+        print(table(["step", *(f"{n} [deg]" for n in hand.joint_names), "contact err [mm]", "holds", "margin [deg]"], rows))
         if args.plot:
             print(f"figure: {args.plot}")
     if not p.ok:
