@@ -206,16 +206,18 @@ def _cmd_domain(args: argparse.Namespace) -> int:
 
 
 def _cmd_tasks(args: argparse.Namespace) -> int:
+    from .grasp import initial_grasp
     from .hand import load_hand
     from .report import task_rows, task_table
-    from .tasks import run_task
+    from .tasks import PAPER_OBJECTS, run_task
 
     hand = load_hand(args.hand)
+    grasps = {o: initial_grasp(hand, PAPER_OBJECTS[o]) for o in args.object}
     combos = [(t, o, m) for t in args.task for o in args.object for m in args.material]
     tick = _progress(not args.json, len(combos), "tasks")
     results = []
     for t, o, m in combos:
-        results.append(run_task(hand, t, o, m, solver=args.solver, steps=args.steps))
+        results.append(run_task(hand, t, o, m, solver=args.solver, steps=args.steps, grasp=grasps[o]))
         tick()
     rows = task_rows(results)
     if args.plot_dir:

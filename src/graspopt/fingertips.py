@@ -17,6 +17,7 @@ import weakref
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from .chain import FrameChain, frame_chain
 from .contact import ContactFrame
@@ -67,8 +68,13 @@ def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None
     """
     qq = hand.check_q(q, batch=True)
     chains = _chains(hand)
+    names = fingers if fingers is not None else tuple(f.name for f in hand.fingers)
+    if qq.ndim == 1:
+        # One configuration: one Pinocchio FK pass serves every finger (cheaper than the
+        # batch walker's set-up); the batch path below is checked against it in the tests.
+        return _single(hand, qq, names, chains)
     out = {}
-    for name in fingers if fingers is not None else tuple(f.name for f in hand.fingers):
+    for name in names:
         ch = chains[hand.finger(name).name]
         _, c = forward(ch.contact, qq)
         R, p = forward(ch.last_joint, qq)
@@ -81,4 +87,23 @@ def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None
         n = np.cross(a, d)
         n /= np.linalg.norm(n, axis=-1, keepdims=True)
         out[name] = ContactFrame(point=c, normal=n, tangent1=d)
+    return out
+
+
+def _single(hand: Hand, q: np.ndarray, names: tuple[str, ...], chains: dict[str, _FingerChains]) -> dict[str, ContactFrame]:
+    model = hand.model
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    out = {}
+    for name in names:
+        f = hand.finger(name)
+        c = np.array(data.oMf[f.contact_frame_id].translation)
+        joint = data.oMi[f.joint_ids[-1]]
+        d = c - joint.translation
+        length = float(np.linalg.norm(d))
+        if length < 1e-9:
+            raise UnsupportedFingerStructure(name, f.joint_names[-1], "coincides with the contact frame")
+        d = d / length
+        n = np.cross(joint.rotation @ chains[f.name].axis, d)
+        out[name] = ContactFrame(point=c, normal=n / np.linalg.norm(n), tangent1=d)
     return out

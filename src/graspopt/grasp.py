@@ -206,14 +206,14 @@ def _best_height(hand: Hand, names: Sequence[str], start) -> float:  # noqa: ANN
         limits = float(np.min(np.minimum(q[idx] - lo_q, hi_q - q[idx]) / (hi_q - lo_q)))
         return min(limits, *(_wrist_margin(hand, f, q) for f in names))
 
-    grid = np.linspace(0.0, 0.5, 201)  # [m]: up to half a metre above the bases
+    grid = np.linspace(0.0, 0.5, 101)  # [m]: up to half a metre above the bases, 5 mm apart
     values = [margin(h) for h in grid]
     k = int(np.argmax(values))
     if not math.isfinite(values[k]):
         raise InvalidInput("the paper's start is out of reach at every height from 0 to 0.5 m; give q")
     a, b = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
     g = (math.sqrt(5.0) - 1.0) / 2.0
-    for _ in range(40):
+    for _ in range(30):  # 10 mm bracket shrunk by 0.618^30: below 1e-8 m
         c, d = b - g * (b - a), a + g * (b - a)
         if margin(c) >= margin(d):
             b = d

@@ -16,7 +16,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
 
-from .grasp import initial_grasp
+from .grasp import Grasp, initial_grasp
 from .hand import Hand
 from .materials import Material, SoftContact
 from .objects import Cube, Displacement, GraspedObject, Sphere
@@ -81,12 +81,15 @@ class TaskResult:
 
 def run_task(
     hand: Hand, task: str | Task, obj: str | GraspedObject, material: str | Material | SoftContact,
-    *, solver: str = "auto", steps: int | None = None,
+    *, solver: str = "auto", steps: int | None = None, grasp: Grasp | None = None,
 ) -> TaskResult:
-    """Plan one task from the paper's start (:func:`graspopt.grasp.initial_grasp`)."""
+    """Plan one task from the paper's start (:func:`graspopt.grasp.initial_grasp`).
+
+    ``grasp`` reuses an initial grasp already computed for this hand and object.
+    """
     t = TASKS[task] if isinstance(task, str) else task
     o = PAPER_OBJECTS[obj] if isinstance(obj, str) else obj
-    grasp = initial_grasp(hand, o)
+    grasp = initial_grasp(hand, o) if grasp is None else grasp
     p = plan(hand, grasp, t.displacement, material, solver=solver, steps=steps)
     name = obj if isinstance(obj, str) else o.label
     mat = material if isinstance(material, str) else getattr(material, "name", getattr(getattr(material, "material", None), "name", "?"))
@@ -97,7 +100,12 @@ def run_tasks(
     hand: Hand, tasks: Sequence[str], objects: Sequence[str], materials: Sequence[str],
     *, solver: str = "auto", steps: int | None = None,
 ) -> list[TaskResult]:
-    """Plan every combination of tasks × objects × materials, in that nesting order."""
+    """Plan every combination of tasks × objects × materials, in that nesting order.
+
+    The initial grasp is computed once per object and shared.
+    """
+    grasps = {o: initial_grasp(hand, PAPER_OBJECTS[o]) for o in objects}
     return [
-        run_task(hand, t, o, m, solver=solver, steps=steps) for t in tasks for o in objects for m in materials
+        run_task(hand, t, o, m, solver=solver, steps=steps, grasp=grasps[o])
+        for t in tasks for o in objects for m in materials
     ]
