@@ -59,11 +59,11 @@ class Theta1Domain:
 
     def sub_contains(self, delta: float, tol: float = 1e-12) -> bool:
         """Whether a θ1 change ``delta`` [rad] lies in the sub domain."""
-        return self.sub is not None and self.sub[0] - tol <= delta <= self.sub[1] + tol
+        return self.sub is not None and bool(self.sub[0] - tol <= delta <= self.sub[1] + tol)
 
     def main_contains(self, delta: float, tol: float = 1e-12) -> bool:
         """Whether a θ1 change ``delta`` [rad] lies in the main domain."""
-        return self.main is not None and self.main[0] - tol <= delta <= self.main[1] + tol
+        return self.main is not None and bool(self.main[0] - tol <= delta <= self.main[1] + tol)
 
 
 def _partner(grasp: Grasp, finger: str) -> str:
