@@ -150,9 +150,13 @@ def _wrap_array(a: np.ndarray, centre: np.ndarray) -> np.ndarray:
 
 #: The two arithmetic back-ends the one kernel below runs on: plain floats and numpy arrays.
 _SCALAR = SimpleNamespace(hypot=math.hypot, atan2=math.atan2, cos=math.cos, sin=math.sin, sqrt=math.sqrt,
-                          clip=lambda v: min(1.0, max(-1.0, v)), wrap=_wrap_scalar)
+                          clip=lambda v: min(1.0, max(-1.0, v)), wrap=_wrap_scalar,
+                          where=lambda c, a, b: a if c else b)
 _ARRAY = SimpleNamespace(hypot=np.hypot, atan2=np.arctan2, cos=np.cos, sin=np.sin, sqrt=np.sqrt,
-                         clip=lambda v: np.clip(v, -1.0, 1.0), wrap=_wrap_array)
+                         clip=lambda v: np.clip(v, -1.0, 1.0), wrap=_wrap_array, where=np.where)
+#: Radial reach [m] below which the contact lies on the yaw axis: θ1 is then free and keeps
+#: its reference value (``q_near``'s, or the middle of its range) instead of atan2's noise.
+AXIS_TOLERANCE = 1e-12
 
 
 class _Solver:
@@ -204,7 +208,7 @@ class _Solver:
         """
         L2, L3, w = self.L2, self.L3, xp.wrap
         rho = xp.hypot(x, y)
-        psi = xp.atan2(y, x)  # eq. (10) as atan2
+        psi = xp.where(rho < AXIS_TOLERANCE, centre[0], xp.atan2(y, x))  # eq. (10) as atan2
         wv = z - self.L4 * xp.sin(omega) - self.v2  # eq. (3): wrist height over joint 2
         l4c = self.L4 * xp.cos(omega) + self.u2
         joints, kappas, radii = [], [], []
