@@ -66,12 +66,12 @@ class ContinuationDomain:
     Attributes:
         domain: The :class:`Theta1Domain` (method ``"continuation"``).
         main_ends: (lower, upper) :class:`Boundary` of the main domain.
-        sub_ends: (lower, upper) :class:`Boundary` of the sub domain.
+        sub_ends: (lower, upper) :class:`Boundary` of the sub domain (None if not swept).
     """
 
     domain: Theta1Domain
     main_ends: tuple[Boundary, Boundary]
-    sub_ends: tuple[Boundary, Boundary]
+    sub_ends: tuple[Boundary, Boundary] | None
 
     @property
     def main(self) -> tuple[float, float] | None:
@@ -155,6 +155,7 @@ def continuation_domain(
     tolerance: float = DEFAULT_TOLERANCE,
     max_angle: float = math.radians(89.0),
     solver: str = "ipopt",
+    include_sub: bool = True,
     progress: Callable[[], None] | None = None,
 ) -> ContinuationDomain:
     """The θ1 domain of ``finger`` by continuation (module docstring).
@@ -169,6 +170,7 @@ def continuation_domain(
         tolerance: Bisection tolerance on the boundary [rad].
         max_angle: Largest |θ1 change| swept [rad].
         solver: ``"ipopt"`` or ``"sqp"`` for the re-solves.
+        include_sub: Also sweep the sub domain (``False``: main only, sub left None).
         progress: Called once per boundary found (for a progress bar).
 
     Returns:
@@ -188,7 +190,8 @@ def continuation_domain(
         return bool(np.all(holding[tracker.initially]))
 
     ends = {}
-    for label, predicate in (("main", some), ("sub", every)):
+    sweeps = (("main", some), ("sub", every)) if include_sub else (("main", some),)
+    for label, predicate in sweeps:
         pair = []
         for direction in (-1, 1):
             pair.append(continuation_boundary(tracker, direction, predicate, step=step, tolerance=tolerance, max_angle=max_angle))
@@ -198,9 +201,9 @@ def continuation_domain(
     domain = Theta1Domain(
         finger=name,
         method="continuation",
-        sub=(ends["sub"][0].angle, ends["sub"][1].angle),
+        sub=(ends["sub"][0].angle, ends["sub"][1].angle) if include_sub else None,
         main=(ends["main"][0].angle, ends["main"][1].angle),
         gammas=(),
         friction_angle=contact.friction_angle,
     )
-    return ContinuationDomain(domain, ends["main"], ends["sub"])
+    return ContinuationDomain(domain, ends["main"], ends.get("sub"))

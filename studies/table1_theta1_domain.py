@@ -1,0 +1,131 @@
+"""Tables I and II: the θ1 domain per fingertip material, by formula and by continuation.
+
+For each material, at the paper's start on the prototype (70 mm sphere, distal phalanges
+parallel, COM between the fingertips), finger A's θ1 domain:
+
+- the paper's Table I (numerical) and Table II (experimental, mean of 5 trials), in degrees;
+- ours, analytic (the paper's formula, :func:`graspopt.domain.analytic_domain`): main and sub;
+- ours, by continuation (:func:`graspopt.continuation.continuation_domain`): main and sub;
+- the continuation on a hand variant whose finger bases stand under the contacts (yaw axis
+  through the contact: no sideways travel), where the formula's assumption holds;
+- μ calibrated to Table II by continuation (:func:`graspopt.calibration.calibrate_friction`)
+  and the domain it then predicts, beside the μ fitted to Table I by the formula.
+
+Semantics: Table I/II and "main" are the range keeping *some* equilibrium (the object has
+not dropped); "sub" keeps the *initial* grasp equilibrium. Our μ were fitted to Table I with
+the formula (materials.py), so the analytic main column reproduces Table I by construction.
+
+    python studies/table1_theta1_domain.py --out out/table1 [--json] [--no-calibration]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+from graspopt.calibration import calibrate_friction, half_width
+from graspopt.continuation import continuation_domain
+from graspopt.domain import analytic_domain
+from graspopt.grasp import initial_grasp
+from graspopt.hand import load_hand
+from graspopt.hands import PROTOTYPE
+from graspopt.materials import TABLE_I_THETA1_DOMAIN_DEG, TABLE_II_THETA1_DOMAIN_DEG, materials, resolve_contact
+from graspopt.objects import Sphere
+from graspopt.report import table
+
+
+def _deg(r: tuple[float, float] | None) -> list[float]:
+    return [math.degrees(r[0]), math.degrees(r[1])] if r else [math.nan, math.nan]
+
+
+def _fmt(r: list[float]) -> str:
+    return f"[{r[0]:+.2f}, {r[1]:+.2f}]"
+
+
+def run(names: list[str], calibrate: bool, tolerance_deg: float) -> list[dict]:
+    hand = load_hand("prototype")
+    grasp = initial_grasp(hand, Sphere(diameter=0.070))
+    # The formula's assumption made exact: each yaw axis through its contact (bases 70 mm apart).
+    on_axis = load_hand(PROTOTYPE.with_(base_radius=0.035, name="on_axis_variant"))
+    grasp_axis = initial_grasp(on_axis, Sphere(diameter=0.070))
+    tol = math.radians(tolerance_deg)
+    rows = []
+    for name in names:
+        contact = resolve_contact(name)
+        a = analytic_domain(hand, grasp, contact, "A")
+        c = continuation_domain(hand, grasp, contact, "A", tolerance=tol)
+        ax_a = analytic_domain(on_axis, grasp_axis, contact, "A")
+        ax_c = continuation_domain(on_axis, grasp_axis, contact, "A", tolerance=tol)
+        row = {
+            "material": name,
+            "mu": contact.friction_coefficient,
+            "lambda_deg": math.degrees(contact.friction_angle),
+            "r_mm": 1e3 * contact.clearance_radius,
+            "paper_table1_deg": list(TABLE_I_THETA1_DOMAIN_DEG[name]),
+            "paper_table2_deg": list(TABLE_II_THETA1_DOMAIN_DEG[name]),
+            "analytic_main_deg": _deg(a.main),
+            "analytic_sub_deg": _deg(a.sub),
+            "continuation_main_deg": _deg(c.main),
+            "continuation_sub_deg": _deg(c.sub),
+            "continuation_ends": [b.reason for b in c.main_ends],
+            "on_axis_analytic_main_deg": _deg(ax_a.main),
+            "on_axis_continuation_main_deg": _deg(ax_c.main),
+            "on_axis_analytic_sub_deg": _deg(ax_a.sub),
+            "on_axis_continuation_sub_deg": _deg(ax_c.sub),
+        }
+        if calibrate:
+            measured = tuple(math.radians(v) for v in TABLE_II_THETA1_DOMAIN_DEG[name])
+            cal = calibrate_friction(hand, grasp, contact, measured, method="continuation", tolerance=tol)
+            row["mu_calibrated_to_table2"] = cal.friction_coefficient
+            row["continuation_half_width_at_calibrated_mu_deg"] = math.degrees(cal.predicted_half_width)
+            row["analytic_main_at_calibrated_mu_deg"] = _deg(analytic_domain(hand, grasp, cal.contact, "A").main)
+        rows.append(row)
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="out/table1", help="folder for the CSV and the markdown table")
+    parser.add_argument("--material", nargs="+", default=[m.name for m in materials()][:3])
+    parser.add_argument("--tolerance", type=float, default=0.01, help="bisection tolerance [deg] (default 0.01)")
+    parser.add_argument("--no-calibration", action="store_true", help="skip the μ calibration to Table II")
+    parser.add_argument("--json", action="store_true", help="print the rows as JSON on the last line")
+    args = parser.parse_args(argv)
+    rows = run(args.material, not args.no_calibration, args.tolerance)
+
+    headers = ["material", "mu", "paper Table I", "paper Table II", "analytic main", "analytic sub",
+               "continuation main", "continuation sub", "on-axis: analytic / continuation main"]
+    body = [[r["material"], f"{r['mu']:.4f}", _fmt(r["paper_table1_deg"]), _fmt(r["paper_table2_deg"]),
+             _fmt(r["analytic_main_deg"]), _fmt(r["analytic_sub_deg"]), _fmt(r["continuation_main_deg"]),
+             _fmt(r["continuation_sub_deg"]),
+             f"{half_width(r['on_axis_analytic_main_deg']):.2f} / {half_width(r['on_axis_continuation_main_deg']):.2f}"]
+            for r in rows]
+    text = "θ1 domain of finger A [deg] (mu fitted to Table I with the formula)\n\n" + table(headers, body)
+    if "mu_calibrated_to_table2" in rows[0]:
+        cal = [[r["material"], f"{r['mu']:.4f}", f"{r['mu_calibrated_to_table2']:.4f}",
+                f"{half_width(r['paper_table2_deg']):.2f}", f"{r['continuation_half_width_at_calibrated_mu_deg']:.2f}",
+                _fmt(r["analytic_main_at_calibrated_mu_deg"]), _fmt(r["paper_table1_deg"])] for r in rows]
+        text += "\n\nmu calibrated to Table II by continuation\n\n" + table(
+            ["material", "mu (Table I, formula)", "mu (Table II, continuation)", "Table II half-width",
+             "continuation at calibrated mu", "formula at calibrated mu", "paper Table I"], cal)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "table1.md").write_text(text + "\n")
+    with open(out / "table1.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        keys = [k for k in rows[0] if k != "continuation_ends"]
+        w.writerow(keys)
+        for r in rows:
+            w.writerow([json.dumps(r[k]) if isinstance(r[k], list) else r[k] for k in keys])
+    print(text)
+    if args.json:
+        print(json.dumps({"rows": rows}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
