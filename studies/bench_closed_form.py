@@ -1,0 +1,265 @@
+"""Benchmark of the closed-form finger positioning (issue 2 §6). A script, not a timed test.
+
+Prints, for one finger (default: the prototype's finger A):
+
+- ns per finger-solution of ``closed_form_batch`` on a batch of ``--n`` reachable targets
+  (default 10^6), with every branch returned (``branches=True``) and the branch nearest a
+  per-target ``q_near`` chosen: the planner's use;
+- µs per single ``closed_form`` call with ``q_near``;
+- µs per solution of a Pinocchio iterative IK baseline on ``--n-iterative`` of the same
+  targets: damped least squares on the contact frame with the 4-D task (contact position,
+  distal angle ω), ``pin.computeFrameJacobian`` (which runs the forward kinematics) per
+  evaluation, adaptive damping, started from the middle of the joint ranges (and restarted
+  from random configurations when it stalls) and run until the task error is below 1e-10;
+- the ratio of the iterative time per solution to the batch time per solution.
+
+Targets: ``--n-unique`` (default 20 000) configurations drawn uniformly within the joint limits
+(seed ``--seed``) give, through Pinocchio FK, contact points and distal angles; the batch tiles
+them up to ``--n`` (the numpy kernel's cost does not depend on the values). Each timing is the
+best of ``--repeat`` runs. ``--json`` prints the figures as one JSON object on the last line.
+
+    python studies/bench_closed_form.py            # table
+    python studies/bench_closed_form.py --json     # table, then one JSON line
+    python studies/bench_closed_form.py --n 20000  # quick
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import time
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+
+import graspopt
+from graspopt.closed_form import closed_form, closed_form_batch
+from graspopt.hand import Hand, load_hand
+
+#: The IK baseline's stopping rule: max |task error| (m for the position, rad for ω).
+IK_TOLERANCE = 1e-10
+#: Initial damping λ of the least-squares step; adapted Levenberg-Marquardt style (÷3 after a
+#: step that lowers the error, ×4 and retry after one that does not).
+IK_DAMPING = 1e-3
+#: Largest joint step per iteration [rad], so that the first steps from far away stay sane.
+IK_MAX_STEP = 1.0
+IK_MAX_ITERATIONS = 300
+#: Restarts from random configurations within the limits after a run that stalls in a local
+#: minimum (a 4-joint finger has them: e.g. a contact behind the yaw axis, started in front).
+IK_RESTARTS = 5
+
+
+def make_targets(hand: Hand, finger: str, n_unique: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Configurations within limits and, by Pinocchio FK, their contact points and distal angles."""
+    rng = np.random.default_rng(seed)
+    f = hand.finger(finger)
+    qs = rng.uniform(hand.lower, hand.upper, size=(n_unique, hand.nq))
+    data = hand.model.createData()
+    points = np.empty((n_unique, 3))
+    omegas = np.empty(n_unique)
+    for i, q in enumerate(qs):
+        pin.framesForwardKinematics(hand.model, data, q)
+        points[i] = data.oMf[f.contact_frame_id].translation
+        omegas[i] = hand.distal_angle(f, q)
+    return qs, points, omegas
+
+
+def best_time(fn, repeat: int) -> float:  # noqa: ANN001
+    """Best wall time of ``repeat`` calls of ``fn`` [s]."""
+    best = math.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+class DampedLeastSquaresIK:
+    """Iterative IK on Pinocchio: contact position and distal angle of one finger (4-D task)."""
+
+    def __init__(self, hand: Hand, finger: str) -> None:
+        self.hand = hand
+        self.model = hand.model
+        self.data = hand.model.createData()
+        self.f = hand.finger(finger)
+        pf = hand.paper_finger(finger)
+        self.e_x, self.e_y, self.e_z = pf.e_x, pf.e_y, pf.e_z  # in joint 1's frame
+        self.idx = list(self.f.q_indices)
+        self.lower, self.upper = hand.lower, hand.upper
+
+    def task(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Task value (contact point [m], ω [rad]) and its (4, 4) Jacobian in the finger's joints."""
+        m, d, f = self.model, self.data, self.f
+        # computeFrameJacobian runs the forward kinematics of the frame's supporting joints
+        # and updates data.oMi / data.oMf[frame] on the way (what framesForwardKinematics
+        # would give for these frames), so one call per evaluation suffices.
+        J6 = pin.computeFrameJacobian(m, d, q, f.contact_frame_id, pin.LOCAL_WORLD_ALIGNED)[:, self.idx]
+        R1 = d.oMi[f.joint_ids[0]].rotation
+        c = d.oMf[f.contact_frame_id].translation
+        dist = c - d.oMi[f.joint_ids[-1]].translation
+        omega = math.atan2(float(dist @ (R1 @ self.e_z)), float(dist @ (R1 @ self.e_x)))
+        # ω is the in-plane angle of L4 from e_x towards e_z: it falls at the rate of L4's
+        # angular velocity about e_y (a right-handed turn about e_y moves e_z towards e_x).
+        J = np.vstack([J6[:3], -(R1 @ self.e_y) @ J6[3:]])
+        return np.append(c, omega), J
+
+    def error(self, q: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Task error (target − current, ω wrapped) and the Jacobian at ``q``."""
+        x, J = self.task(q)
+        err = target - x
+        err[3] = math.remainder(err[3], 2 * math.pi)
+        return err, J
+
+    def descend(self, q0: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, int, bool]:
+        """One damped least-squares run from ``q0``; returns (q, iterations, converged)."""
+        q = q0.copy()
+        lam = IK_DAMPING
+        err, J = self.error(q, target)
+        for it in range(IK_MAX_ITERATIONS):
+            if np.max(np.abs(err)) < IK_TOLERANCE:
+                return q, it, True
+            Jf = J
+            while True:
+                step = Jf.T @ np.linalg.solve(Jf @ Jf.T + lam * lam * np.eye(4), err)
+                scale = float(np.max(np.abs(step)))
+                if scale > IK_MAX_STEP:
+                    step *= IK_MAX_STEP / scale
+                trial = q.copy()
+                trial[self.idx] += step
+                err2, J2 = self.error(trial, target)
+                if np.linalg.norm(err2) < np.linalg.norm(err):
+                    q, err, J = trial, err2, J2
+                    lam = max(lam / 3.0, 1e-9)
+                    break
+                lam *= 4.0
+                if lam > 1e3:  # no descent direction left: a local minimum
+                    return q, it, False
+        return q, IK_MAX_ITERATIONS, False
+
+    def solve(self, q0: np.ndarray, point: np.ndarray, omega: float, rng: np.random.Generator) -> tuple[np.ndarray, int, bool]:
+        """Descend from ``q0``, then from random configurations; returns (q, iterations, converged)."""
+        target = np.append(point, omega)
+        total = 0
+        start = q0
+        for _ in range(1 + IK_RESTARTS):
+            q, its, ok = self.descend(start, target)
+            total += its
+            if ok:
+                return q, total, True
+            start = rng.uniform(self.lower, self.upper)
+        return q, total, False
+
+
+def run(args: argparse.Namespace) -> dict[str, object]:
+    hand = load_hand(args.hand)
+    finger = args.finger or hand.fingers[0].name
+    n_unique = min(args.n_unique, args.n)
+    qs, points, omegas = make_targets(hand, finger, n_unique, args.seed)
+    reps = -(-args.n // n_unique)
+    P = np.tile(points, (reps, 1))[: args.n]
+    W = np.tile(omegas, reps)[: args.n]
+    Q = np.tile(qs, (reps, 1))[: args.n]
+
+    closed_form_batch(hand, finger, P[:1000], W[:1000], q_near=Q[:1000], branches=True)  # warm-up
+    result = {}
+
+    def batch() -> None:
+        result["out"] = closed_form_batch(hand, finger, P, W, q_near=Q, branches=True)
+
+    t_batch = best_time(batch, args.repeat)
+    out = result["out"]
+    reachable = float(np.mean(out.reachable))
+    recovered = float(np.max(np.abs(out.q - Q[:, list(hand.finger(finger).q_indices)])))
+
+    n_single = min(args.n_single, n_unique)
+
+    def singles() -> None:
+        for i in range(n_single):
+            closed_form(hand, finger, points[i], omegas[i], q_near=qs[i])
+
+    t_single = best_time(singles, args.repeat)
+
+    ik = DampedLeastSquaresIK(hand, finger)
+    n_it = min(args.n_iterative, n_unique)
+    start = hand.neutral()
+    rng = np.random.default_rng(args.seed + 1)
+    iterations, converged = 0, 0
+    t0 = time.perf_counter()
+    for i in range(n_it):
+        _, its, ok = ik.solve(start, points[i], float(omegas[i]), rng)
+        iterations += its
+        converged += ok
+    t_iter = time.perf_counter() - t0
+
+    batch_ns = t_batch / args.n * 1e9
+    single_us = t_single / n_single * 1e6
+    iter_us = t_iter / n_it * 1e6
+    return {
+        "hand": args.hand,
+        "finger": finger,
+        "n": args.n,
+        "n_unique": n_unique,
+        "seed": args.seed,
+        "repeat": args.repeat,
+        "batch_ns_per_solution": batch_ns,
+        "batch_reachable_fraction": reachable,
+        "batch_max_joint_error_rad": recovered,
+        "single_call_us": single_us,
+        "n_single": n_single,
+        "iterative_ik_us_per_solution": iter_us,
+        "iterative_mean_iterations": iterations / n_it,
+        "iterative_converged": converged,
+        "n_iterative": n_it,
+        "ratio_vs_iterative": iter_us * 1e3 / batch_ns,
+        "ratio_single_vs_iterative": iter_us / single_us,
+        "cpu_count": os.cpu_count(),
+        "machine": platform.processor() or platform.machine(),
+        "numpy": np.__version__,
+        "pinocchio": pin.__version__,
+        "graspopt": graspopt.__version__,
+    }
+
+
+def table(fig: dict[str, object]) -> str:
+    rows = [
+        (f"batch, {fig['n']:,} targets (all branches + nearest)", f"{fig['batch_ns_per_solution']:.1f} ns / solution"),
+        ("  reachable / max joint error", f"{100 * fig['batch_reachable_fraction']:.1f} % / {fig['batch_max_joint_error_rad']:.1e} rad"),
+        (f"single call with q_near ({fig['n_single']} calls)", f"{fig['single_call_us']:.2f} us / call"),
+        (f"iterative DLS IK, Pinocchio ({fig['n_iterative']} targets)", f"{fig['iterative_ik_us_per_solution']:.1f} us / solution"),
+        ("  converged / mean iterations", f"{fig['iterative_converged']} / {fig['iterative_mean_iterations']:.1f}"),
+        ("ratio iterative / batch", f"{fig['ratio_vs_iterative']:,.0f} x"),
+        ("ratio iterative / single call", f"{fig['ratio_single_vs_iterative']:,.1f} x"),
+    ]
+    width = max(len(r[0]) for r in rows)
+    head = f"closed form, {fig['hand']} finger {fig['finger']} ({fig['cpu_count']} CPUs, numpy {fig['numpy']}, pinocchio {fig['pinocchio']})"
+    return "\n".join([head] + [f"  {a:<{width}}  {b}" for a, b in rows])
+
+
+def main(argv: Sequence[str] | None = None) -> dict[str, object]:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--hand", default="prototype", help="load_hand source (default: prototype)")
+    parser.add_argument("--finger", default=None, help="finger name (default: the hand's first)")
+    parser.add_argument("--n", type=int, default=1_000_000, help="batch size (default 10^6)")
+    parser.add_argument("--n-unique", type=int, default=20_000, help="distinct targets from FK (default 20000)")
+    parser.add_argument("--n-single", type=int, default=2_000, help="single calls timed (default 2000)")
+    parser.add_argument("--n-iterative", type=int, default=200, help="targets for the iterative IK (default 200)")
+    parser.add_argument("--repeat", type=int, default=5, help="best of this many runs (default 5)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON on the last line")
+    args = parser.parse_args(argv)
+    for key in ("n", "n_unique", "n_single", "n_iterative", "repeat"):
+        if getattr(args, key) < 1:
+            parser.error(f"--{key.replace('_', '-')}: expected >= 1, got {getattr(args, key)}")
+    fig = run(args)
+    print(table(fig))
+    if args.json:
+        print(json.dumps(fig))
+    return fig
+
+
+if __name__ == "__main__":
+    main()
