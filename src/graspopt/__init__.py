@@ -28,7 +28,7 @@ from .grasp import Grasp, beta, initial_grasp
 from .grasp_equilibrium import GraspEquilibrium, equilibrium
 from .hand import Finger, Hand, load_hand
 from .hands import PROTOTYPE, HandParameters, hand_urdf, write_hand_urdf
-from .materials import Material, SoftContact, get_material, materials, register_material, resolve_contact
+from .materials import Material, SoftContact, get_material, register_material, resolve_contact
 from .objects import Cube, Displacement, Sphere
 from .planner import Plan, PlanStep, plan
 
@@ -70,7 +70,6 @@ __all__ = [
     "hand_urdf",
     "initial_grasp",
     "load_hand",
-    "materials",
     "plan",
     "register_material",
     "resolve_contact",
