@@ -80,13 +80,17 @@ def equilibrium(
         fingers: The grasping fingers (default: all fingers of the hand; at least two).
 
     Raises:
-        InvalidInput: fewer than two fingers, a bad ``q`` (shape, NaN), μ <= 0 or r < 0.
+        InvalidInput: fewer than two fingers, a finger named twice, a bad ``q`` (shape,
+            NaN), μ <= 0 or r < 0.
+        FrameNotFound: an unknown finger name.
         UnknownMaterial: an unknown material name (the message lists the known ones).
     """
     contact = resolve_contact(material)
     names = tuple(hand.finger(f).name for f in (fingers if fingers is not None else [f.name for f in hand.fingers]))
     if len(names) < 2:
         raise InvalidInput(f"fingers: expected at least two grasping fingers, got {list(names)}")
+    if len(set(names)) != len(names):
+        raise InvalidInput(f"fingers: expected two distinct fingers, got {list(names)}")
     frames = contact_frames(hand, q, names)
     mu, r = contact.friction_coefficient, contact.clearance_radius
     if len(names) == 2:
