@@ -15,7 +15,8 @@ Hierarchy::
     ├── UnknownMaterial (also a KeyError)       a material name that is not registered
     ├── UnreachableTarget                       a contact target outside the workspace
     ├── OutsideJointLimits                      every solution violates a joint limit
-    └── SolverFailed                            an optimisation did not converge / is infeasible
+    ├── SolverFailed                            an optimisation did not converge / is infeasible
+    └── MissingDependency (also an ImportError) an optional extra (e.g. ``sim``) is not installed
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ __all__ = [
     "GraspoptError",
     "HandModelError",
     "InvalidInput",
+    "MissingDependency",
     "OutsideJointLimits",
     "SolverFailed",
     "UnknownMaterial",
@@ -156,3 +158,20 @@ class SolverFailed(GraspoptError):
         self.result = result
         which = f"; violated: {', '.join(self.violated)}" if self.violated else ""
         super().__init__(f"solver ended with status {status!r}{which}")
+
+
+class MissingDependency(GraspoptError, ImportError):
+    """An optional dependency that a feature needs is not installed.
+
+    Attributes:
+        package: The distribution that is missing (e.g. ``"mujoco"``).
+        extra: The graspopt extra that installs it (e.g. ``"sim"``).
+    """
+
+    def __init__(self, package: str, extra: str, feature: str) -> None:
+        self.package = package
+        self.extra = extra
+        super().__init__(
+            f"{feature} needs the optional package {package!r}, which is not installed: "
+            f"pip install 'graspopt[{extra}]' (or pip install {package})"
+        )
