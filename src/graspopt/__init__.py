@@ -4,7 +4,7 @@ The data flows one way, one module per concept::
 
     hands (URDF generation) -> hand (Pinocchio model, fingers) -> structure (paper finger)
     chain -> kinematics (numpy FK) / symbolic (CasADi FK)
-    materials -> contact, affine -> equilibrium -> fingertips -> grasp_equilibrium
+    materials -> contact, affine -> cones (16-line test) -> fingertips -> grasp_equilibrium
     closed_form, nlp -> grasp -> planner -> domain, continuation -> tasks -> report, plots, cli
 
 SI units everywhere (m, rad, N); millimetres and degrees only at the command line and in

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .domain import Theta1Domain
-from .equilibrium import pair_equilibrium
+from .cones import pair_equilibrium
 from .errors import InvalidInput
 from .fingertips import contact_frames
 from .grasp import Grasp

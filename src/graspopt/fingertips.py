@@ -17,7 +17,7 @@ is the batched numpy forward kinematics of :mod:`graspopt.kinematics` (checked a
 Pinocchio there; these frames against Pinocchio's placements in
 ``tests/test_grasp_equilibrium.py``) — no Python loop over configurations. The frames are
 built without re-validation (their vectors are unit and orthogonal by construction) and laid
-out components-first, the layout the 16-line kernel of :mod:`graspopt.equilibrium` reads.
+out components-first, the layout the 16-line kernel of :mod:`graspopt.cones` reads.
 """
 
 from __future__ import annotations

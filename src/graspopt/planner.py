@@ -5,7 +5,7 @@ the object rigidly from the *initial* grasp (``c = m1 + R(s)(c1 − m1) + s t``)
 not accumulate; each step is solved from the previous step's configuration, which picks the
 branch (closed form) or warm-starts the optimiser (CasADi). Every step is checked by forward
 kinematics of its joints: the contacts FK gives, the β error per finger, and the grasp
-equilibrium of :func:`graspopt.equilibrium.equilibrium`.
+equilibrium of :func:`graspopt.grasp_equilibrium.equilibrium`.
 
 A step that cannot be solved ends the plan: the :class:`Plan` then says which step, why, and
 keeps every step solved before it. Nothing raises from inside the planner except bad input.

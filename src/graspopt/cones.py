@@ -1,4 +1,4 @@
-"""Grasp equilibrium of two soft fingertips from their contact frames (paper section II).
+"""Friction cones and the 16 lines: grasp equilibrium of two soft fingertips from their contact frames (paper section II).
 
 Array level: the inputs are :class:`~graspopt.contact.ContactFrame` s (points, pad normals,
 tangents in the world frame W, any batch shape), a friction coefficient μ and a clearance

@@ -1,4 +1,4 @@
-"""The array-level two-finger equilibrium test (graspopt.equilibrium), against independent paths."""
+"""The array-level two-finger equilibrium test (graspopt.cones), against independent paths."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from graspopt.contact import ContactFrame
-from graspopt.equilibrium import (
+from graspopt.cones import (
     LINE_CORNERS,
     MIN_LINE_LENGTH,
     PairEquilibrium,
@@ -285,7 +285,7 @@ def test_larger_radius_never_breaks_a_mirror_symmetric_grasp(seed, mu, r):
 
 
 def test_larger_radius_can_break_a_grasp_in_general():
-    """Pinned counterexample to monotonicity in r (documented in graspopt.equilibrium).
+    """Pinned counterexample to monotonicity in r (documented in graspopt.cones).
 
     Antipodal pads (n_A = +x, n_B = −x, 70 mm apart) whose tangent squares are turned by 45°
     about x against each other: no corner of B faces a corner of A, the closest pair is
