@@ -24,7 +24,9 @@ _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
 def _hand_arg(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--hand", default="prototype", help="prototype | allegro-right | allegro-left | PATH.urdf (default: prototype)")
+    p.add_argument(
+        "--hand", default="prototype", help="prototype | allegro-right | allegro-left | PATH.urdf (default: prototype)"
+    )
 
 
 def _json_arg(p: argparse.ArgumentParser) -> None:
@@ -55,8 +57,18 @@ def _cmd_hand(args: argparse.Namespace) -> int:
     from .hands import PROTOTYPE, write_hand_urdf
 
     if args.generate:
-        changes = {k: from_mm(v) for k, v in (("base_radius", args.base_radius), ("l1", args.l1), ("l2", args.l2),
-                                                ("l3", args.l3), ("l4", args.l4), ("fingertip_radius", args.fingertip_radius)) if v is not None}
+        changes = {
+            k: from_mm(v)
+            for k, v in (
+                ("base_radius", args.base_radius),
+                ("l1", args.l1),
+                ("l2", args.l2),
+                ("l3", args.l3),
+                ("l4", args.l4),
+                ("fingertip_radius", args.fingertip_radius),
+            )
+            if v is not None
+        }
         params = PROTOTYPE.with_(n_fingers=args.fingers, name=args.name, **changes)
         path = write_hand_urdf(args.generate, params)
         print(f"wrote {path.resolve()} ({params.n_fingers} fingers)")
@@ -64,21 +76,38 @@ def _cmd_hand(args: argparse.Namespace) -> int:
     hand = load_hand(args.hand)
     rows = []
     for f in hand.fingers:
-        rows.append({
-            "name": f.name,
-            "joints": list(f.joint_names),
-            "contact_frame": f.contact_frame,
-            "closed_form": hand.is_paper_structured(f),
-        })
+        rows.append(
+            {
+                "name": f.name,
+                "joints": list(f.joint_names),
+                "contact_frame": f.contact_frame,
+                "closed_form": hand.is_paper_structured(f),
+            }
+        )
     if args.json:
-        print(json.dumps({"urdf": str(hand.urdf) if hand.urdf else None, "nq": hand.nq,
-                          "joint_names": list(hand.joint_names), "fingers": rows}))
+        print(
+            json.dumps(
+                {
+                    "urdf": str(hand.urdf) if hand.urdf else None,
+                    "nq": hand.nq,
+                    "joint_names": list(hand.joint_names),
+                    "fingers": rows,
+                }
+            )
+        )
         return 0
     from .report import table
 
     print(f"{hand.urdf}  ({hand.nq} joints)")
-    print(table(["finger", "joints", "contact frame", "closed form"],
-                [[r["name"], " ".join(r["joints"]), r["contact_frame"], "yes" if r["closed_form"] else "no (NLP only)"] for r in rows]))
+    print(
+        table(
+            ["finger", "joints", "contact frame", "closed form"],
+            [
+                [r["name"], " ".join(r["joints"]), r["contact_frame"], "yes" if r["closed_form"] else "no (NLP only)"]
+                for r in rows
+            ],
+        )
+    )
     return 0
 
 
@@ -87,19 +116,39 @@ def _cmd_materials(args: argparse.Namespace) -> int:
 
     rows = []
     for m in materials():
-        rows.append({
-            "name": m.name, "display_name": m.display_name, "hardness": m.hardness,
-            "youngs_modulus": m.youngs_modulus, "friction_coefficient": m.friction_coefficient,
-            "friction_angle": m.friction_angle, "clearance_radius": clearance_radius(m), "sources": dict(m.sources),
-        })
+        rows.append(
+            {
+                "name": m.name,
+                "display_name": m.display_name,
+                "hardness": m.hardness,
+                "youngs_modulus": m.youngs_modulus,
+                "friction_coefficient": m.friction_coefficient,
+                "friction_angle": m.friction_angle,
+                "clearance_radius": clearance_radius(m),
+                "sources": dict(m.sources),
+            }
+        )
     if args.json:
         print(json.dumps({"materials": rows}))
         return 0
     from .report import table
 
-    print(table(["material", "hardness", "E [MPa]", "mu", "lambda [deg]", "r [mm]"],
-                [[r["name"], r["hardness"], (r["youngs_modulus"] or math.nan) / 1e6, r["friction_coefficient"],
-                  deg(r["friction_angle"]), mm(r["clearance_radius"])] for r in rows]))
+    print(
+        table(
+            ["material", "hardness", "E [MPa]", "mu", "lambda [deg]", "r [mm]"],
+            [
+                [
+                    r["name"],
+                    r["hardness"],
+                    (r["youngs_modulus"] or math.nan) / 1e6,
+                    r["friction_coefficient"],
+                    deg(r["friction_angle"]),
+                    mm(r["clearance_radius"]),
+                ]
+                for r in rows
+            ],
+        )
+    )
     print("\nSources:")
     for r in rows:
         for key, src in r["sources"].items():
@@ -137,16 +186,29 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(plan_json(p)))
     else:
-        print(f"{hand.urdf.name if hand.urdf else 'hand'}: {obj.label}, {args.material}, solver {p.solver}, "
-              f"{len(p.steps)}/{p.n_steps} steps, {p.status} ({1e3 * p.seconds:.1f} ms)")
+        print(
+            f"{hand.urdf.name if hand.urdf else 'hand'}: {obj.label}, {args.material}, solver {p.solver}, "
+            f"{len(p.steps)}/{p.n_steps} steps, {p.status} ({1e3 * p.seconds:.1f} ms)"
+        )
         rows = []
         shown = list(p.steps[:: max(1, len(p.steps) // 10)])
         if p.steps and shown[-1] is not p.steps[-1]:
             shown.append(p.steps[-1])
         for s in shown:
-            rows.append([s.index, *[f"{deg(v):.3f}" for v in s.q], f"{mm(s.max_contact_error):.2e}",
-                         "yes" if s.equilibrium.holds else "NO", f"{deg(float(s.equilibrium.margin)):.2f}"])
-        print(table(["step", *(f"{n} [deg]" for n in hand.joint_names), "contact err [mm]", "holds", "margin [deg]"], rows))
+            rows.append(
+                [
+                    s.index,
+                    *[f"{deg(v):.3f}" for v in s.q],
+                    f"{mm(s.max_contact_error):.2e}",
+                    "yes" if s.equilibrium.holds else "NO",
+                    f"{deg(float(s.equilibrium.margin)):.2f}",
+                ]
+            )
+        print(
+            table(
+                ["step", *(f"{n} [deg]" for n in hand.joint_names), "contact err [mm]", "holds", "margin [deg]"], rows
+            )
+        )
         if args.plot:
             print(f"figure: {args.plot}")
     if not p.ok:
@@ -156,8 +218,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_equilibrium(args: argparse.Namespace) -> int:
-    from .grasp_equilibrium import equilibrium
     from .grasp import initial_grasp
+    from .grasp_equilibrium import equilibrium
     from .hand import load_hand
     from .objects import parse_object
 
@@ -171,8 +233,10 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"q": [float(v) for v in q], **data}))
         return 0
-    print(f"grasp {'holds' if e.holds else 'FAILS'}: margin {deg(float(e.margin)):.3f} deg, "
-          f"{int(e.pair.holding.sum())} of 16 lines hold (pair {e.fingers[0]}-{e.fingers[1]})")
+    print(
+        f"grasp {'holds' if e.holds else 'FAILS'}: margin {deg(float(e.margin)):.3f} deg, "
+        f"{int(e.pair.holding.sum())} of 16 lines hold (pair {e.fingers[0]}-{e.fingers[1]})"
+    )
     return 0
 
 
@@ -190,13 +254,20 @@ def _cmd_domain(args: argparse.Namespace) -> int:
     if args.method in ("continuation", "both"):
         from .continuation import continuation_domain
 
-        cont = continuation_domain(hand, grasp, args.material, finger, progress=_progress(not args.json, 2, "continuation"))
+        cont = continuation_domain(
+            hand, grasp, args.material, finger, progress=_progress(not args.json, 2, "continuation")
+        )
     if args.json:
-        print(json.dumps({
-            "finger": finger, "material": args.material,
-            "analytic": {"sub": list(a.sub) if a.sub else None, "main": list(a.main) if a.main else None},
-            "continuation": (list(cont.main) if cont and cont.main else None),
-        }))
+        print(
+            json.dumps(
+                {
+                    "finger": finger,
+                    "material": args.material,
+                    "analytic": {"sub": list(a.sub) if a.sub else None, "main": list(a.main) if a.main else None},
+                    "continuation": (list(cont.main) if cont and cont.main else None),
+                }
+            )
+        )
         return 0
     fmt = lambda r: f"[{deg(r[0]):+.2f}, {deg(r[1]):+.2f}] deg" if r else "empty"  # noqa: E731
     print(f"finger {finger}, {args.material}: analytic sub {fmt(a.sub)}, main {fmt(a.main)}")
@@ -233,7 +304,9 @@ def _cmd_tasks(args: argparse.Namespace) -> int:
             print(f"\nfigures in {args.plot_dir}")
     failed = [r for r in rows if r["status"] != "ok"]
     for r in failed:
-        print(f"graspopt: error: task {r['task']} ({r['object']}, {r['material']}) failed: {r['reason']}", file=sys.stderr)
+        print(
+            f"graspopt: error: task {r['task']} ({r['object']}, {r['material']}) failed: {r['reason']}", file=sys.stderr
+        )
     return 1 if failed else 0
 
 
@@ -254,7 +327,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fingers", type=int, default=2, help="number of fingers of the generated hand (default 2)")
     p.add_argument("--name", default="generated_hand", help="robot name of the generated hand")
     for key in ("base_radius", "l1", "l2", "l3", "l4", "fingertip_radius"):
-        p.add_argument(f"--{key.replace('_', '-')}", type=float, metavar="MM", help=f"{key} [mm] (default: the prototype's)")
+        p.add_argument(
+            f"--{key.replace('_', '-')}", type=float, metavar="MM", help=f"{key} [mm] (default: the prototype's)"
+        )
     p.set_defaults(func=_cmd_hand)
 
     p = sub.add_parser("materials", help="the fingertip materials and their sources")
@@ -269,8 +344,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plan", help="plan a displacement of the grasped object")
     grasp_args(p)
-    p.add_argument("--translate", nargs=3, type=float, default=(0.0, 0.0, 0.0), metavar=("X", "Y", "Z"), help="translation [mm]")
-    p.add_argument("--rotate", nargs=2, action="append", metavar=("AXIS", "DEG"), help="rotation about x|y|z [deg] (repeatable)")
+    p.add_argument(
+        "--translate", nargs=3, type=float, default=(0.0, 0.0, 0.0), metavar=("X", "Y", "Z"), help="translation [mm]"
+    )
+    p.add_argument(
+        "--rotate", nargs=2, action="append", metavar=("AXIS", "DEG"), help="rotation about x|y|z [deg] (repeatable)"
+    )
     p.add_argument("--solver", default="auto", choices=("auto", "closed-form", "casadi"))
     p.add_argument("--steps", type=int, default=None, help="number of steps (default: 1 mm / 1 deg per step)")
     p.add_argument("--plot", metavar="FILE.png", help="draw the plan like the paper's Fig. 10")

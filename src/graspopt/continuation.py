@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .domain import Theta1Domain
 from .cones import pair_equilibrium
+from .domain import Theta1Domain
 from .errors import InvalidInput
 from .fingertips import contact_frames
 from .grasp import Grasp
@@ -113,8 +113,13 @@ class _Tracker:
 
 
 def continuation_boundary(
-    tracker: _Tracker, direction: int, predicate: Callable[[np.ndarray], bool], *,
-    step: float = DEFAULT_STEP, tolerance: float = DEFAULT_TOLERANCE, max_angle: float = math.radians(89.0),
+    tracker: _Tracker,
+    direction: int,
+    predicate: Callable[[np.ndarray], bool],
+    *,
+    step: float = DEFAULT_STEP,
+    tolerance: float = DEFAULT_TOLERANCE,
+    max_angle: float = math.radians(89.0),
 ) -> Boundary:
     """Walk θ1 in ``direction`` (±1) until ``predicate(holding lines)`` fails; bisect the end."""
     if step <= 0 or tolerance <= 0:
@@ -194,7 +199,11 @@ def continuation_domain(
     for label, predicate in sweeps:
         pair = []
         for direction in (-1, 1):
-            pair.append(continuation_boundary(tracker, direction, predicate, step=step, tolerance=tolerance, max_angle=max_angle))
+            pair.append(
+                continuation_boundary(
+                    tracker, direction, predicate, step=step, tolerance=tolerance, max_angle=max_angle
+                )
+            )
             if progress is not None:
                 progress()
         ends[label] = (pair[0], pair[1])

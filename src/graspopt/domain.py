@@ -73,7 +73,9 @@ def _partner(grasp: Grasp, finger: str) -> str:
     return others[0]
 
 
-def line_gammas(hand: Hand, grasp: Grasp, contact: SoftContact, finger: str, other: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+def line_gammas(
+    hand: Hand, grasp: Grasp, contact: SoftContact, finger: str, other: str | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """γ_i of the 16 lines and which hold, at the initial grasp.
 
     γ_i is the signed angle, about the finger's yaw axis, from the pad normal N to the line

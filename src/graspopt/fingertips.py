@@ -66,9 +66,7 @@ def _tip(hand: Hand, name: str) -> _FingerTip:
             raise UnsupportedFingerStructure(
                 f.name, f.joint_names[-1], f"does not carry the contact frame {f.contact_frame!r}"
             )
-        joint_frame = next(
-            i for i, fr in enumerate(model.frames) if fr.parentJoint == j and fr.name == model.names[j]
-        )
+        joint_frame = next(i for i, fr in enumerate(model.frames) if fr.parentJoint == j and fr.name == model.names[j])
         t = np.array(contact.placement.translation, dtype=float)
         length = float(np.linalg.norm(t))
         if length < _MIN_DISTAL_LENGTH:
@@ -78,7 +76,8 @@ def _tip(hand: Hand, name: str) -> _FingerTip:
         sin = float(np.linalg.norm(n))
         if sin < 1e-9:
             raise UnsupportedFingerStructure(
-                f.name, f.joint_names[-1],
+                f.name,
+                f.joint_names[-1],
                 "turns about the distal link itself (its axis is parallel to joint -> contact), "
                 "so the pad normal a x d is undefined",
             )

@@ -38,7 +38,9 @@ def beta(hand: Hand, finger: str | Finger, q: object, com: object) -> float:
     return math.atan2(-float(n @ u), float(d @ u))
 
 
-def distal_angle_keeping_beta(hand: Hand, finger: str | Finger, contact: object, com: object, beta1: float, reach: int = 1) -> float:
+def distal_angle_keeping_beta(
+    hand: Hand, finger: str | Finger, contact: object, com: object, beta1: float, reach: int = 1
+) -> float:
     """ω of position 2 that keeps β = ``beta1``, for a contact target and COM [rad].
 
     Uses the finger plane at the θ1 that eq. (10) gives for ``contact`` on the ``reach``
@@ -159,7 +161,8 @@ def initial_grasp(
         and np.allclose(ups[0], ups[1], atol=1e-9)
     ):
         raise UnsupportedFingerStructure(
-            names[1], hand.finger(names[1]).joint_names[0],
+            names[1],
+            hand.finger(names[1]).joint_names[0],
             f"does not face finger {names[0]!r} across a common yaw direction; the paper's start needs two "
             "opposed fingers (give q for other hands)",
         )

@@ -127,7 +127,7 @@ PROTOTYPE = HandParameters()
 
 
 def finger_names(n_fingers: int) -> list[str]:
-    """Names of the fingers of a generated hand: ``A``, ``B``, ``C``, …"""
+    """Names of the fingers of a generated hand: ``A``, ``B``, ``C`` and so on."""
     if n_fingers > len(string.ascii_uppercase):
         raise InvalidInput(f"n_fingers: at most {len(string.ascii_uppercase)}, got {n_fingers}")
     return list(string.ascii_uppercase[:n_fingers])
@@ -185,15 +185,24 @@ def _robot(p: HandParameters) -> yourdfpy.Robot:
         inertial=yourdfpy.Inertial(
             origin=below,
             mass=palm_mass,
-            inertia=np.diag([
-                palm_mass * (sy**2 + sz**2) / 12.0,
-                palm_mass * (sx**2 + sz**2) / 12.0,
-                palm_mass * (sx**2 + sy**2) / 12.0,
-            ]),
+            inertia=np.diag(
+                [
+                    palm_mass * (sy**2 + sz**2) / 12.0,
+                    palm_mass * (sx**2 + sz**2) / 12.0,
+                    palm_mass * (sx**2 + sy**2) / 12.0,
+                ]
+            ),
         ),
-        visuals=[yourdfpy.Visual(name="palm_visual", origin=below, geometry=palm_geom,
-                                 material=yourdfpy.Material(name="palm_color",
-                                                            color=yourdfpy.Color(rgba=np.array((0.3, 0.3, 0.3, 1.0)))))],
+        visuals=[
+            yourdfpy.Visual(
+                name="palm_visual",
+                origin=below,
+                geometry=palm_geom,
+                material=yourdfpy.Material(
+                    name="palm_color", color=yourdfpy.Color(rgba=np.array((0.3, 0.3, 0.3, 1.0)))
+                ),
+            )
+        ],
         collisions=[yourdfpy.Collision(name="palm_collision", origin=below, geometry=palm_geom)],
     )
     links = [palm]
@@ -225,8 +234,9 @@ def _robot(p: HandParameters) -> yourdfpy.Robot:
         contact = f"{f}_contact"
         links.append(_fingertip_link(contact, p))
         joints.append(
-            yourdfpy.Joint(name=f"{f}_contact_joint", type="fixed", parent=parent, child=contact,
-                           origin=_origin((0.0, 0.0, p.l4)))
+            yourdfpy.Joint(
+                name=f"{f}_contact_joint", type="fixed", parent=parent, child=contact, origin=_origin((0.0, 0.0, p.l4))
+            )
         )
     return yourdfpy.Robot(name=p.name, links=links, joints=joints)
 

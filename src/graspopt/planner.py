@@ -23,9 +23,9 @@ import numpy as np
 
 from .closed_form import closed_form
 from .domain import Theta1Domain, analytic_domain
-from .grasp_equilibrium import GraspEquilibrium, equilibrium
 from .errors import GraspoptError, InvalidInput
 from .grasp import Grasp, beta, distal_angle_keeping_beta
+from .grasp_equilibrium import GraspEquilibrium, equilibrium
 from .hand import Hand
 from .materials import Material, SoftContact, resolve_contact
 from .objects import Displacement
@@ -196,9 +196,7 @@ def plan(
     n = default_steps(displacement) if steps is None else int(steps)
     if n < 1:
         raise InvalidInput(f"steps: expected an integer >= 1, got {steps!r}")
-    domains = {
-        f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers if hand.is_paper_structured(f)
-    }
+    domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers if hand.is_paper_structured(f)}
     nlp = None
     if chosen == "casadi":
         from .nlp import StepProblem  # the optimiser is built once per hand and grasp
@@ -233,15 +231,20 @@ def plan(
                 com=com,
                 targets=MappingProxyType(targets),
                 contacts=MappingProxyType({f: contacts[f] for f in grasp.fingers}),
-                beta_error=MappingProxyType({
-                    f: math.remainder(beta(hand, f, q_new, com) - grasp.betas[f], 2.0 * math.pi) for f in grasp.fingers
-                }),
+                beta_error=MappingProxyType(
+                    {
+                        f: math.remainder(beta(hand, f, q_new, com) - grasp.betas[f], 2.0 * math.pi)
+                        for f in grasp.fingers
+                    }
+                ),
                 branch=MappingProxyType(branches),
                 equilibrium=equilibrium(hand, q_new, contact, fingers=grasp.fingers),
-                theta1_in_domain=MappingProxyType({
-                    f: d.sub_contains(q_new[hand.finger(f).q_indices[0]] - grasp.q[hand.finger(f).q_indices[0]])
-                    for f, d in domains.items()
-                }),
+                theta1_in_domain=MappingProxyType(
+                    {
+                        f: d.sub_contains(q_new[hand.finger(f).q_indices[0]] - grasp.q[hand.finger(f).q_indices[0]])
+                        for f, d in domains.items()
+                    }
+                ),
             )
         )
         q = q_new

@@ -104,13 +104,37 @@ def plot_plan(p: Plan, path: str | os.PathLike[str], title: str | None = None) -
     com_end = p.steps[-1].com if p.steps else g.com
     for f in g.fingers:
         start = 1e3 * finger_polyline(hand, f, g.q)
-        ax.plot(start[:, 0], start[:, 2], "o-", color="tab:blue", lw=2.5, ms=4, label="initial" if f == g.fingers[0] else None)
+        ax.plot(
+            start[:, 0],
+            start[:, 2],
+            "o-",
+            color="tab:blue",
+            lw=2.5,
+            ms=4,
+            label="initial" if f == g.fingers[0] else None,
+        )
         if other is not None:
             alt = 1e3 * finger_polyline(hand, f, other)
-            ax.plot(alt[:, 0], alt[:, 2], "o--", color="tab:green", lw=1.8, ms=3, label="other branch" if f == g.fingers[0] else None)
+            ax.plot(
+                alt[:, 0],
+                alt[:, 2],
+                "o--",
+                color="tab:green",
+                lw=1.8,
+                ms=3,
+                label="other branch" if f == g.fingers[0] else None,
+            )
         if p.steps:
             end = 1e3 * finger_polyline(hand, f, p.final_q)
-            ax.plot(end[:, 0], end[:, 2], "o-", color="tab:red", lw=2.0, ms=4, label="planned" if f == g.fingers[0] else None)
+            ax.plot(
+                end[:, 0],
+                end[:, 2],
+                "o-",
+                color="tab:red",
+                lw=2.0,
+                ms=4,
+                label="planned" if f == g.fingers[0] else None,
+            )
     _draw_object(ax, g.obj, g.com, 0.0, color="0.5", ls="--", lw=1.0)
     _draw_object(ax, g.obj, com_end, angle_end, color="k", lw=1.2)
     _draw_frame(ax, g.com, 0.0, "O", "0.4")

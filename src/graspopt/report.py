@@ -37,9 +37,15 @@ def plan_json(p: Plan) -> dict:
         "contact_frames": {f: hand.finger(f).contact_frame for f in p.grasp.fingers},
         "object": object_json(p.grasp.obj),
         "material": p.contact.material.name,
-        "contact": {"clearance_radius": p.contact.clearance_radius, "friction_coefficient": p.contact.friction_coefficient},
+        "contact": {
+            "clearance_radius": p.contact.clearance_radius,
+            "friction_coefficient": p.contact.friction_coefficient,
+        },
         "solver": p.solver,
-        "displacement": {"translation": _vec(p.displacement.translation), "rotation_vector": _vec(p.displacement.rotation_vector)},
+        "displacement": {
+            "translation": _vec(p.displacement.translation),
+            "rotation_vector": _vec(p.displacement.rotation_vector),
+        },
         "initial_q": _vec(p.grasp.q),
         "status": p.status,
         "failed_step": p.failed_step,
@@ -47,7 +53,8 @@ def plan_json(p: Plan) -> dict:
         "n_steps": p.n_steps,
         "seconds": p.seconds,
         "theta1_domain": {
-            f: {"sub": list(d.sub) if d.sub else None, "main": list(d.main) if d.main else None} for f, d in p.domains.items()
+            f: {"sub": list(d.sub) if d.sub else None, "main": list(d.main) if d.main else None}
+            for f, d in p.domains.items()
         },
         "steps": [
             {
@@ -113,22 +120,24 @@ def task_rows(results: Sequence[TaskResult]) -> list[dict]:
         p = r.plan
         t_cmd, w_cmd = p.displacement.translation, p.displacement.rotation_vector
         t_got, w_got = achieved_motion(p) if p.ok else (np.full(3, math.nan), np.full(3, math.nan))
-        rows.append({
-            "task": r.task.name,
-            "object": r.object_name,
-            "material": r.material,
-            "status": p.status,
-            "reason": p.reason,
-            "steps": len(p.steps),
-            "commanded": {"translation": _vec(t_cmd), "rotation_vector": _vec(w_cmd)},
-            "planned": {"translation": _vec(t_got), "rotation_vector": _vec(w_got)} if p.ok else None,
-            "max_contact_error": max((s.max_contact_error for s in p.steps), default=0.0),
-            "max_beta_error": max((abs(e) for s in p.steps for e in s.beta_error.values()), default=0.0),
-            "holds_throughout": p.holds_throughout,
-            "final_margin": float(p.steps[-1].equilibrium.margin) if p.steps else None,
-            "min_margin": min((float(s.equilibrium.margin) for s in p.steps), default=None),
-            "seconds": p.seconds,
-        })
+        rows.append(
+            {
+                "task": r.task.name,
+                "object": r.object_name,
+                "material": r.material,
+                "status": p.status,
+                "reason": p.reason,
+                "steps": len(p.steps),
+                "commanded": {"translation": _vec(t_cmd), "rotation_vector": _vec(w_cmd)},
+                "planned": {"translation": _vec(t_got), "rotation_vector": _vec(w_got)} if p.ok else None,
+                "max_contact_error": max((s.max_contact_error for s in p.steps), default=0.0),
+                "max_beta_error": max((abs(e) for s in p.steps for e in s.beta_error.values()), default=0.0),
+                "holds_throughout": p.holds_throughout,
+                "final_margin": float(p.steps[-1].equilibrium.margin) if p.steps else None,
+                "min_margin": min((float(s.equilibrium.margin) for s in p.steps), default=None),
+                "seconds": p.seconds,
+            }
+        )
     return rows
 
 
@@ -163,11 +172,32 @@ def task_table(rows: Sequence[dict]) -> str:
                 axis = "xyz".index(label[2])
                 ours = deg(got["rotation_vector"][axis]) if got else float("nan")
                 target = deg(cmd["rotation_vector"][axis])
-            out.append([
-                r["task"], r["object"], r["material"], label, target, ours, experiment, commanded,
-                "yes" if r["holds_throughout"] else "NO", deg(r["final_margin"]) if r["final_margin"] is not None else "-",
-            ])
+            out.append(
+                [
+                    r["task"],
+                    r["object"],
+                    r["material"],
+                    label,
+                    target,
+                    ours,
+                    experiment,
+                    commanded,
+                    "yes" if r["holds_throughout"] else "NO",
+                    deg(r["final_margin"]) if r["final_margin"] is not None else "-",
+                ]
+            )
     return table(
-        ["task", "object", "material", "quantity", "target", "planned (FK)", "paper exp.", "paper sim.", "holds", "margin end [deg]"],
+        [
+            "task",
+            "object",
+            "material",
+            "quantity",
+            "target",
+            "planned (FK)",
+            "paper exp.",
+            "paper sim.",
+            "holds",
+            "margin end [deg]",
+        ],
         out,
     )

@@ -81,9 +81,7 @@ def joint_axis(model: pin.Model, joint_id: int) -> np.ndarray:
     return axis / np.linalg.norm(axis)
 
 
-def analyse_paper_finger(
-    model: pin.Model, name: str, joint_ids: tuple[int, ...], contact_frame_id: int
-) -> PaperFinger:
+def analyse_paper_finger(model: pin.Model, name: str, joint_ids: tuple[int, ...], contact_frame_id: int) -> PaperFinger:
     """Read the paper structure of one finger, or raise why it does not have it.
 
     Args:
@@ -99,8 +97,10 @@ def analyse_paper_finger(
     if len(joint_ids) != 4:
         last = names[-1] if names else model.frames[contact_frame_id].name
         raise UnsupportedFingerStructure(
-            name, last, f"ends a chain of {len(joint_ids)} joints ({', '.join(names)}); "
-            "the closed form needs exactly 4 revolute joints"
+            name,
+            last,
+            f"ends a chain of {len(joint_ids)} joints ({', '.join(names)}); "
+            "the closed form needs exactly 4 revolute joints",
         )
     for j, jn in zip(joint_ids, names, strict=True):
         if model.joints[j].shortname() not in _REVOLUTE:
@@ -110,8 +110,10 @@ def analyse_paper_finger(
     j1 = joint_ids[0]
     if model.parents[j1] != 0:
         raise UnsupportedFingerStructure(
-            name, names[0], f"is mounted on the moving joint {model.names[model.parents[j1]]!r}; "
-            "the closed form needs a finger on a fixed base"
+            name,
+            names[0],
+            f"is mounted on the moving joint {model.names[model.parents[j1]]!r}; "
+            "the closed form needs a finger on a fixed base",
         )
     for a, b in zip(joint_ids[:-1], joint_ids[1:], strict=True):
         if model.parents[b] != a:
@@ -124,7 +126,9 @@ def analyse_paper_finger(
     frame = model.frames[contact_frame_id]
     if frame.parentJoint != joint_ids[-1]:
         raise UnsupportedFingerStructure(
-            name, model.names[frame.parentJoint], f"carries the contact frame {frame.name!r} instead of the last finger joint"
+            name,
+            model.names[frame.parentJoint],
+            f"carries the contact frame {frame.name!r} instead of the last finger joint",
         )
     p_contact = (placements[-1] * frame.placement).translation
 
@@ -134,8 +138,10 @@ def analyse_paper_finger(
     if abs(float(e_y @ e_z)) > _TOL:
         angle = math.degrees(math.acos(min(1.0, abs(float(e_y @ e_z)))))
         raise UnsupportedFingerStructure(
-            name, names[1], f"has an axis at {angle:.3f} deg to the yaw axis of {names[0]!r}; "
-            "the closed form needs it perpendicular (90 deg)"
+            name,
+            names[1],
+            f"has an axis at {angle:.3f} deg to the yaw axis of {names[0]!r}; "
+            "the closed form needs it perpendicular (90 deg)",
         )
     signs = [1]
     for k in (1, 2):
@@ -143,8 +149,10 @@ def analyse_paper_finger(
         if abs(abs(d) - 1.0) > _TOL:
             angle = math.degrees(math.acos(min(1.0, abs(d))))
             raise UnsupportedFingerStructure(
-                name, names[k + 1], f"has an axis at {angle:.3f} deg to the flexion axis of {names[1]!r}; "
-                "the closed form needs all flexion axes parallel (0 deg)"
+                name,
+                names[k + 1],
+                f"has an axis at {angle:.3f} deg to the flexion axis of {names[1]!r}; "
+                "the closed form needs all flexion axes parallel (0 deg)",
             )
         signs.append(1 if d > 0 else -1)
     e_x = np.cross(e_y, e_z)
@@ -155,8 +163,10 @@ def analyse_paper_finger(
         lateral = float(point @ e_y)
         if abs(lateral) > _TOL:
             raise UnsupportedFingerStructure(
-                name, label, f"lies {1e3 * lateral:.6f} mm off the finger plane along the flexion axis; "
-                "the closed form needs 0 mm (the finger plane must contain the yaw axis)"
+                name,
+                label,
+                f"lies {1e3 * lateral:.6f} mm off the finger plane along the flexion axis; "
+                "the closed form needs 0 mm (the finger plane must contain the yaw axis)",
             )
     uv = [(float(p @ e_x), float(p @ e_z)) for p in points]
     lengths, zeros = [], []
@@ -165,8 +175,10 @@ def analyse_paper_finger(
         length = math.hypot(du, dv)
         if length < 1e-6:
             raise UnsupportedFingerStructure(
-                name, labels[k + 1], f"is {1e3 * length:.6f} mm from {labels[k]!r}; "
-                "the closed form needs links of non-zero length (>= 0.001 mm)"
+                name,
+                labels[k + 1],
+                f"is {1e3 * length:.6f} mm from {labels[k]!r}; "
+                "the closed form needs links of non-zero length (>= 0.001 mm)",
             )
         lengths.append(length)
         zeros.append(math.atan2(dv, du))

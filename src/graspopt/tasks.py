@@ -41,25 +41,34 @@ class Task:
 
 
 _DEG = math.pi / 180.0
-TASKS: Mapping[str, Task] = MappingProxyType({
-    "a": Task("a", "translate 20 mm along x", Displacement(translation=(0.020, 0.0, 0.0))),
-    "b": Task("b", "translate 15 mm along z", Displacement(translation=(0.0, 0.0, 0.015))),
-    "c": Task("c", "rotate 15 deg about y", Displacement(rotation_vector=(0.0, 15 * _DEG, 0.0))),
-    "d": Task("d", "rotate 15 deg about y, translate 10 mm along z",
-              Displacement(translation=(0.0, 0.0, 0.010), rotation_vector=(0.0, 15 * _DEG, 0.0))),
-})
+TASKS: Mapping[str, Task] = MappingProxyType(
+    {
+        "a": Task("a", "translate 20 mm along x", Displacement(translation=(0.020, 0.0, 0.0))),
+        "b": Task("b", "translate 15 mm along z", Displacement(translation=(0.0, 0.0, 0.015))),
+        "c": Task("c", "rotate 15 deg about y", Displacement(rotation_vector=(0.0, 15 * _DEG, 0.0))),
+        "d": Task(
+            "d",
+            "rotate 15 deg about y, translate 10 mm along z",
+            Displacement(translation=(0.0, 0.0, 0.010), rotation_vector=(0.0, 15 * _DEG, 0.0)),
+        ),
+    }
+)
 
 #: Table III of the paper, the experimental row (mean of 5 trials with the sphere, tracked by
 #: an OptiTrack camera): task -> (quantity, commanded, achieved), mm or degrees as printed.
-PAPER_TABLE_III: Mapping[str, tuple[tuple[str, float, float], ...]] = MappingProxyType({
-    "a": (("T~x [mm]", 20.0, 16.32),),
-    "b": (("T~z [mm]", 15.0, 12.01),),
-    "c": (("R~y [deg]", 15.0, 15.6),),
-    "d": (("T~z [mm]", 10.0, 8.86), ("R~y [deg]", 15.0, 15.8)),
-})
+PAPER_TABLE_III: Mapping[str, tuple[tuple[str, float, float], ...]] = MappingProxyType(
+    {
+        "a": (("T~x [mm]", 20.0, 16.32),),
+        "b": (("T~z [mm]", 15.0, 12.01),),
+        "c": (("R~y [deg]", 15.0, 15.6),),
+        "d": (("T~z [mm]", 10.0, 8.86), ("R~y [deg]", 15.0, 15.8)),
+    }
+)
 
 #: The paper's objects: a 70 mm sphere and a 70 mm cube (sec. IV-B).
-PAPER_OBJECTS: Mapping[str, GraspedObject] = MappingProxyType({"sphere": Sphere(diameter=0.070), "cube": Cube(size=0.070)})
+PAPER_OBJECTS: Mapping[str, GraspedObject] = MappingProxyType(
+    {"sphere": Sphere(diameter=0.070), "cube": Cube(size=0.070)}
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,8 +89,14 @@ class TaskResult:
 
 
 def run_task(
-    hand: Hand, task: str | Task, obj: str | GraspedObject, material: str | Material | SoftContact,
-    *, solver: str = "auto", steps: int | None = None, grasp: Grasp | None = None,
+    hand: Hand,
+    task: str | Task,
+    obj: str | GraspedObject,
+    material: str | Material | SoftContact,
+    *,
+    solver: str = "auto",
+    steps: int | None = None,
+    grasp: Grasp | None = None,
 ) -> TaskResult:
     """Plan one task from the paper's start (:func:`graspopt.grasp.initial_grasp`).
 
@@ -92,13 +107,22 @@ def run_task(
     grasp = initial_grasp(hand, o) if grasp is None else grasp
     p = plan(hand, grasp, t.displacement, material, solver=solver, steps=steps)
     name = obj if isinstance(obj, str) else o.label
-    mat = material if isinstance(material, str) else getattr(material, "name", getattr(getattr(material, "material", None), "name", "?"))
+    mat = (
+        material
+        if isinstance(material, str)
+        else getattr(material, "name", getattr(getattr(material, "material", None), "name", "?"))
+    )
     return TaskResult(t, name, mat, p)
 
 
 def run_tasks(
-    hand: Hand, tasks: Sequence[str], objects: Sequence[str], materials: Sequence[str],
-    *, solver: str = "auto", steps: int | None = None,
+    hand: Hand,
+    tasks: Sequence[str],
+    objects: Sequence[str],
+    materials: Sequence[str],
+    *,
+    solver: str = "auto",
+    steps: int | None = None,
 ) -> list[TaskResult]:
     """Plan every combination of tasks × objects × materials, in that nesting order.
 
@@ -107,5 +131,7 @@ def run_tasks(
     grasps = {o: initial_grasp(hand, PAPER_OBJECTS[o]) for o in objects}
     return [
         run_task(hand, t, o, m, solver=solver, steps=steps, grasp=grasps[o])
-        for t in tasks for o in objects for m in materials
+        for t in tasks
+        for o in objects
+        for m in materials
     ]
