@@ -14,6 +14,7 @@ keeps every step solved before it. Nothing raises from inside the planner except
 from __future__ import annotations
 
 import math
+import numbers
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -186,16 +187,19 @@ def plan(
         A :class:`Plan`; a step that cannot be solved ends it with ``status == "failed"``.
 
     Raises:
-        InvalidInput: a bad solver name or step count.
+        InvalidInput: a bad solver name, step count or displacement.
         UnknownMaterial: an unknown material name.
         UnsupportedFingerStructure: ``solver="closed-form"`` for a finger it cannot solve.
     """
     t0 = time.perf_counter()
     contact = resolve_contact(material)
     chosen = _pick_solver(hand, grasp, solver)
-    n = default_steps(displacement) if steps is None else int(steps)
-    if n < 1:
+    if not isinstance(displacement, Displacement):
+        raise InvalidInput(f"displacement: expected a graspopt.Displacement, got {type(displacement).__name__}")
+    # 2.5 steps is not rounded silently; numpy integers are fine, bools are not.
+    if steps is not None and (isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or steps < 1):
         raise InvalidInput(f"steps: expected an integer >= 1, got {steps!r}")
+    n = default_steps(displacement) if steps is None else int(steps)
     domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers if hand.is_paper_structured(f)}
     nlp = None
     if chosen == "casadi":
