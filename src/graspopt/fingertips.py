@@ -18,6 +18,11 @@ Pinocchio there; these frames against Pinocchio's placements in
 ``tests/test_grasp_equilibrium.py``) — no Python loop over configurations. The frames are
 built without re-validation (their vectors are unit and orthogonal by construction) and laid
 out components-first, the layout the 16-line kernel of :mod:`graspopt.cones` reads.
+
+A single configuration ``(nq,)`` takes one Pinocchio forward-kinematics pass instead (the
+batch walker's per-call set-up costs far more than Pinocchio for one q), with the same
+constants; the two paths agree to round-off (~1e-16), checked in
+``tests/test_grasp_equilibrium.py``.
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ import weakref
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from .chain import FrameChain, frame_chain
 from .contact import ContactFrame
@@ -48,15 +54,30 @@ _BLOCK = 8192
 class _FingerTip:
     """Per finger, what the batched contact frame needs (all constants in the joint's frame)."""
 
+    joint_id: int  # the last joint
     chain: FrameChain  # W -> the last joint's frame (after its motion)
     local: np.ndarray  # (3, 4): columns t [m], d, n, t2 in the last joint's frame
+    terms: tuple[tuple[tuple[int, float], ...], ...]  # per column, its non-zero entries (j, value)
 
 
-_TIPS: weakref.WeakKeyDictionary[Hand, dict[str, _FingerTip]] = weakref.WeakKeyDictionary()
+@dataclass(frozen=True, eq=False)
+class _HandCache:
+    data: pin.Data  # for the single-configuration path (like Hand's own, not thread-safe)
+    tips: dict[str, _FingerTip]
+
+
+_CACHE: weakref.WeakKeyDictionary[Hand, _HandCache] = weakref.WeakKeyDictionary()
+
+
+def _hand_cache(hand: Hand) -> _HandCache:
+    found = _CACHE.get(hand)
+    if found is None:
+        found = _CACHE[hand] = _HandCache(hand.model.createData(), {})
+    return found
 
 
 def _tip(hand: Hand, name: str) -> _FingerTip:
-    cache = _TIPS.setdefault(hand, {})
+    cache = _hand_cache(hand).tips
     if name not in cache:
         model = hand.model
         f = hand.finger(name)
@@ -84,7 +105,8 @@ def _tip(hand: Hand, name: str) -> _FingerTip:
         n = n / sin
         local = np.stack([t, d, n, np.cross(n, d)], axis=1)
         local.setflags(write=False)
-        cache[name] = _FingerTip(frame_chain(model, joint_frame), local)
+        terms = tuple(tuple((j, float(local[j, k])) for j in range(3) if local[j, k] != 0.0) for k in range(4))
+        cache[name] = _FingerTip(j, frame_chain(model, joint_frame), local, terms)
     return cache[name]
 
 
@@ -92,19 +114,17 @@ def _frames_columns(tip: _FingerTip, q: np.ndarray) -> np.ndarray:
     """``(4, 3, N)``: c [m], d, n, t2 in W for a batch ``q`` (N, nq), components first."""
     n_q = q.shape[0]
     out = np.empty((4, 3, n_q))
-    local = tip.local
     for s in range(0, n_q, _BLOCK):
         rot, pos, _ = _walk(tip.chain, q[s : s + _BLOCK], False)
         blk = out[:, :, s : s + _BLOCK]
-        for k in range(4):
+        for k, column in enumerate(tip.terms):  # the structural zeros of the frame cost nothing
             for i in range(3):
-                acc: float | np.ndarray = pos[i] if k == 0 else 0.0
-                for j in range(3):
-                    m = float(local[j, k])
-                    if m != 0.0:  # the structural zeros of the frame cost nothing
-                        x = rot[i][j]
-                        acc = acc + (x if m == 1.0 else x * m)
-                blk[k, i] = acc
+                row = rot[i]
+                acc: float | np.ndarray | None = pos[i] if k == 0 else None
+                for j, m in column:
+                    x = row[j] if m == 1.0 else (-row[j] if m == -1.0 else row[j] * m)
+                    acc = x if acc is None else acc + x
+                blk[k, i] = 0.0 if acc is None else acc
     return out
 
 
@@ -127,16 +147,23 @@ def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None
             joint turns about the distal link (no pad normal).
     """
     qq = hand.check_q(q, batch=True)
-    single = qq.ndim == 1
-    qb = qq[None, :] if single else qq
+    names = [hand.finger(name).name for name in (fingers if fingers is not None else [f.name for f in hand.fingers])]
+    tips = [_tip(hand, name) for name in names]
     out = {}
-    for name in fingers if fingers is not None else tuple(f.name for f in hand.fingers):
-        key = hand.finger(name).name
-        cols = _frames_columns(_tip(hand, key), qb)
+    if qq.ndim == 1:
+        data = _hand_cache(hand).data
+        pin.forwardKinematics(hand.model, data, qq)
+        for name, tip in zip(names, tips, strict=True):
+            placement = data.oMi[tip.joint_id]
+            cols = placement.rotation @ tip.local  # (3, 4): columns c - p, d, n, t2
+            cols[:, 0] += placement.translation
+            cols.setflags(write=False)
+            out[name] = ContactFrame._trusted(cols[:, 0], cols[:, 2], cols[:, 1], cols[:, 3])
+        return out
+    for name, tip in zip(names, tips, strict=True):
+        cols = _frames_columns(tip, qq)
         cols.setflags(write=False)  # read-only already: _trusted keeps the views, copies nothing
-        if single:
-            cols = cols[:, :, 0]
         # (3, N) blocks seen as (N, 3): no copy here nor in the kernel's components-first read
         c, d, n, t2 = (cols[k].T for k in range(4))
-        out[key] = ContactFrame._trusted(c, n, d, t2)
+        out[name] = ContactFrame._trusted(c, n, d, t2)
     return out
