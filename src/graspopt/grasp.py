@@ -131,11 +131,14 @@ def initial_grasp(
     Raises:
         UnsupportedFingerStructure: the paper's start asked of fingers that do not have the
             paper's structure or do not face each other.
-        InvalidInput: a contact off the object's surface, bad shapes.
+        InvalidInput: a contact off the object's surface, a finger named twice, bad shapes.
         UnreachableTarget / OutsideJointLimits: the paper's start is out of reach.
     """
     obj = Sphere() if obj is None else obj
     names = tuple(hand.finger(f).name for f in (fingers if fingers is not None else [f.name for f in hand.fingers]))
+    twice = sorted({f for f in names if names.count(f) > 1})
+    if twice:
+        raise InvalidInput(f"fingers: expected distinct fingers, got {', '.join(map(repr, twice))} more than once in {list(names)}")
     if q is not None:
         qq = hand.check_q(q)
         contacts = hand.contact_points(qq)
