@@ -301,7 +301,8 @@ def main(argv: list[str] | None = None) -> int:
         print(
             f"  {mat.display_name:<15} ({mat.hardness}, λ = {m['friction_angle_deg']:.2f}°, "
             f"r = {1e3 * m['clearance_radius_m']:.2f} mm): equilibrium lost at φ = {m['loss_angle_deg']:.2f}° "
-            f"(2λ = {m['expected_two_lambda_deg']:.2f}°)"
+            f"(holds at {m['bracket_deg'][0]:.3f}°, fails at {m['bracket_deg'][1]:.3f}°; "
+            f"2λ = {m['expected_two_lambda_deg']:.3f}°)"
         )
     print(
         f"  softer fingertip -> larger loss angle: {res['softer_loses_later']}; "
