@@ -255,3 +255,12 @@ def test_python_dash_m_entry_point() -> None:
     done = subprocess.run([sys.executable, "-m", "graspopt", "hand"], capture_output=True, text=True, timeout=60, check=False)
     assert done.returncode == 0, done.stderr
     assert "A_contact" in done.stdout and "B_contact" in done.stdout and "(8 joints)" in done.stdout
+
+
+def test_tasks_plot_dir_writes_one_png_per_task(capsys, tmp_path) -> None:
+    code, out, err = run(capsys, "tasks", "--task", "c", "--object", "cube", "--material", "dragon-skin-30",
+                         "--plot-dir", str(tmp_path))
+    assert code == 0, err
+    pngs = sorted(tmp_path.glob("*.png"))
+    assert len(pngs) == 1 and pngs[0].read_bytes()[:4] == b"\x89PNG"
+    assert f"figures in {tmp_path}" in out
