@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from graspopt.closed_form import closed_form
-from graspopt.errors import InvalidInput, UnsupportedFingerStructure
+from graspopt.errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
 from graspopt.grasp import beta, distal_angle_keeping_beta, initial_grasp
 from graspopt.hand import load_hand
 from graspopt.objects import Cube, Sphere
@@ -213,3 +213,26 @@ def test_paper_start_on_allegro_is_refused(allegro) -> None:
         initial_grasp(allegro, Sphere(), fingers=("index", "thumb"))
     with pytest.raises(InvalidInput, match=r"the paper's start needs two fingers, got 4 .*give q"):
         initial_grasp(allegro, Sphere())
+
+
+def test_distal_angle_keeping_beta_on_both_reach_branches(hand) -> None:
+    """Any target and COM, both θ1 branches (reach −1: θ1 + π), limits ignored: FK gives β back."""
+    rng = np.random.default_rng(20240605)
+    checked = {1: 0, -1: 0}
+    for _ in range(150):
+        c = np.array([rng.uniform(-0.12, -0.03), rng.uniform(-0.04, 0.04), rng.uniform(0.05, 0.15)])
+        com = c + rng.uniform(-0.05, 0.05, 3)
+        b1 = float(rng.uniform(-2.5, 2.5))
+        for reach in (1, -1):
+            omega = distal_angle_keeping_beta(hand, "A", c, com, b1, reach)
+            try:
+                branches = closed_form(hand, "A", c, omega, respect_limits=False).branches
+            except GraspoptError:  # out of reach for this ω
+                continue
+            for sol in (s for s in branches if s.reach == reach):
+                q = sol.apply(hand, hand.neutral())
+                got, _, _ = fk(hand, "A", q)
+                np.testing.assert_allclose(got, c, atol=1e-12)
+                assert math.remainder(beta_by_fk(hand, "A", q, com) - b1, 2 * math.pi) == pytest.approx(0.0, abs=1e-12)
+                checked[reach] += 1
+    assert checked[1] > 50 and checked[-1] > 50
