@@ -92,7 +92,9 @@ small_w = st.floats(-0.2, 0.2)
 @SETTINGS
 @given(
     t=st.tuples(small_t, small_t, small_t),
-    w=st.tuples(small_w, small_w, small_w),
+    # No turn about world x, the line through the contacts at the start: the planner refuses
+    # it (two point contacts cannot impose it; see the test below).
+    w=st.tuples(st.just(0.0), small_w, small_w),
     steps=st.integers(1, 6),
     obj=st.sampled_from(("sphere", "cube")),
     material=st.sampled_from(MATERIALS),
@@ -105,14 +107,19 @@ def test_random_small_displacements_meet_targets_and_keep_beta(hand, starts, t, 
     assert p.ok and p.failed_step is None and p.reason == "" and len(p.steps) == steps == p.n_steps
     check_steps(hand, g, p)
     np.testing.assert_array_equal(p.final_q, p.steps[-1].q)
-    # The end pose equals the command. Two contacts cannot show a turn about the line that
-    # joins them (world x at the start), so only rotations with an axis off that line are
-    # recovered by achieved_motion.
-    w = np.array(w)
-    assume(np.linalg.norm(w) == 0.0 or abs(w[0]) < 0.9 * np.linalg.norm(w))
     trans, rot = achieved_motion(p)
     np.testing.assert_allclose(trans, d.translation, atol=1e-9)
     np.testing.assert_allclose(rot, d.rotation_vector, atol=1e-9)
+
+
+@pytest.mark.parametrize("w", [(0.1, 0.0, 0.0), (0.05, 0.2, 0.0), (-1e-6, 0.0, 0.1)])
+def test_a_turn_about_the_contact_line_is_refused_with_the_nearest_achievable(hand, starts, w) -> None:
+    g = starts["sphere"]
+    with pytest.raises(InvalidInput, match=r"turn about the line through the contacts of 'A' and 'B'.*nearest achievable"):
+        plan(hand, g, Displacement(rotation_vector=w), "ecoflex-00-30")
+    # Without that component the same motion plans (and nothing is clamped silently).
+    rest = np.array(w) * np.array([0.0, 1.0, 1.0])
+    assert plan(hand, g, Displacement(rotation_vector=rest), "ecoflex-00-30").ok
 
 
 def test_zero_displacement_is_one_step_that_stays(hand, starts) -> None:

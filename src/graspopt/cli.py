@@ -168,16 +168,27 @@ def _displacement(args: argparse.Namespace):  # noqa: ANN202
     return Displacement(translation=t, rotation_vector=rot)
 
 
-def _cmd_plan(args: argparse.Namespace) -> int:
+def _grasp(args: argparse.Namespace, hand, obj):  # noqa: ANN001, ANN202
+    """The paper's start, or the user's configuration (``--q`` [deg], ``--com`` [mm])."""
     from .grasp import initial_grasp
+
+    if args.q is None:
+        return initial_grasp(hand, obj, fingers=args.fingers)
+    if args.com is None:
+        raise InvalidInput("--q needs --com X Y Z [mm]: where the object's centre of mass is")
+    q = from_deg(np.asarray(args.q, dtype=float))
+    return initial_grasp(hand, obj.moved_to(from_mm(np.asarray(args.com, dtype=float))), q=q, fingers=args.fingers)
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
     from .hand import load_hand
     from .objects import parse_object
     from .planner import plan
     from .report import plan_json, table
 
     hand = load_hand(args.hand)
-    obj = parse_object(args.object)
-    grasp = initial_grasp(hand, obj)
+    grasp = _grasp(args, hand, parse_object(args.object))
+    obj = grasp.obj
     p = plan(hand, grasp, _displacement(args), args.material, solver=args.solver, steps=args.steps)
     if args.plot:
         from .plots import plot_plan
@@ -212,7 +223,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         if args.plot:
             print(f"figure: {args.plot}")
     if not p.ok:
-        print(f"graspopt: error: step {p.failed_step} of {p.n_steps} failed: {p.reason}", file=sys.stderr)
+        where = "" if p.status == "equilibrium-lost" else f"step {p.failed_step} of {p.n_steps} failed: "
+        print(f"graspopt: error: {where}{p.reason}", file=sys.stderr)
         return 1
     return 0
 
@@ -353,6 +365,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--solver", default="auto", choices=("auto", "closed-form", "casadi"))
     p.add_argument("--steps", type=int, default=None, help="number of steps (default: 1 mm / 1 deg per step)")
     p.add_argument("--plot", metavar="FILE.png", help="draw the plan like the paper's Fig. 10")
+    p.add_argument(
+        "--q",
+        nargs="+",
+        type=float,
+        metavar="DEG",
+        help="initial hand configuration [deg] (default: the paper's start)",
+    )
+    p.add_argument("--com", nargs=3, type=float, metavar=("X", "Y", "Z"), help="object's centre of mass with --q [mm]")
+    p.add_argument("--fingers", nargs="+", default=None, help="grasping fingers (default: all)")
     p.set_defaults(func=_cmd_plan)
 
     p = sub.add_parser("equilibrium", help="the grasp equilibrium at a configuration (default: the paper's start)")

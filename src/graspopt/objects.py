@@ -33,7 +33,7 @@ def _positive(name: str, value: object, unit: str) -> float:
     return v
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class GraspedObject:
     """Common part of a grasped object: its centre of mass at the start, world frame [m]."""
 
@@ -58,7 +58,7 @@ class GraspedObject:
         raise NotImplementedError
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Sphere(GraspedObject):
     """A sphere of ``diameter`` [m], centre of mass at its centre."""
 
@@ -81,7 +81,7 @@ class Sphere(GraspedObject):
         return f"sphere {1e3 * self.diameter:g} mm"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Cube(GraspedObject):
     """A cube of edge ``size`` [m], faces parallel to the world axes at the start."""
 

@@ -95,9 +95,12 @@ class Plan:
         solver: The solver used per step (``closed-form`` or ``casadi``).
         steps: The solved steps, in order.
         n_steps: The number of steps asked for.
-        status: ``"ok"`` or ``"failed"``.
-        failed_step: The index of the step that could not be solved, or None.
-        reason: Why it could not (the error's message), or "".
+        status: ``"ok"``; ``"failed"`` (a step could not be solved: it is not in ``steps``) or
+            ``"equilibrium-lost"`` (the last step in ``steps`` was solved but its grasp is no
+            longer in equilibrium; the plan stops there).
+        failed_step: The index of the step that could not be solved or lost the
+            equilibrium, or None.
+        reason: Why (the error's message), or "".
         best_partial: The best configuration found for the failed step, or None.
         domains: Finger -> analytic θ1 domain of the initial grasp.
         seconds: Wall time of the planning [s].
@@ -130,6 +133,32 @@ class Plan:
     def holds_throughout(self) -> bool:
         """Whether the grasp equilibrium holds at every solved step."""
         return all(bool(s.equilibrium.holds) for s in self.steps)
+
+
+#: Largest rotation about the line through two contacts that is still "none" [rad].
+UNCONTROLLED_TOLERANCE = 1e-9
+
+
+def _check_controllable(grasp: Grasp, displacement: Displacement) -> None:
+    """Refuse what the grasp cannot impose.
+
+    Fewer than two fingers, or (two fingers) a turn about the line through the contacts, which
+    point contacts leave free (no torsional friction in the model): the fingers would not move.
+    """
+    if len(grasp.fingers) < 2:
+        raise InvalidInput(f"grasp: expected at least two grasping fingers, got {list(grasp.fingers)}")
+    if len(grasp.fingers) == 2:
+        a, b = (grasp.contacts[f] for f in grasp.fingers)
+        axis = (b - a) / np.linalg.norm(b - a)
+        about = float(displacement.rotation_vector @ axis)
+        if abs(about) > UNCONTROLLED_TOLERANCE:
+            rest = displacement.rotation_vector - about * axis
+            raise InvalidInput(
+                f"displacement: {math.degrees(about):.6f} deg of the rotation turn about the line through the "
+                f"contacts of {grasp.fingers[0]!r} and {grasp.fingers[1]!r} (axis {np.round(axis, 6).tolist()}), "
+                "which two point contacts cannot impose; the nearest achievable rotation vector is "
+                f"{np.round(rest, 9).tolist()} rad"
+            )
 
 
 def _pick_solver(hand: Hand, grasp: Grasp, solver: str) -> str:
@@ -184,7 +213,8 @@ def plan(
         steps: Number of equal steps (default :func:`default_steps`).
 
     Returns:
-        A :class:`Plan`; a step that cannot be solved ends it with ``status == "failed"``.
+        A :class:`Plan`; a step that cannot be solved ends it with ``status == "failed"``, a
+        step whose grasp is no longer in equilibrium with ``status == "equilibrium-lost"``.
 
     Raises:
         InvalidInput: a bad solver name, step count or displacement.
@@ -200,6 +230,7 @@ def plan(
     if steps is not None and (isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or steps < 1):
         raise InvalidInput(f"steps: expected an integer >= 1, got {steps!r}")
     n = default_steps(displacement) if steps is None else int(steps)
+    _check_controllable(grasp, displacement)
     domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers if hand.is_paper_structured(f)}
     nlp = None
     if chosen == "casadi":
@@ -208,7 +239,7 @@ def plan(
         nlp = StepProblem(hand, grasp, contact)
     q = grasp.q.copy()
     solved: list[PlanStep] = []
-    failed, reason, partial = None, "", None
+    failed, reason, partial, lost = None, "", None, False
     for k in range(1, n + 1):
         s = k / n
         step = displacement.fraction(s)
@@ -252,6 +283,15 @@ def plan(
             )
         )
         q = q_new
+        eq = solved[-1].equilibrium
+        if not bool(eq.holds):
+            # The object would drop here: later steps would plan a motion nobody can execute.
+            failed, lost = k, True
+            reason = (
+                f"equilibrium lost at step {k}: no line lies in both friction cones "
+                f"(margin {math.degrees(float(eq.margin)):.3f} deg)"
+            )
+            break
     return Plan(
         grasp=grasp,
         displacement=displacement,
@@ -259,7 +299,7 @@ def plan(
         solver=chosen,
         steps=tuple(solved),
         n_steps=n,
-        status="ok" if failed is None else "failed",
+        status="ok" if failed is None else ("equilibrium-lost" if lost else "failed"),
         failed_step=failed,
         reason=reason,
         best_partial=partial,
