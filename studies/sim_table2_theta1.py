@@ -8,8 +8,9 @@ which the sphere has fallen 10 mm is the limit. 5 trials per direction and mater
 with a seeded perturbation of the start (object σ 0.5 mm per axis, every joint σ 0.25°).
 
 Printed beside the paper's Table I (its model) and Table II (its experiment) and our
-analytic domain (graspopt.domain.analytic_domain: main = some equilibrium, sub = the initial
-one). Writes ``sim_table2_theta1.csv`` (every trial) and ``sim_table2_theta1.png``.
+analytic and continuation domains (graspopt.domain.analytic_domain,
+graspopt.continuation.continuation_domain: main = some equilibrium remains, sub = the
+initial one is kept). Writes ``sim_table2_theta1.csv`` (every trial) and ``sim_table2_theta1.png``.
 
     python studies/sim_table2_theta1.py [--out DIR] [--trials 5]
 """
@@ -25,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from graspopt.continuation import continuation_domain
 from graspopt.domain import analytic_domain
 from graspopt.grasp import initial_grasp
 from graspopt.hand import load_hand
@@ -62,8 +64,8 @@ def main(argv: list[str] | None = None) -> int:
         hi = np.array([math.degrees(t.angle) for t in trials[m, 1]])
         all_dropped = all(t.dropped for d in (-1, 1) for t in trials[m, d])
         dom = analytic_domain(hand, grasp, m, "A")
-        main_d = [math.degrees(x) for x in dom.main] if dom.main else [math.nan, math.nan]
-        sub_d = [math.degrees(x) for x in dom.sub] if dom.sub else [math.nan, math.nan]
+        cont = continuation_domain(hand, grasp, m, "A")
+        fmt = lambda d: "[{:.1f} {:.1f}]".format(*map(math.degrees, d)) if d else "empty"  # noqa: E731
         summary[m] = (lo.mean(), hi.mean())
         rows.append([
             m,
@@ -72,14 +74,16 @@ def main(argv: list[str] | None = None) -> int:
             "yes" if all_dropped else "NO (limit reached)",
             "[{:g} {:g}]".format(*TABLE_II_THETA1_DOMAIN_DEG[m]),
             "[{:g} {:g}]".format(*TABLE_I_THETA1_DOMAIN_DEG[m]),
-            f"[{main_d[0]:.1f} {main_d[1]:.1f}]",
-            f"[{sub_d[0]:.1f} {sub_d[1]:.1f}]",
+            fmt(dom.main),
+            fmt(dom.sub),
+            fmt(cont.main),
+            fmt(cont.sub),
             f"{np.mean([t.grip_force for d in (-1, 1) for t in trials[m, d]]):.2f}",
         ])
     print(f"θ1 of finger A at the drop, mean of {args.trials} perturbed trials per direction [deg]")
     print(table(
         ["material", "MuJoCo [lo hi]", "std", "all dropped", "paper Table II (exp.)", "paper Table I (model)",
-         "ours: analytic main", "ours: analytic sub", "grip [N]"],
+         "analytic main", "analytic sub", "continuation main", "continuation sub", "grip [N]"],
         rows,
     ))
     _figure(args.out / "sim_table2_theta1.png", names, summary)
