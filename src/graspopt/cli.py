@@ -322,6 +322,24 @@ def _cmd_tasks(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from .sim import simulate_tasks
+    from .sim.run import text_table
+
+    tasks = ("a", "b", "c", "d") if "all" in args.task else tuple(args.task)
+    rows = simulate_tasks(tasks, tuple(args.object), tuple(args.material))
+    if args.json:
+        print(json.dumps({"tasks": rows}))
+    else:
+        print(text_table(rows))
+    dropped = [r for r in rows if r["dropped"]]
+    for r in dropped:
+        print(
+            f"graspopt: error: task {r['task']} ({r['object']}, {r['material']}): the object dropped", file=sys.stderr
+        )
+    return 1 if dropped else 0
+
+
 # ---------------------------------------------------------------------------------- parser
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``graspopt``."""
@@ -397,6 +415,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--steps", type=int, default=None, help="steps per task (default: 1 mm / 1 deg per step)")
     p.add_argument("--plot-dir", metavar="DIR", default=None, help="write a Fig. 10-like figure per task into DIR")
     p.set_defaults(func=_cmd_tasks)
+
+    p = sub.add_parser("simulate", help="execute the paper's tasks in MuJoCo (needs the 'sim' extra)")
+    _json_arg(p)
+    p.add_argument("--task", nargs="+", default=["all"], choices=("a", "b", "c", "d", "all"))
+    p.add_argument("--object", nargs="+", default=["sphere"], help="sphere | cube | sphere:MM | cube:MM")
+    p.add_argument("--material", nargs="+", default=["ecoflex-00-30"], help=f"one or more of {', '.join(names)}")
+    p.set_defaults(func=_cmd_simulate)
     return parser
 
 
