@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 import weakref
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -60,6 +61,9 @@ BRANCHES: tuple[tuple[int, int], ...] = ((1, 1), (1, -1), (-1, 1), (-1, -1))
 _REACH = np.array([1.0, 1.0, -1.0, -1.0])
 _ELBOW = np.array([1.0, -1.0, 1.0, -1.0])
 _TWO_PI = 2.0 * math.pi
+_INV_TWO_PI = 1.0 / _TWO_PI
+#: Added to the cost of a branch outside the pool (> 4π², the largest cost of a wrapped branch).
+_OUT_OF_POOL = 100.0
 
 
 @dataclass(frozen=True)
@@ -141,19 +145,47 @@ class ClosedFormBatch:
 
 
 def _wrap_scalar(a: float, centre: float) -> float:
+    """The 2π-representative of ``a`` nearest ``centre`` [rad]."""
     return centre + math.remainder(a - centre, _TWO_PI)
 
 
-def _wrap_array(a: np.ndarray, centre: np.ndarray) -> np.ndarray:
-    return a - _TWO_PI * np.rint((a - centre) / _TWO_PI)
+def _wrap_into(a: np.ndarray, centre: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> None:
+    """``out[:] =`` the 2π-representative of ``a`` nearest ``centre`` (arrays, in place) [rad]."""
+    np.subtract(a, centre, out=scratch)
+    scratch *= _INV_TWO_PI
+    np.rint(scratch, out=scratch)
+    scratch *= _TWO_PI
+    np.subtract(a, scratch, out=out)
+
+
+def _where_array(condition: np.ndarray, a: object, b: np.ndarray) -> np.ndarray:
+    """``np.where(condition, a, b)``, without the copy when the condition holds nowhere."""
+    return np.where(condition, a, b) if condition.any() else b
+
+
+def _signed(sign: int, v):  # noqa: ANN001, ANN202
+    """``sign * v`` for an axis sign of ±1, without a product (floats or arrays)."""
+    return v if sign > 0 else -v
+
+
+def _sincos_array(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(sin a, cos a)`` from the half-angle tangent t: ``2t / (1 + t²)``, ``(1 − t²) / (1 + t²)``.
+
+    numpy's float64 ``sin`` and ``cos`` are scalar libm loops (about 10 ns a value here), its
+    ``tan`` is vectorised (about 1.5 ns); the result is within 2.3e-16 of ``math.sin`` /
+    ``math.cos`` (``tan`` within 1 ulp of ``math.tan``), also at a = ±π where t is 1.6e16.
+    """
+    t = np.tan(0.5 * a)
+    t2 = t * t
+    u = 1.0 / (1.0 + t2)
+    return 2.0 * t * u, (1.0 - t2) * u
 
 
 #: The two arithmetic back-ends the one kernel below runs on: plain floats and numpy arrays.
-_SCALAR = SimpleNamespace(hypot=math.hypot, atan2=math.atan2, cos=math.cos, sin=math.sin, sqrt=math.sqrt,
-                          clip=lambda v: min(1.0, max(-1.0, v)), wrap=_wrap_scalar,
-                          where=lambda c, a, b: a if c else b)
-_ARRAY = SimpleNamespace(hypot=np.hypot, atan2=np.arctan2, cos=np.cos, sin=np.sin, sqrt=np.sqrt,
-                         clip=lambda v: np.clip(v, -1.0, 1.0), wrap=_wrap_array, where=np.where)
+_SCALAR = SimpleNamespace(atan2=math.atan2, sincos=lambda a: (math.sin(a), math.cos(a)), sqrt=math.sqrt,
+                          clip=lambda v: min(1.0, max(-1.0, v)), where=lambda c, a, b: a if c else b)
+_ARRAY = SimpleNamespace(atan2=np.arctan2, sincos=_sincos_array, sqrt=np.sqrt,
+                         clip=lambda v: np.clip(v, -1.0, 1.0), where=_where_array)
 #: Radial reach [m] below which the contact lies on the yaw axis: θ1 is then free and keeps
 #: its reference value (``q_near``'s, or the middle of its range) instead of atan2's noise.
 AXIS_TOLERANCE = 1e-12
@@ -172,6 +204,9 @@ class _Solver:
         self.L2, self.L3, self.L4 = pf.lengths
         self.psi2, self.psi3, self.psi4 = pf.zero_angles
         _, self.s3, self.s4 = pf.signs
+        # Eq. (4)'s acos argument κ = (r² − (L2² + L3²)) / (2 L2 L3).
+        self.k_sum = self.L2 * self.L2 + self.L3 * self.L3
+        self.k_den = 2.0 * self.L2 * self.L3
         idx = list(finger.q_indices)
         self.lower = hand.lower[idx]
         self.upper = hand.upper[idx]
@@ -181,15 +216,35 @@ class _Solver:
         self.middle_f = [float(v) for v in self.middle]
         self.base_f = [float(v) for v in self.p_base]
         self.axes_f = [[float(v) for v in row] for row in self.axes_world]
+        self.local_terms = [[(i, a) for i, a in enumerate(row) if a != 0.0] for row in self.axes_f]
         self.q_idx = list(finger.q_indices)
+        # The finger's columns of q: a slice when they are consecutive (a view, not a copy).
+        i0 = self.q_idx[0]
+        self.q_cols = slice(i0, i0 + 4) if self.q_idx == list(range(i0, i0 + 4)) else self.q_idx
+        # For the batch path: limits with their slack, the middle as a (4, 1) centre.
+        self.lower_f = [lo for lo, _ in self.limits_f]
+        self.upper_f = [hi for _, hi in self.limits_f]
+        self.middle_col = self.middle[:, None]
 
-    def local(self, point: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Targets ``(N, 3)`` in the finger's base frame: x, y, z along e_x, e_y, e_z [m]."""
-        d = [point[..., i] - self.p_base[i] for i in range(3)]
-        A = self.axes_world
-        return tuple(A[k, 0] * d[0] + A[k, 1] * d[1] + A[k, 2] * d[2] for k in range(3))  # type: ignore[return-value]
+    def local(self, p):  # noqa: ANN001, ANN201
+        """A target ``p = (p_x, p_y, p_z)`` (floats or arrays) in the finger's base frame [m].
 
-    def kernel(self, xp: SimpleNamespace, x, y, z, omega, centre):  # noqa: ANN001, ANN201
+        Returns x, y, z along e_x, e_y, e_z: ``Σ_i A[k, i] (p_i − base_i)``, summed over the
+        nonzero ``A[k, i]`` only, with no product for ±1 and no difference for a zero base
+        coordinate (a palm-aligned finger has mostly those): the same numbers as the full
+        sums, in fewer operations. Both paths call it, so they feed the kernel the same numbers.
+        """
+        d = [p[i] - b if b else p[i] for i, b in enumerate(self.base_f)]
+        out = []
+        for terms in self.local_terms:
+            acc = None
+            for i, a in terms:
+                t = d[i] if a == 1.0 else (-d[i] if a == -1.0 else a * d[i])
+                acc = t if acc is None else acc + t
+            out.append(acc)
+        return out
+
+    def kernel(self, xp: SimpleNamespace, x, y, z, omega, theta1_ref):  # noqa: ANN001, ANN201
         """Eqs. (2)–(10), corrected (module docstring), for all four branches.
 
         Runs on floats (``xp = _SCALAR``) or on arrays of targets (``xp = _ARRAY``), so the
@@ -199,46 +254,53 @@ class _Solver:
             xp: :data:`_SCALAR` or :data:`_ARRAY`.
             x, y, z: Target in the base frame [m].
             omega: Distal angle [rad].
-            centre: Four joint values each result is wrapped nearest to [rad].
+            theta1_ref: θ1 to keep when the target lies on the yaw axis [rad].
 
         Returns:
-            ``(joints, kappa, r)``: ``joints[b]`` = (θ1, θ2, θ3, θ4) of branch ``BRANCHES[b]``
-            [rad]; ``kappa[i]`` the acos argument of eq. (4) and ``r[i]`` the wrist distance from
-            joint 2 [m] for reach ``+1`` (i = 0) and ``−1`` (i = 1).
+            ``(joints, kappa, r2)``: ``joints[b]`` = (θ1, θ2, θ3, θ4) of branch ``BRANCHES[b]``
+            [rad], each some 2π-representative (the caller wraps them); the two elbows of a
+            reach share their θ1 object. ``kappa[i]`` is the acos argument of eq. (4) and
+            ``r2[i]`` the squared wrist distance from joint 2 [m²], for reach ``+1`` (i = 0)
+            and ``−1`` (i = 1).
         """
-        L2, L3, w = self.L2, self.L3, xp.wrap
-        rho = xp.hypot(x, y)
-        psi = xp.where(rho < AXIS_TOLERANCE, centre[0], xp.atan2(y, x))  # eq. (10) as atan2
-        wv = z - self.L4 * xp.sin(omega) - self.v2  # eq. (3): wrist height over joint 2
-        l4c = self.L4 * xp.cos(omega) + self.u2
-        joints, kappas, radii = [], [], []
+        L2, L3, L4 = self.L2, self.L3, self.L4
+        rho = xp.sqrt(x * x + y * y)
+        psi = xp.where(rho < AXIS_TOLERANCE, theta1_ref, xp.atan2(y, x))  # eq. (10) as atan2
+        sin_w, cos_w = xp.sincos(omega)
+        wv = z - L4 * sin_w - self.v2  # eq. (3): wrist height over joint 2
+        wv2 = wv * wv
+        l4c = L4 * cos_w + self.u2
+        psi43 = (self.psi4 - self.psi3) - omega
+        joints, kappas, r2s = [], [], []
         for reach in (1.0, -1.0):
             # Eq. (2) with sign(c2x) as the reach branch; θ1 + π for reach −1.
-            t1 = w(psi if reach > 0 else psi + math.pi, centre[0])
-            wu = reach * rho - l4c
-            r2 = wu * wu + wv * wv
-            kappa = (r2 - (L2 * L2 + L3 * L3)) / (2.0 * L2 * L3)
+            t1 = psi if reach > 0 else psi + math.pi
+            wu = rho - l4c if reach > 0 else -rho - l4c
+            r2 = wu * wu + wv2
+            kappa = (r2 - self.k_sum) / self.k_den
             k = xp.clip(kappa)
             sq = xp.sqrt(1.0 - k * k)
             acos_k = xp.atan2(sq, k)  # eqs. (4)-(5): |δ| = acos κ, δ = φ3 − φ2
             gamma = xp.atan2(L3 * sq, L2 + L3 * k)  # eqs. (6)-(7)
             base = xp.atan2(wv, wu)
             for elbow in (1.0, -1.0):
-                delta = -elbow * acos_k  # flexion lowers in-plane angles: branch a has δ < 0
-                phi2 = base + elbow * gamma
+                # Flexion lowers in-plane angles: branch a (elbow +1) has δ = −acos κ < 0.
+                phi2, delta = (base + gamma, -acos_k) if elbow > 0 else (base - gamma, acos_k)
                 t2 = self.psi2 - phi2
-                t3 = self.s3 * (self.psi3 - self.psi2 - delta)
-                t4 = self.s4 * (self.psi4 - self.psi3 + phi2 + delta - omega)  # eq. (8), corrected
-                joints.append((t1, w(t2, centre[1]), w(t3, centre[2]), w(t4, centre[3])))
+                t3 = _signed(self.s3, (self.psi3 - self.psi2) - delta)
+                t4 = _signed(self.s4, psi43 + (phi2 + delta))  # eq. (8), corrected
+                joints.append((t1, t2, t3, t4))
             kappas.append(kappa)
-            radii.append(xp.sqrt(r2))
-        return joints, kappas, radii
+            r2s.append(r2)
+        return joints, kappas, r2s
 
-    def distance(self, kappa, r):  # noqa: ANN001, ANN201
-        """Distance outside the L2–L3 annulus of a wrist at distance ``r`` [m] (0 inside)."""
+    def distance(self, kappa, r2):  # noqa: ANN001, ANN201
+        """Distance outside the L2–L3 annulus of a wrist at ``r2`` = r² [m²] from joint 2 [m] (0 inside)."""
         outer, inner = self.L2 + self.L3, abs(self.L2 - self.L3)
-        if isinstance(r, float):
+        if isinstance(r2, float):
+            r = math.sqrt(r2)
             return r - outer if kappa > 1.0 else (inner - r if kappa < -1.0 else 0.0)
+        r = np.sqrt(r2)
         return np.where(kappa > 1.0, r - outer, np.where(kappa < -1.0, inner - r, 0.0))
 
 
@@ -253,20 +315,22 @@ def _solver(hand: Hand, finger: str | Finger) -> _Solver:
     return per_hand[f.name]
 
 
-def _check_targets(point: object, omega: object) -> tuple[np.ndarray, np.ndarray]:
+def _check_targets(point: object, omega: object, *, finite: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Targets as arrays ``(N, 3)``, ``(N,)``; ``finite=False`` leaves the NaN check to the caller."""
     p = np.asarray(point, dtype=float)
     w = np.asarray(omega, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3 or w.shape != (p.shape[0],):
         raise InvalidInput(f"point, omega: expected shapes (N, 3) and (N,), got {p.shape} and {w.shape}")
-    if not (np.all(np.isfinite(p)) and np.all(np.isfinite(w))):
+    if finite and not (np.all(np.isfinite(p)) and np.all(np.isfinite(w))):
         raise InvalidInput("point, omega: expected finite values, got NaN or inf")
     return p, w
 
 
-def _centre(hand: Hand, s: _Solver, q_near: object, n: int | None) -> np.ndarray:
-    """The finger joint values each angle is wrapped nearest to, ``(4,)`` or ``(n, 4)``."""
-    if q_near is None:
-        return s.middle if n is None else np.broadcast_to(s.middle, (n, 4))
+def _check_q_near(hand: Hand, s: _Solver, q_near: object, n: int | None, *, finite: bool = True) -> np.ndarray:
+    """Validate ``q_near``: the whole hand's configuration ``(nq,)`` or, for a batch, ``(n, nq)``.
+
+    ``finite=False`` leaves the NaN check of an ``(n, nq)`` array to the caller.
+    """
     qn = np.asarray(q_near, dtype=float)
     if qn.ndim >= 1 and qn.shape[-1] != hand.nq:
         raise InvalidInput(
@@ -274,18 +338,28 @@ def _centre(hand: Hand, s: _Solver, q_near: object, n: int | None) -> np.ndarray
             f"{', '.join(hand.joint_names)}), got {qn.shape[-1]} values; finger "
             f"{s.finger.name!r} reads q[{list(s.finger.q_indices)}]"
         )
-    hand.check_q(qn, batch=n is not None)
-    if n is None:
-        return qn[list(s.finger.q_indices)]
-    if qn.ndim == 2 and qn.shape[0] != n:
+    if finite or qn.ndim != 2:
+        hand.check_q(qn, batch=n is not None)
+    if n is not None and qn.ndim == 2 and qn.shape[0] != n:
         raise InvalidInput(f"q_near: expected ({hand.nq},) or ({n}, {hand.nq}), got {qn.shape}")
-    return np.broadcast_to(qn[..., list(s.finger.q_indices)], (n, 4))
+    return qn
 
 
 #: Targets solved per pass of the batch solver: small enough that its arrays stay in cache.
-_CHUNK = 16384
+_CHUNK = 12288
 #: Threads the batch solver spreads its chunks over.
 _WORKERS = max(1, min(4, os.cpu_count() or 1))
+_POOL: ThreadPoolExecutor | None = None
+_POOL_LOCK = threading.Lock()
+
+
+def _thread_pool() -> ThreadPoolExecutor:
+    """The batch solver's worker threads, started on first use and kept for the next batches."""
+    global _POOL
+    with _POOL_LOCK:
+        if _POOL is None:
+            _POOL = ThreadPoolExecutor(_WORKERS, thread_name_prefix="graspopt-closed-form")
+        return _POOL
 
 
 class _BatchBuffers:
@@ -298,39 +372,117 @@ class _BatchBuffers:
         self.chosen = np.empty((4, n))
         self.branch = np.empty(n, dtype=np.intp)
         self.within = np.empty(n, dtype=bool)
-        self.distance = np.empty(n)
+        self.distance = np.zeros(n)  # written only where a target is unreachable
+        #: The one centre ``(4, 1)`` of every target, when there is one (else per chunk).
+        self.centre: np.ndarray | None = None
 
 
 def _solve_chunk(
-    s: _Solver, sl: slice, x: np.ndarray, y: np.ndarray, z: np.ndarray, w: np.ndarray,
-    centre_t: np.ndarray, respect_limits: bool, out: _BatchBuffers,
-) -> None:
-    """Solve the targets ``sl`` of a batch and write them into ``out``."""
-    c = centre_t[:, sl]
-    joints, kappas, radii = s.kernel(_ARRAY, x[sl], y[sl], z[sl], w[sl], c)
-    q = np.empty((4, 4, sl.stop - sl.start))  # (joint, branch, target)
+    s: _Solver, sl: slice, point: np.ndarray, omega: np.ndarray, q_near: np.ndarray | None,
+    respect_limits: bool, out: _BatchBuffers,
+) -> bool:
+    """Solve the targets ``sl`` of a batch and write them into ``out``; False if an input is not finite.
+
+    ``q_near`` is the validated ``(N, nq)`` configuration of every target, or ``None`` when
+    one centre (a shared ``q_near`` or the middle of the ranges) serves all targets: it is
+    then ``out.centre``. Masked copies (``np.copyto(..., where=)``) are slow in numpy: the
+    branch choice is a gather instead.
+    """
+    m = sl.stop - sl.start
+    pt, w = point[sl], omega[sl]
+    if not (np.isfinite(pt).all() and np.isfinite(w).all() and (q_near is None or np.isfinite(q_near[sl]).all())):
+        return False
+    if q_near is None:
+        c = out.centre  # (4, 1), broadcast over the targets
+    else:
+        c = np.ascontiguousarray(q_near[sl, s.q_cols].T)  # (4, m)
+    x, y, z = s.local((pt[:, 0], pt[:, 1], pt[:, 2]))
+    joints, kappas, r2s = s.kernel(_ARRAY, x, y, z, w, c[0])
+
+    # Every branch's joints, wrapped nearest the centre, straight into their (joint, branch) rows:
+    # the result's branch_q when asked for, else a scratch block.
+    if out.bq is not None:
+        q, flat, first = out.bq[:, :, sl], out.bq.reshape(4, -1), sl.start
+    else:
+        q = np.empty((4, 4, m))
+        flat, first = q.reshape(4, -1), 0
+    stride = flat.shape[1] // 4  # of the branch axis in `flat`
+    scratch = np.empty(m)
     for b in range(4):
-        for j in range(4):
-            q[j, b] = joints[b][j]
+        if b % 2:  # the second elbow shares the reach's θ1
+            q[0, b] = q[0, b - 1]
+        for j in range(b % 2, 4):
+            _wrap_into(joints[b][j], c[j], q[j, b], scratch)
+
     reach = out.reach[:, sl]
     for i in range(2):
-        reach[2 * i] = reach[2 * i + 1] = np.abs(kappas[i]) <= 1.0 + ACOS_TOLERANCE
+        np.less_equal(np.abs(kappas[i]), 1.0 + ACOS_TOLERANCE, out=reach[2 * i])
+        reach[2 * i + 1] = reach[2 * i]
     ok = reach[0] | reach[2]
-    lo, hi = s.lower[:, None, None] - LIMIT_TOLERANCE, s.upper[:, None, None] + LIMIT_TOLERANCE
-    inside = np.all((q >= lo) & (q <= hi), axis=0)  # (branch, m)
+    inside = np.empty((4, m), dtype=bool)  # (branch, target)
+    for b in range(4):
+        row = inside[b]
+        if b % 2:  # θ1 as the other elbow's
+            np.copyto(row, theta1_inside)
+        else:
+            np.greater_equal(q[0, b], s.lower_f[0], out=row)
+            row &= q[0, b] <= s.upper_f[0]
+            theta1_inside = row.copy()
+        for j in range(1, 4):
+            row &= q[j, b] >= s.lower_f[j]
+            row &= q[j, b] <= s.upper_f[j]
     valid = np.logical_and(reach, inside, out=out.valid[:, sl])
     usable = valid if respect_limits else reach
-    pool = np.where(np.any(usable, axis=0), usable, reach)
-    cost = np.where(pool, np.sum((q - c[:, None, :]) ** 2, axis=0), np.inf)
-    best = np.argmin(cost, axis=0)
-    picked = np.take_along_axis(q, best[None, None, :], axis=1)[:, 0]
-    out.chosen[:, sl] = np.where(ok, picked, c)
-    out.branch[sl] = best
-    out.within[sl] = ok & np.take_along_axis(inside, best[None, :], axis=0)[0]
-    dist = np.minimum(s.distance(kappas[0], radii[0]), s.distance(kappas[1], radii[1]))
-    out.distance[sl] = np.where(ok, 0.0, dist)
-    if out.bq is not None:
-        out.bq[:, :, sl] = np.where(reach, q, c[:, None, :])  # no stale values in unreachable branches
+    anyusable = usable[0] | usable[1] | usable[2] | usable[3]
+    pool = usable if anyusable.all() else usable | (reach & ~anyusable)
+
+    # The branch of the pool nearest the centre (squared joint distance); ties go to the
+    # first branch, as with np.argmin. Every wrapped joint lies within π of the centre, so a
+    # cost is at most 4π² and a penalty of _OUT_OF_POOL > 4π² keeps branches outside the pool
+    # behind every branch in it.
+    cost = np.empty((4, m))
+    d = np.empty((3, m))
+    for b in range(4):
+        if not b % 2:  # θ1's term, shared by the two elbows
+            theta1_cost = np.square(q[0, b] - c[0])
+        np.subtract(q[1:, b], c[1:], out=d)
+        np.square(d, out=d)
+        np.add(theta1_cost, d[0], out=cost[b])
+        cost[b] += d[1]
+        cost[b] += d[2]
+    if not pool.all():
+        cost += np.logical_not(pool) * _OUT_OF_POOL
+    best = out.branch[sl]
+    np.less(cost[1], cost[0], out=best, casting="unsafe")
+    low = np.minimum(cost[0], cost[1])
+    for b in (2, 3):
+        better = cost[b] < low
+        np.copyto(best, np.where(better, b, best))
+        np.minimum(low, cost[b], out=low)
+    # Gather the chosen branch's joints and limit flag.
+    pick = best * stride + np.arange(first, first + m)
+    chosen = out.chosen[:, sl]
+    np.take(flat, pick, axis=1, out=chosen, mode="clip")
+    within = out.within[sl]
+    if respect_limits:  # the pool is the valid branches whenever there is one
+        np.copyto(within, anyusable)
+    else:
+        np.take(inside.reshape(-1), best * m + np.arange(m), out=within, mode="clip")
+    if not ok.all():  # unreachable targets: the centre, no branch, their distance outside
+        lost = np.flatnonzero(~ok)
+        best[lost] = 0
+        chosen[:, lost] = c if c.shape[1] == 1 else c[:, lost]
+        within[lost] = False
+        out.distance[sl][lost] = np.minimum(
+            s.distance(kappas[0][lost], r2s[0][lost]), s.distance(kappas[1][lost], r2s[1][lost])
+        )
+    if out.bq is not None:  # no stale values in unreachable branches
+        for i in range(2):
+            if not reach[2 * i].all():
+                miss = np.flatnonzero(~reach[2 * i])
+                for b in (2 * i, 2 * i + 1):
+                    q[:, b, miss] = c if c.shape[1] == 1 else c[:, miss]
+    return True
 
 
 def closed_form_batch(
@@ -362,26 +514,36 @@ def closed_form_batch(
         InvalidInput: wrong shapes or non-finite values.
     """
     s = _solver(hand, finger)
-    p, w = _check_targets(point, omega)
+    # Shapes now; NaN and inf chunk by chunk in the workers (a serial pass over 10^6 targets
+    # would cost as much as a tenth of the solve), raised below before any result is returned.
+    p, w = _check_targets(point, omega, finite=False)
     n = len(w)
-    centre = _centre(hand, s, q_near, n)
-    x_all, y_all, z_all = s.local(p)
     # Stored target-last so that every chunk writes contiguous slices; the result exposes
     # target-first views.
     out = _BatchBuffers(n, branches)
-    centre_t = centre.T  # (4, n)
+    rows = None
+    if q_near is None:
+        out.centre = s.middle_col
+    else:
+        qn = _check_q_near(hand, s, q_near, n, finite=False)
+        if qn.ndim == 2:
+            rows = qn
+        else:
+            out.centre = qn[s.q_idx][:, None]
     chunks = [slice(a, min(n, a + _CHUNK)) for a in range(0, n, _CHUNK)]
 
-    def work(sl: slice) -> None:
-        _solve_chunk(s, sl, x_all, y_all, z_all, w, centre_t, respect_limits, out)
+    def work(sl: slice) -> bool:
+        return _solve_chunk(s, sl, p, w, rows, respect_limits, out)
 
     if len(chunks) > 1 and _WORKERS > 1:
         # numpy releases the GIL inside ufuncs: chunks run in parallel on the cores.
-        with ThreadPoolExecutor(_WORKERS) as pool:
-            list(pool.map(work, chunks))
+        finite = all(list(_thread_pool().map(work, chunks)))
     else:
-        for sl in chunks:
-            work(sl)
+        finite = all([work(sl) for sl in chunks])
+    if not finite:
+        _check_targets(p, w)
+        if rows is not None:
+            _check_q_near(hand, s, rows, n)
     return ClosedFormBatch(
         finger=s.finger.name,
         joint_names=s.finger.joint_names,
@@ -431,18 +593,18 @@ def closed_form(
     if q_near is None:
         centre = s.middle_f
     else:
-        centre = _centre(hand, s, q_near, None).tolist()
-    d = [float(p[i]) - s.base_f[i] for i in range(3)]
-    x, y, z = (a[0] * d[0] + a[1] * d[1] + a[2] * d[2] for a in s.axes_f)
+        centre = _check_q_near(hand, s, q_near, None)[s.q_idx].tolist()
+    x, y, z = s.local(p.tolist())
     solutions: list[FingerSolution] = []
     costs: list[float] = []
     distance = math.inf
-    joints, kappas, radii = s.kernel(_SCALAR, x, y, z, om, centre)
+    joints, kappas, r2s = s.kernel(_SCALAR, x, y, z, om, centre[0])
     for b, (rs, es) in enumerate(BRANCHES):
-        kappa, qb = kappas[b // 2], joints[b]
+        kappa = kappas[b // 2]
         if abs(kappa) > 1.0 + ACOS_TOLERANCE:
-            distance = min(distance, s.distance(kappa, radii[b // 2]))
+            distance = min(distance, s.distance(kappa, r2s[b // 2]))
             continue
+        qb = [_wrap_scalar(v, cv) for v, cv in zip(joints[b], centre, strict=True)]
         inside = all(lo <= v <= hi for v, (lo, hi) in zip(qb, s.limits_f, strict=True))
         solutions.append(FingerSolution(s.finger.name, s.finger.joint_names, np.array(qb), rs, es, inside))
         costs.append(sum((v - cv) ** 2 for v, cv in zip(qb, centre, strict=True)))
