@@ -176,10 +176,12 @@ _SQP_OPTIONS = {
 }
 
 #: An answer that moves some joint by more than this from the previous configuration [rad]
-#: (or a failed one) is re-sought from more starts (module docstring, "Restarts"). Chosen:
-#: twice the median joint move of a 1 mm / 1° step of studies/crossval.py (0.025 rad), below
-#: the smallest move of every disagreement of the single-start NLP there (0.08 rad).
-RESTART_MOVE = 0.05
+#: (or a failed one) is re-sought from more starts (module docstring, "Restarts"). Chosen
+#: between two measurements: the largest joint move of one planner step (1 mm / 1°) in the
+#: paper's four tasks from the paper's start, 0.063 rad (task d), and the smallest move of a
+#: single-start disagreement with the closed form in studies/crossval.py that the fold
+#: measure does not catch, 0.087 rad.
+RESTART_MOVE = 0.08
 
 #: An answer whose :attr:`StepResult.fold_measure` is below this is also re-sought: it lies
 #: near a fold, where the other branch may be nearer even after a small move. Chosen: the 1 %
