@@ -218,6 +218,7 @@ class _Solver:
         self.axes_f = [[float(v) for v in row] for row in self.axes_world]
         self.local_terms = [[(i, a) for i, a in enumerate(row) if a != 0.0] for row in self.axes_f]
         self.q_idx = list(finger.q_indices)
+        self.nq = hand.nq
         # The finger's columns of q: a slice when they are consecutive (a view, not a copy).
         i0 = self.q_idx[0]
         self.q_cols = slice(i0, i0 + 4) if self.q_idx == list(range(i0, i0 + 4)) else self.q_idx
@@ -308,11 +309,19 @@ _SOLVERS: weakref.WeakKeyDictionary[Hand, dict[str, _Solver]] = weakref.WeakKeyD
 
 
 def _solver(hand: Hand, finger: str | Finger) -> _Solver:
-    f = hand.finger(finger)
-    per_hand = _SOLVERS.setdefault(hand, {})
-    if f.name not in per_hand:
-        per_hand[f.name] = _Solver(hand, f)
-    return per_hand[f.name]
+    per_hand = _SOLVERS.get(hand)
+    if per_hand is None:
+        per_hand = _SOLVERS.setdefault(hand, {})
+    solver = per_hand.get(finger.name if isinstance(finger, Finger) else finger)
+    if solver is None:
+        f = hand.finger(finger)  # raises FrameNotFound for an unknown name
+        solver = per_hand[f.name] = _Solver(hand, f)
+    return solver
+
+
+def _finite(values: list[float]) -> bool:
+    """Whether every value is finite: their sum is, unless it overflowed (then one by one)."""
+    return math.isfinite(sum(values)) or all(map(math.isfinite, values))
 
 
 def _check_targets(point: object, omega: object, *, finite: bool = True) -> tuple[np.ndarray, np.ndarray]:
@@ -588,26 +597,37 @@ def closed_form(
     if p.shape != (3,):
         raise InvalidInput(f"point: expected shape (3,), got {p.shape}; use closed_form_batch for (N, 3)")
     om = float(omega)
-    if not (math.isfinite(om) and np.isfinite(p).all()):
-        raise InvalidInput(f"point, omega: expected finite values, got {p.tolist()} and {om}")
+    target = p.tolist()
+    if not (math.isfinite(om) and _finite(target)):
+        raise InvalidInput(f"point, omega: expected finite values, got {target} and {om}")
     if q_near is None:
         centre = s.middle_f
     else:
-        centre = _check_q_near(hand, s, q_near, None)[s.q_idx].tolist()
-    x, y, z = s.local(p.tolist())
+        qn = q_near if isinstance(q_near, np.ndarray) and q_near.dtype == np.float64 else np.asarray(q_near, dtype=float)
+        if qn.shape != (s.nq,) or not _finite(qn.tolist()):
+            _check_q_near(hand, s, qn, None)  # raises the documented InvalidInput
+        centre = qn[s.q_cols].tolist()
+    x, y, z = s.local(target)
     solutions: list[FingerSolution] = []
     costs: list[float] = []
     distance = math.inf
     joints, kappas, r2s = s.kernel(_SCALAR, x, y, z, om, centre[0])
+    c0, c1, c2, c3 = centre
+    (lo0, hi0), (lo1, hi1), (lo2, hi2), (lo3, hi3) = s.limits_f
+    remainder = math.remainder
     for b, (rs, es) in enumerate(BRANCHES):
         kappa = kappas[b // 2]
         if abs(kappa) > 1.0 + ACOS_TOLERANCE:
             distance = min(distance, s.distance(kappa, r2s[b // 2]))
             continue
-        qb = [_wrap_scalar(v, cv) for v, cv in zip(joints[b], centre, strict=True)]
-        inside = all(lo <= v <= hi for v, (lo, hi) in zip(qb, s.limits_f, strict=True))
+        # Each angle's 2π-representative nearest the centre (as _wrap_scalar, inlined).
+        t0, t1, t2, t3 = joints[b]
+        d0, d1, d2, d3 = (remainder(t0 - c0, _TWO_PI), remainder(t1 - c1, _TWO_PI),
+                          remainder(t2 - c2, _TWO_PI), remainder(t3 - c3, _TWO_PI))
+        qb = [c0 + d0, c1 + d1, c2 + d2, c3 + d3]
+        inside = lo0 <= qb[0] <= hi0 and lo1 <= qb[1] <= hi1 and lo2 <= qb[2] <= hi2 and lo3 <= qb[3] <= hi3
         solutions.append(FingerSolution(s.finger.name, s.finger.joint_names, np.array(qb), rs, es, inside))
-        costs.append(sum((v - cv) ** 2 for v, cv in zip(qb, centre, strict=True)))
+        costs.append((qb[0] - c0) ** 2 + (qb[1] - c1) ** 2 + (qb[2] - c2) ** 2 + (qb[3] - c3) ** 2)
     if not solutions:
         raise UnreachableTarget(s.finger.name, p, distance, f"distal angle {om:.6f} rad")
     pool = [i for i, sol in enumerate(solutions) if sol.within_limits or not respect_limits]
