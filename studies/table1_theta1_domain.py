@@ -30,6 +30,7 @@ from pathlib import Path
 from graspopt.calibration import calibrate_friction, half_width
 from graspopt.continuation import continuation_domain
 from graspopt.domain import analytic_domain
+from graspopt.errors import InvalidInput
 from graspopt.grasp import initial_grasp
 from graspopt.hand import load_hand
 from graspopt.hands import PROTOTYPE
@@ -79,10 +80,20 @@ def run(names: list[str], calibrate: bool, tolerance_deg: float) -> list[dict]:
         }
         if calibrate:
             measured = tuple(math.radians(v) for v in TABLE_II_THETA1_DOMAIN_DEG[name])
-            cal = calibrate_friction(hand, grasp, contact, measured, method="continuation", tolerance=tol)
-            row["mu_calibrated_to_table2"] = cal.friction_coefficient
-            row["continuation_half_width_at_calibrated_mu_deg"] = math.degrees(cal.predicted_half_width)
-            row["analytic_main_at_calibrated_mu_deg"] = _deg(analytic_domain(hand, grasp, cal.contact, "A").main)
+            by_formula = calibrate_friction(hand, grasp, contact, measured, method="analytic", tolerance=tol)
+            row["mu_formula_table2"] = by_formula.friction_coefficient
+            row["continuation_main_at_formula_table2_mu_deg"] = _deg(
+                continuation_domain(hand, grasp, by_formula.contact, "A", tolerance=tol, include_sub=False).main
+            )
+            try:
+                cal = calibrate_friction(hand, grasp, contact, measured, method="continuation", tolerance=tol)
+            except InvalidInput as exc:  # the measurement lies beyond what any mu gives
+                row["mu_calibrated_to_table2"] = None
+                row["calibration_note"] = str(exc)
+            else:
+                row["mu_calibrated_to_table2"] = cal.friction_coefficient
+                row["continuation_half_width_at_calibrated_mu_deg"] = math.degrees(cal.predicted_half_width)
+                row["analytic_main_at_calibrated_mu_deg"] = _deg(analytic_domain(hand, grasp, cal.contact, "A").main)
         rows.append(row)
     return rows
 
@@ -106,12 +117,30 @@ def main(argv: list[str] | None = None) -> int:
             for r in rows]
     text = "θ1 domain of finger A [deg] (mu fitted to Table I with the formula)\n\n" + table(headers, body)
     if "mu_calibrated_to_table2" in rows[0]:
-        cal = [[r["material"], f"{r['mu']:.4f}", f"{r['mu_calibrated_to_table2']:.4f}",
-                f"{half_width(r['paper_table2_deg']):.2f}", f"{r['continuation_half_width_at_calibrated_mu_deg']:.2f}",
-                _fmt(r["analytic_main_at_calibrated_mu_deg"]), _fmt(r["paper_table1_deg"])] for r in rows]
+        cal = []
+        for r in rows:
+            ok = r["mu_calibrated_to_table2"] is not None
+            cal.append([
+                r["material"], f"{r['mu']:.4f}", f"{r['mu_calibrated_to_table2']:.4f}" if ok else "none",
+                f"{half_width(r['paper_table2_deg']):.2f}",
+                f"{r['continuation_half_width_at_calibrated_mu_deg']:.2f}" if ok else "-",
+                _fmt(r["analytic_main_at_calibrated_mu_deg"]) if ok else "-", _fmt(r["paper_table1_deg"]),
+            ])
+        text += "\n\nmu calibrated to Table II with the formula (graspopt.calibration.calibrate_friction)\n\n" + table(
+            ["material", "mu (Table I, formula)", "mu (Table II, formula)", "paper Table II",
+             "continuation main at that mu"],
+            [[r["material"], f"{r['mu']:.4f}", f"{r['mu_formula_table2']:.4f}", _fmt(r["paper_table2_deg"]),
+              _fmt(r["continuation_main_at_formula_table2_mu_deg"])] for r in rows])
         text += "\n\nmu calibrated to Table II by continuation\n\n" + table(
             ["material", "mu (Table I, formula)", "mu (Table II, continuation)", "Table II half-width",
              "continuation at calibrated mu", "formula at calibrated mu", "paper Table I"], cal)
+        notes = [f"- {r['material']}: {r['calibration_note']}" for r in rows if r.get("calibration_note")]
+        if notes:
+            text += "\n\n" + "\n".join(notes)
+    ceiling = math.degrees(math.asin(0.035 / PROTOTYPE.base_radius))
+    text += (f"\n\nGeometry: finger A's plane, turned by θ1 about A's yaw axis {1e3 * PROTOTYPE.base_radius:.0f} mm from "
+             f"the sphere's centre, misses the 35 mm-radius sphere beyond asin(35/{1e3 * PROTOTYPE.base_radius:.0f}) = "
+             f"{ceiling:.2f} deg: no contact on the object exists there, whatever mu.")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "table1.md").write_text(text + "\n")

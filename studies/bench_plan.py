@@ -1,0 +1,99 @@
+"""Benchmark: planning the paper's tasks, and one θ1-continuation boundary.
+
+- wall time to plan every paper task (4 tasks × 2 objects × 3 materials) with the closed form
+  and with CasADi (initial grasps computed once per object, outside the timing);
+- the median time of one θ1-continuation boundary at 0.01° (finger A, upper end, main
+  domain), with IPOPT and with SQP re-solves;
+- baseline in the same process: one Pinocchio forward-kinematics pass per planned step and
+  finger (what merely *checking* the plans costs), so the ratio holds on a noisy machine.
+
+Goals (issue 5 §5): all tasks <= 1 s with the closed form, <= 5 s with CasADi; one boundary
+<= 20 ms.
+
+    python studies/bench_plan.py [--repeat 3] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+
+import pinocchio as pin
+
+from graspopt.continuation import _Tracker, continuation_boundary
+from graspopt.grasp import initial_grasp
+from graspopt.hand import load_hand
+from graspopt.materials import materials, resolve_contact
+from graspopt.tasks import PAPER_OBJECTS, TASKS, run_task
+
+
+def _plan_all(hand, grasps, solver: str) -> tuple[float, int, bool]:  # noqa: ANN001
+    names = [m.name for m in materials()][:3]
+    t0 = time.perf_counter()
+    results = [run_task(hand, t, o, m, solver=solver, grasp=grasps[o]) for t in TASKS for o in PAPER_OBJECTS for m in names]
+    elapsed = time.perf_counter() - t0
+    return elapsed, sum(len(r.plan.steps) for r in results), all(r.plan.ok for r in results)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3, help="repetitions; the best is reported")
+    parser.add_argument("--boundaries", type=int, default=5, help="continuation boundaries timed per solver")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args(argv)
+
+    hand = load_hand("prototype")
+    grasps = {o: initial_grasp(hand, obj) for o, obj in PAPER_OBJECTS.items()}
+    cf = [_plan_all(hand, grasps, "closed-form") for _ in range(args.repeat)]
+    nl = [_plan_all(hand, grasps, "casadi") for _ in range(max(1, args.repeat - 1))]
+    steps = cf[0][1]
+
+    # Baseline: one Pinocchio FK pass per planned step (both fingers), same process.
+    data = hand.model.createData()
+    q = grasps["sphere"].q
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        pin.framesForwardKinematics(hand.model, data, q)
+    fk_s = time.perf_counter() - t0
+
+    boundary_ms = {}
+    boundary_angle = {}
+    contact = resolve_contact("ecoflex-00-30")
+    for solver in ("ipopt", "sqp"):
+        tracker = _Tracker(hand, grasps["sphere"], contact, "A", "B", solver)
+        times = []
+        for _ in range(args.boundaries):
+            t0 = time.perf_counter()
+            b = continuation_boundary(tracker, 1, lambda holding: bool(holding.any()))
+            times.append(time.perf_counter() - t0)
+        boundary_ms[solver] = 1e3 * statistics.median(times)
+        boundary_angle[solver] = b.angle
+
+    summary = {
+        "tasks_closed_form_s": min(t for t, _, _ in cf),
+        "tasks_casadi_s": min(t for t, _, _ in nl),
+        "tasks_all_ok_closed_form": all(ok for _, _, ok in cf),
+        "tasks_all_ok_casadi": all(ok for _, _, ok in nl),
+        "planned_steps": steps,
+        "baseline_fk_per_step_s": fk_s,
+        "continuation_boundary_ms": min(boundary_ms.values()),
+        "continuation_boundary_ms_ipopt": boundary_ms["ipopt"],
+        "continuation_boundary_ms_sqp": boundary_ms["sqp"],
+        "boundary_deg": {k: v * 180 / 3.141592653589793 for k, v in boundary_angle.items()},
+    }
+    print(f"24 paper tasks ({steps} steps): closed form {summary['tasks_closed_form_s']:.3f} s (goal <= 1 s), "
+          f"CasADi {summary['tasks_casadi_s']:.3f} s (goal <= 5 s)")
+    print(f"baseline: one Pinocchio FK pass per step = {fk_s * 1e3:.2f} ms "
+          f"(closed form / baseline = {summary['tasks_closed_form_s'] / fk_s:.0f}x)")
+    print(f"one continuation boundary at 0.01 deg: IPOPT {boundary_ms['ipopt']:.1f} ms, SQP {boundary_ms['sqp']:.1f} ms "
+          "(goal <= 20 ms)")
+    if args.json:
+        print(json.dumps(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

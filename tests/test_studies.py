@@ -1,0 +1,52 @@
+"""Smoke runs of the planner-side studies at small sizes, so that none can rot."""
+
+from __future__ import annotations
+
+import json
+import runpy
+import sys
+from pathlib import Path
+
+import pytest
+
+STUDIES = Path(__file__).resolve().parents[1] / "studies"
+
+
+def run_study(name: str, args: list[str], capsys) -> tuple[int, str]:  # noqa: ANN001
+    argv = sys.argv
+    sys.argv = [name, *args]
+    try:
+        with pytest.raises(SystemExit) as done:
+            runpy.run_path(str(STUDIES / name), run_name="__main__")
+    finally:
+        sys.argv = argv
+    return int(done.value.code or 0), capsys.readouterr().out
+
+
+def test_fig10_tasks_meets_the_targets(tmp_path, capsys) -> None:
+    code, out = run_study("fig10_tasks.py", ["--out", str(tmp_path), "--task", "c", "--object", "cube",
+                                            "--material", "ecoflex-00-30", "--json"], capsys)
+    summary = json.loads(out.strip().splitlines()[-1])
+    assert code == 0 and summary["ok"] == summary["n"] == 1
+    assert summary["max_translation_error_m"] <= 1e-9 and summary["max_rotation_error_rad"] <= 1e-9
+    assert (tmp_path / "table3.md").exists() and (tmp_path / "table3.csv").exists()
+    assert (tmp_path / "task_c_cube_ecoflex-00-30.png").stat().st_size > 0
+
+
+def test_table1_reports_both_methods(tmp_path, capsys) -> None:
+    code, out = run_study("table1_theta1_domain.py", ["--out", str(tmp_path), "--material", "dragon-skin-30",
+                                                     "--tolerance", "0.1", "--no-calibration", "--json"], capsys)
+    rows = json.loads(out.strip().splitlines()[-1])["rows"]
+    assert code == 0 and len(rows) == 1
+    r = rows[0]
+    assert r["analytic_main_deg"] == pytest.approx([-32.0, 32.0], abs=1e-9)  # mu fitted to Table I
+    assert 0 < r["continuation_main_deg"][1] < r["analytic_main_deg"][1]
+    assert (tmp_path / "table1.md").read_text().count("dragon-skin-30") >= 1
+
+
+def test_bench_plan_prints_its_figures(capsys) -> None:
+    code, out = run_study("bench_plan.py", ["--repeat", "1", "--boundaries", "1", "--json"], capsys)
+    summary = json.loads(out.strip().splitlines()[-1])
+    assert code == 0 and summary["tasks_all_ok_closed_form"] and summary["tasks_all_ok_casadi"]
+    for key in ("tasks_closed_form_s", "tasks_casadi_s", "continuation_boundary_ms"):
+        assert summary[key] > 0
