@@ -3,8 +3,10 @@
 Prints, for one finger (default: the prototype's finger A):
 
 - ns per finger-solution of ``closed_form_batch`` on a batch of ``--n`` reachable targets
-  (default 10^6), with every branch returned (``branches=True``) and the branch nearest a
-  per-target ``q_near`` chosen: the planner's use;
+  (default 10^6), each solved on all four branches (θ1 × elbow), checked against the joint
+  limits, and the branch nearest a per-target ``q_near`` chosen: the planner's use
+  (``batch_ns_per_solution``); and the same with every branch's joints returned as well
+  (``branches=True``, 128 more bytes of output a target: ``batch_ns_per_solution_with_branch_q``);
 - µs per single ``closed_form`` call with ``q_near``;
 - µs per solution of a Pinocchio iterative IK baseline on ``--n-iterative`` of the same
   targets: damped least squares on the contact frame with the 4-D task (contact position,
@@ -168,9 +170,13 @@ def run(args: argparse.Namespace) -> dict[str, object]:
     result = {}
 
     def batch() -> None:
-        result["out"] = closed_form_batch(hand, finger, P, W, q_near=Q, branches=True)
+        result["out"] = closed_form_batch(hand, finger, P, W, q_near=Q)
+
+    def batch_with_branch_q() -> None:
+        closed_form_batch(hand, finger, P, W, q_near=Q, branches=True)
 
     t_batch = best_time(batch, args.repeat)
+    t_batch_bq = best_time(batch_with_branch_q, args.repeat)
     out = result["out"]
     reachable = float(np.mean(out.reachable))
     recovered = float(np.max(np.abs(out.q - Q[:, list(hand.finger(finger).q_indices)])))
@@ -206,6 +212,7 @@ def run(args: argparse.Namespace) -> dict[str, object]:
         "seed": args.seed,
         "repeat": args.repeat,
         "batch_ns_per_solution": batch_ns,
+        "batch_ns_per_solution_with_branch_q": t_batch_bq / args.n * 1e9,
         "batch_reachable_fraction": reachable,
         "batch_max_joint_error_rad": recovered,
         "single_call_us": single_us,
@@ -226,7 +233,8 @@ def run(args: argparse.Namespace) -> dict[str, object]:
 
 def table(fig: dict[str, object]) -> str:
     rows = [
-        (f"batch, {fig['n']:,} targets (all branches + nearest)", f"{fig['batch_ns_per_solution']:.1f} ns / solution"),
+        (f"batch, {fig['n']:,} targets (4 branches, limits, nearest)", f"{fig['batch_ns_per_solution']:.1f} ns / solution"),
+        ("  same, every branch's joints returned", f"{fig['batch_ns_per_solution_with_branch_q']:.1f} ns / solution"),
         ("  reachable / max joint error", f"{100 * fig['batch_reachable_fraction']:.1f} % / {fig['batch_max_joint_error_rad']:.1e} rad"),
         (f"single call with q_near ({fig['n_single']} calls)", f"{fig['single_call_us']:.2f} us / call"),
         (f"iterative DLS IK, Pinocchio ({fig['n_iterative']} targets)", f"{fig['iterative_ik_us_per_solution']:.1f} us / solution"),

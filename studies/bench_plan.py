@@ -33,7 +33,9 @@ from graspopt.tasks import PAPER_OBJECTS, TASKS, run_task
 def _plan_all(hand, grasps, solver: str) -> tuple[float, int, bool]:  # noqa: ANN001
     names = [m.name for m in materials()][:3]
     t0 = time.perf_counter()
-    results = [run_task(hand, t, o, m, solver=solver, grasp=grasps[o]) for t in TASKS for o in PAPER_OBJECTS for m in names]
+    results = [
+        run_task(hand, t, o, m, solver=solver, grasp=grasps[o]) for t in TASKS for o in PAPER_OBJECTS for m in names
+    ]
     elapsed = time.perf_counter() - t0
     return elapsed, sum(len(r.plan.steps) for r in results), all(r.plan.ok for r in results)
 
@@ -84,12 +86,18 @@ def main(argv: list[str] | None = None) -> int:
         "continuation_boundary_ms_sqp": boundary_ms["sqp"],
         "boundary_deg": {k: v * 180 / 3.141592653589793 for k, v in boundary_angle.items()},
     }
-    print(f"24 paper tasks ({steps} steps): closed form {summary['tasks_closed_form_s']:.3f} s (goal <= 1 s), "
-          f"CasADi {summary['tasks_casadi_s']:.3f} s (goal <= 5 s)")
-    print(f"baseline: one Pinocchio FK pass per step = {fk_s * 1e3:.2f} ms "
-          f"(closed form / baseline = {summary['tasks_closed_form_s'] / fk_s:.0f}x)")
-    print(f"one continuation boundary at 0.01 deg: IPOPT {boundary_ms['ipopt']:.1f} ms, SQP {boundary_ms['sqp']:.1f} ms "
-          "(goal <= 20 ms)")
+    print(
+        f"24 paper tasks ({steps} steps): closed form {summary['tasks_closed_form_s']:.3f} s (goal <= 1 s), "
+        f"CasADi {summary['tasks_casadi_s']:.3f} s (goal <= 5 s)"
+    )
+    print(
+        f"baseline: one Pinocchio FK pass per step = {fk_s * 1e3:.2f} ms "
+        f"(closed form / baseline = {summary['tasks_closed_form_s'] / fk_s:.0f}x)"
+    )
+    print(
+        f"one continuation boundary at 0.01 deg: IPOPT {boundary_ms['ipopt']:.1f} ms, SQP {boundary_ms['sqp']:.1f} ms "
+        "(goal <= 20 ms)"
+    )
     if args.json:
         print(json.dumps(summary))
     return 0

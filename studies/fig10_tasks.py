@@ -38,7 +38,9 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     hand = load_hand("prototype")
-    results = [run_task(hand, t, o, m, solver=args.solver) for t in args.task for o in args.object for m in args.material]
+    results = [
+        run_task(hand, t, o, m, solver=args.solver) for t in args.task for o in args.object for m in args.material
+    ]
     rows = task_rows(results)
     if not args.no_plots:
         from graspopt.plots import plot_task
@@ -49,16 +51,56 @@ def main(argv: list[str] | None = None) -> int:
     (out / "table3.md").write_text(text + "\n")
     with open(out / "table3.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["task", "object", "material", "status", "t_cmd_x_m", "t_cmd_z_m", "r_cmd_y_rad",
-                    "t_plan_x_m", "t_plan_z_m", "r_plan_y_rad", "max_contact_error_m", "max_beta_error_rad",
-                    "holds_throughout", "final_margin_rad", "seconds"])
+        w.writerow(
+            [
+                "task",
+                "object",
+                "material",
+                "status",
+                "t_cmd_x_m",
+                "t_cmd_z_m",
+                "r_cmd_y_rad",
+                "t_plan_x_m",
+                "t_plan_z_m",
+                "r_plan_y_rad",
+                "max_contact_error_m",
+                "max_beta_error_rad",
+                "holds_throughout",
+                "final_margin_rad",
+                "seconds",
+            ]
+        )
         for r in rows:
             c, p = r["commanded"], r["planned"] or {"translation": [np.nan] * 3, "rotation_vector": [np.nan] * 3}
-            w.writerow([r["task"], r["object"], r["material"], r["status"], c["translation"][0], c["translation"][2],
-                        c["rotation_vector"][1], p["translation"][0], p["translation"][2], p["rotation_vector"][1],
-                        r["max_contact_error"], r["max_beta_error"], r["holds_throughout"], r["final_margin"], r["seconds"]])
-    errors_t = [np.max(np.abs(np.subtract(r["planned"]["translation"], r["commanded"]["translation"]))) for r in rows if r["planned"]]
-    errors_r = [np.max(np.abs(np.subtract(r["planned"]["rotation_vector"], r["commanded"]["rotation_vector"]))) for r in rows if r["planned"]]
+            w.writerow(
+                [
+                    r["task"],
+                    r["object"],
+                    r["material"],
+                    r["status"],
+                    c["translation"][0],
+                    c["translation"][2],
+                    c["rotation_vector"][1],
+                    p["translation"][0],
+                    p["translation"][2],
+                    p["rotation_vector"][1],
+                    r["max_contact_error"],
+                    r["max_beta_error"],
+                    r["holds_throughout"],
+                    r["final_margin"],
+                    r["seconds"],
+                ]
+            )
+    errors_t = [
+        np.max(np.abs(np.subtract(r["planned"]["translation"], r["commanded"]["translation"])))
+        for r in rows
+        if r["planned"]
+    ]
+    errors_r = [
+        np.max(np.abs(np.subtract(r["planned"]["rotation_vector"], r["commanded"]["rotation_vector"])))
+        for r in rows
+        if r["planned"]
+    ]
     summary = {
         "n": len(rows),
         "ok": sum(r["status"] == "ok" for r in rows),
@@ -70,9 +112,11 @@ def main(argv: list[str] | None = None) -> int:
         "out": str(out.resolve()),
     }
     print(text)
-    print(f"\n{summary['ok']}/{summary['n']} plans ok; max error to target {summary['max_translation_error_m']:.2e} m, "
-          f"{summary['max_rotation_error_rad']:.2e} rad; contacts {summary['max_contact_error_m']:.2e} m; "
-          f"beta {summary['max_beta_error_rad']:.2e} rad; equilibrium held throughout: {summary['all_hold']}")
+    print(
+        f"\n{summary['ok']}/{summary['n']} plans ok; max error to target {summary['max_translation_error_m']:.2e} m, "
+        f"{summary['max_rotation_error_rad']:.2e} rad; contacts {summary['max_contact_error_m']:.2e} m; "
+        f"beta {summary['max_beta_error_rad']:.2e} rad; equilibrium held throughout: {summary['all_hold']}"
+    )
     if args.json:
         print(json.dumps(summary))
     return 0 if summary["ok"] == summary["n"] else 1

@@ -108,39 +108,87 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     rows = run(args.material, not args.no_calibration, args.tolerance)
 
-    headers = ["material", "mu", "paper Table I", "paper Table II", "analytic main", "analytic sub",
-               "continuation main", "continuation sub", "on-axis: analytic / continuation main"]
-    body = [[r["material"], f"{r['mu']:.4f}", _fmt(r["paper_table1_deg"]), _fmt(r["paper_table2_deg"]),
-             _fmt(r["analytic_main_deg"]), _fmt(r["analytic_sub_deg"]), _fmt(r["continuation_main_deg"]),
-             _fmt(r["continuation_sub_deg"]),
-             f"{half_width(r['on_axis_analytic_main_deg']):.2f} / {half_width(r['on_axis_continuation_main_deg']):.2f}"]
-            for r in rows]
+    headers = [
+        "material",
+        "mu",
+        "paper Table I",
+        "paper Table II",
+        "analytic main",
+        "analytic sub",
+        "continuation main",
+        "continuation sub",
+        "on-axis: analytic / continuation main",
+    ]
+    body = [
+        [
+            r["material"],
+            f"{r['mu']:.4f}",
+            _fmt(r["paper_table1_deg"]),
+            _fmt(r["paper_table2_deg"]),
+            _fmt(r["analytic_main_deg"]),
+            _fmt(r["analytic_sub_deg"]),
+            _fmt(r["continuation_main_deg"]),
+            _fmt(r["continuation_sub_deg"]),
+            f"{half_width(r['on_axis_analytic_main_deg']):.2f} / {half_width(r['on_axis_continuation_main_deg']):.2f}",
+        ]
+        for r in rows
+    ]
     text = "θ1 domain of finger A [deg] (mu fitted to Table I with the formula)\n\n" + table(headers, body)
     if "mu_calibrated_to_table2" in rows[0]:
         cal = []
         for r in rows:
             ok = r["mu_calibrated_to_table2"] is not None
-            cal.append([
-                r["material"], f"{r['mu']:.4f}", f"{r['mu_calibrated_to_table2']:.4f}" if ok else "none",
-                f"{half_width(r['paper_table2_deg']):.2f}",
-                f"{r['continuation_half_width_at_calibrated_mu_deg']:.2f}" if ok else "-",
-                _fmt(r["analytic_main_at_calibrated_mu_deg"]) if ok else "-", _fmt(r["paper_table1_deg"]),
-            ])
+            cal.append(
+                [
+                    r["material"],
+                    f"{r['mu']:.4f}",
+                    f"{r['mu_calibrated_to_table2']:.4f}" if ok else "none",
+                    f"{half_width(r['paper_table2_deg']):.2f}",
+                    f"{r['continuation_half_width_at_calibrated_mu_deg']:.2f}" if ok else "-",
+                    _fmt(r["analytic_main_at_calibrated_mu_deg"]) if ok else "-",
+                    _fmt(r["paper_table1_deg"]),
+                ]
+            )
         text += "\n\nmu calibrated to Table II with the formula (graspopt.calibration.calibrate_friction)\n\n" + table(
-            ["material", "mu (Table I, formula)", "mu (Table II, formula)", "paper Table II",
-             "continuation main at that mu"],
-            [[r["material"], f"{r['mu']:.4f}", f"{r['mu_formula_table2']:.4f}", _fmt(r["paper_table2_deg"]),
-              _fmt(r["continuation_main_at_formula_table2_mu_deg"])] for r in rows])
+            [
+                "material",
+                "mu (Table I, formula)",
+                "mu (Table II, formula)",
+                "paper Table II",
+                "continuation main at that mu",
+            ],
+            [
+                [
+                    r["material"],
+                    f"{r['mu']:.4f}",
+                    f"{r['mu_formula_table2']:.4f}",
+                    _fmt(r["paper_table2_deg"]),
+                    _fmt(r["continuation_main_at_formula_table2_mu_deg"]),
+                ]
+                for r in rows
+            ],
+        )
         text += "\n\nmu calibrated to Table II by continuation\n\n" + table(
-            ["material", "mu (Table I, formula)", "mu (Table II, continuation)", "Table II half-width",
-             "continuation at calibrated mu", "formula at calibrated mu", "paper Table I"], cal)
+            [
+                "material",
+                "mu (Table I, formula)",
+                "mu (Table II, continuation)",
+                "Table II half-width",
+                "continuation at calibrated mu",
+                "formula at calibrated mu",
+                "paper Table I",
+            ],
+            cal,
+        )
         notes = [f"- {r['material']}: {r['calibration_note']}" for r in rows if r.get("calibration_note")]
         if notes:
             text += "\n\n" + "\n".join(notes)
     ceiling = math.degrees(math.asin(0.035 / PROTOTYPE.base_radius))
-    text += (f"\n\nGeometry: finger A's plane, turned by θ1 about A's yaw axis {1e3 * PROTOTYPE.base_radius:.0f} mm from "
-             f"the sphere's centre, misses the 35 mm-radius sphere beyond asin(35/{1e3 * PROTOTYPE.base_radius:.0f}) = "
-             f"{ceiling:.2f} deg: no contact on the object exists there, whatever mu.")
+    text += (
+        f"\n\nGeometry: finger A's plane, turned by θ1 about A's yaw axis {1e3 * PROTOTYPE.base_radius:.0f} mm from "
+        f"the sphere's centre, misses the 35 mm-radius sphere beyond asin(35/{1e3 * PROTOTYPE.base_radius:.0f}) = "
+        f"{ceiling:.2f} deg: no contact on the object exists there, whatever mu."
+    )
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "table1.md").write_text(text + "\n")

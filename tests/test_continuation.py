@@ -110,7 +110,9 @@ def test_calibration_recovers_a_known_mu(prototype) -> None:
     cal = calibrate_friction(hand, grasp, contact, measured, method="continuation")
     assert cal.friction_coefficient == pytest.approx(0.42, abs=2e-3)
     assert cal.predicted_half_width == pytest.approx(half_width(measured), abs=TOL)
-    by_formula = calibrate_friction(hand, grasp, contact, analytic_domain(hand, grasp, truth, "A").main, method="analytic")
+    by_formula = calibrate_friction(
+        hand, grasp, contact, analytic_domain(hand, grasp, truth, "A").main, method="analytic"
+    )
     assert by_formula.friction_coefficient == pytest.approx(0.42, abs=1e-3)
 
 

@@ -24,8 +24,11 @@ def run_study(name: str, args: list[str], capsys) -> tuple[int, str]:  # noqa: A
 
 
 def test_fig10_tasks_meets_the_targets(tmp_path, capsys) -> None:
-    code, out = run_study("fig10_tasks.py", ["--out", str(tmp_path), "--task", "c", "--object", "cube",
-                                            "--material", "ecoflex-00-30", "--json"], capsys)
+    code, out = run_study(
+        "fig10_tasks.py",
+        ["--out", str(tmp_path), "--task", "c", "--object", "cube", "--material", "ecoflex-00-30", "--json"],
+        capsys,
+    )
     summary = json.loads(out.strip().splitlines()[-1])
     assert code == 0 and summary["ok"] == summary["n"] == 1
     assert summary["max_translation_error_m"] <= 1e-9 and summary["max_rotation_error_rad"] <= 1e-9
@@ -34,8 +37,11 @@ def test_fig10_tasks_meets_the_targets(tmp_path, capsys) -> None:
 
 
 def test_table1_reports_both_methods(tmp_path, capsys) -> None:
-    code, out = run_study("table1_theta1_domain.py", ["--out", str(tmp_path), "--material", "dragon-skin-30",
-                                                     "--tolerance", "0.1", "--no-calibration", "--json"], capsys)
+    code, out = run_study(
+        "table1_theta1_domain.py",
+        ["--out", str(tmp_path), "--material", "dragon-skin-30", "--tolerance", "0.1", "--no-calibration", "--json"],
+        capsys,
+    )
     rows = json.loads(out.strip().splitlines()[-1])["rows"]
     assert code == 0 and len(rows) == 1
     r = rows[0]
