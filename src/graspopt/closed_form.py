@@ -356,8 +356,19 @@ def _check_q_near(hand: Hand, s: _Solver, q_near: object, n: int | None, *, fini
 
 #: Targets solved per pass of the batch solver: small enough that its arrays stay in cache.
 _CHUNK = 12288
-#: Threads the batch solver spreads its chunks over.
-_WORKERS = max(1, min(4, os.cpu_count() or 1))
+def _usable_cpus() -> int:
+    """Logical CPUs this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+#: Threads the batch solver spreads its chunks over: one per physical core, taking two
+#: hardware threads per core as on most x86 machines. The kernel is SIMD-bound numpy code,
+#: which gains nothing from a core's second hardware thread: on the 2-vCPU benchmark machine
+#: two threads were 12 % slower than one (studies/bench_closed_form.py).
+_WORKERS = max(1, min(4, _usable_cpus() // 2))
 _POOL: ThreadPoolExecutor | None = None
 _POOL_LOCK = threading.Lock()
 
