@@ -9,6 +9,7 @@ from the module's own reading of the model.
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import json
 import math
 import runpy
@@ -232,8 +233,10 @@ def test_batch_without_branch_arrays_and_empty_batch() -> None:
     assert empty.q.shape == (0, 4) and empty.reachable.shape == (0,)
 
 
-def test_large_batch_uses_several_chunks_and_agrees_with_small_ones() -> None:
-    """More targets than one chunk (threads): same answers as solving them in small pieces."""
+@pytest.mark.parametrize("workers", [1, 2])
+def test_large_batch_uses_several_chunks_and_agrees_with_small_ones(workers: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    """More targets than one chunk, serial or on threads: the answers of small pieces."""
+    monkeypatch.setattr(importlib.import_module("graspopt.closed_form"), "_WORKERS", workers)
     hand = hand_of("allegro-right")
     rng = np.random.default_rng(7)
     qs, C, W, _ = target_rows(hand, hand.finger("ring"), 300, rng)
@@ -568,6 +571,24 @@ def test_bad_targets() -> None:
         closed_form_batch(hand, "A", np.zeros((4, 3)), np.zeros(3))
     with pytest.raises(InvalidInput, match=r"expected finite values, got NaN or inf"):
         closed_form_batch(hand, "A", np.full((4, 3), np.nan), np.zeros(4))
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_nan_deep_in_a_large_batch(workers: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The NaN checks run chunk by chunk; a bad value in a late chunk still raises, naming it."""
+    monkeypatch.setattr(importlib.import_module("graspopt.closed_form"), "_WORKERS", workers)
+    hand = hand_of("prototype")
+    n = 50_000
+    C = np.tile([0.0, 0.0, 0.1], (n, 1))
+    W = np.ones(n)
+    Q = np.tile(hand.neutral(), (n, 1))
+    W[-3] = np.inf
+    with pytest.raises(InvalidInput, match=r"point, omega: expected finite values, got NaN or inf"):
+        closed_form_batch(hand, "A", C, W, q_near=Q)
+    W[-3] = 1.0
+    Q[-7, 6] = np.nan  # finger B's joint: still the whole configuration is checked
+    with pytest.raises(InvalidInput, match=r"q: expected finite values, got nan at index \(49993, 6\)"):
+        closed_form_batch(hand, "A", C, W, q_near=Q)
 
 
 def test_results_are_frozen() -> None:
