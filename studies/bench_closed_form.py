@@ -142,7 +142,9 @@ class DampedLeastSquaresIK:
                     return q, it, False
         return q, IK_MAX_ITERATIONS, False
 
-    def solve(self, q0: np.ndarray, point: np.ndarray, omega: float, rng: np.random.Generator) -> tuple[np.ndarray, int, bool]:
+    def solve(
+        self, q0: np.ndarray, point: np.ndarray, omega: float, rng: np.random.Generator
+    ) -> tuple[np.ndarray, int, bool]:
         """Descend from ``q0``, then from random configurations; returns (q, iterations, converged)."""
         target = np.append(point, omega)
         total = 0
@@ -233,17 +235,29 @@ def run(args: argparse.Namespace) -> dict[str, object]:
 
 def table(fig: dict[str, object]) -> str:
     rows = [
-        (f"batch, {fig['n']:,} targets (4 branches, limits, nearest)", f"{fig['batch_ns_per_solution']:.1f} ns / solution"),
+        (
+            f"batch, {fig['n']:,} targets (4 branches, limits, nearest)",
+            f"{fig['batch_ns_per_solution']:.1f} ns / solution",
+        ),
         ("  same, every branch's joints returned", f"{fig['batch_ns_per_solution_with_branch_q']:.1f} ns / solution"),
-        ("  reachable / max joint error", f"{100 * fig['batch_reachable_fraction']:.1f} % / {fig['batch_max_joint_error_rad']:.1e} rad"),
+        (
+            "  reachable / max joint error",
+            f"{100 * fig['batch_reachable_fraction']:.1f} % / {fig['batch_max_joint_error_rad']:.1e} rad",
+        ),
         (f"single call with q_near ({fig['n_single']} calls)", f"{fig['single_call_us']:.2f} us / call"),
-        (f"iterative DLS IK, Pinocchio ({fig['n_iterative']} targets)", f"{fig['iterative_ik_us_per_solution']:.1f} us / solution"),
+        (
+            f"iterative DLS IK, Pinocchio ({fig['n_iterative']} targets)",
+            f"{fig['iterative_ik_us_per_solution']:.1f} us / solution",
+        ),
         ("  converged / mean iterations", f"{fig['iterative_converged']} / {fig['iterative_mean_iterations']:.1f}"),
         ("ratio iterative / batch", f"{fig['ratio_vs_iterative']:,.0f} x"),
         ("ratio iterative / single call", f"{fig['ratio_single_vs_iterative']:,.1f} x"),
     ]
     width = max(len(r[0]) for r in rows)
-    head = f"closed form, {fig['hand']} finger {fig['finger']} ({fig['cpu_count']} CPUs, numpy {fig['numpy']}, pinocchio {fig['pinocchio']})"
+    head = (
+        f"closed form, {fig['hand']} finger {fig['finger']} "
+        f"({fig['cpu_count']} CPUs, numpy {fig['numpy']}, pinocchio {fig['pinocchio']})"
+    )
     return "\n".join([head] + [f"  {a:<{width}}  {b}" for a, b in rows])
 
 

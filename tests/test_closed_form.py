@@ -13,7 +13,7 @@ import importlib
 import json
 import math
 import runpy
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -49,7 +49,7 @@ C_TOL = 1e-12  # m, issue 2 §5
 W_TOL = 1e-12  # rad
 
 
-@lru_cache(maxsize=None)
+@cache
 def hand_of(source: str) -> Hand:
     return load_hand(source)
 
@@ -234,7 +234,9 @@ def test_batch_without_branch_arrays_and_empty_batch() -> None:
 
 
 @pytest.mark.parametrize("workers", [1, 2])
-def test_large_batch_uses_several_chunks_and_agrees_with_small_ones(workers: int, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_large_batch_uses_several_chunks_and_agrees_with_small_ones(
+    workers: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """More targets than one chunk, serial or on threads: the answers of small pieces."""
     monkeypatch.setattr(importlib.import_module("graspopt.closed_form"), "_WORKERS", workers)
     hand = hand_of("allegro-right")
@@ -371,7 +373,11 @@ def test_batch_masks_unreachable_targets_without_nan(source: str, name: str) -> 
         bad = ~out.reachable
         assert (out.distance[bad] > 0).all() and (out.distance[~bad] == 0).all()
         assert np.isfinite(out.distance).all()
-        ref = np.broadcast_to(hand.neutral()[list(finger.q_indices)], (200, 4)) if q_near is None else q_near[:, list(finger.q_indices)]
+        ref = (
+            np.broadcast_to(hand.neutral()[list(finger.q_indices)], (200, 4))
+            if q_near is None
+            else q_near[:, list(finger.q_indices)]
+        )
         assert np.array_equal(out.q[bad], ref[bad])
         expected = [annulus_distance(hand, finger, C[i], W[i]) for i in np.flatnonzero(bad)[:40]]
         assert np.allclose(out.distance[bad][:40], expected, rtol=0, atol=1e-12)
@@ -386,7 +392,10 @@ def test_outside_joint_limits_names_the_joint() -> None:
     q = hand.neutral()
     q[:4] = [math.radians(80), 0.5, 0.6, -0.4]  # θ1 beyond +60°; θ1 − π = −100° too
     c, omega, _ = fk(hand, finger, q)
-    with pytest.raises(OutsideJointLimits, match=r"joint 'A_joint1' would be at 1\.396263 rad, outside its limits \[-1\.047198, 1\.047198\]") as info:
+    with pytest.raises(
+        OutsideJointLimits,
+        match=r"joint 'A_joint1' would be at 1\.396263 rad, outside its limits \[-1\.047198, 1\.047198\]",
+    ) as info:
         closed_form(hand, finger, c, omega, q_near=q)
     assert info.value.joint == "A_joint1" and info.value.value == pytest.approx(math.radians(80))
     assert info.value.upper == pytest.approx(math.radians(60))
@@ -404,7 +413,9 @@ def test_limits_choose_the_valid_branch_over_the_nearest() -> None:
     q = hand.neutral()
     q[4:] = [0.2, 0.3, math.radians(100), -0.5]
     c, omega, _ = fk(hand, finger, q)
-    mirrored = next(b for b in closed_form(hand, finger, c, omega, respect_limits=False).branches if (b.reach, b.elbow) == (1, -1))
+    mirrored = next(
+        b for b in closed_form(hand, finger, c, omega, respect_limits=False).branches if (b.reach, b.elbow) == (1, -1)
+    )
     assert not mirrored.within_limits and mirrored.q[2] == pytest.approx(-math.radians(100))
     # A current configuration within the limits but nearer the out-of-limits elbow branch.
     q_near = np.clip(mirrored.apply(hand, q), hand.lower, hand.upper)
@@ -420,11 +431,14 @@ def test_limits_choose_the_valid_branch_over_the_nearest() -> None:
         assert BRANCHES[batch.branch[0]] == label and batch.within_limits[0] == respect
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "closed_form wraps each angle to the 2π-representative nearest q_near even when that one is "
-    "outside the limits and another is inside: a q_near more than π from the solution in some "
-    "joint then gives a false OutsideJointLimits (reported to the owner of closed_form.py)"
-))
+@pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "closed_form wraps each angle to the 2π-representative nearest q_near even when that one is "
+        "outside the limits and another is inside: a q_near more than π from the solution in some "
+        "joint then gives a false OutsideJointLimits (reported to the owner of closed_form.py)"
+    ),
+)
 def test_a_far_q_near_does_not_hide_the_in_limits_representative() -> None:
     hand = hand_of("prototype")
     finger = hand.finger("B")
@@ -545,7 +559,11 @@ def test_eq_10_is_atan2_with_a_second_branch() -> None:
 
 def test_q_near_of_the_wrong_length() -> None:
     hand = hand_of("prototype")
-    with pytest.raises(InvalidInput, match=r"q_near: expected the whole hand's configuration \(8 values, joints A_joint1.*got 4 values; finger 'A' reads q\[\[0, 1, 2, 3\]\]"):
+    with pytest.raises(
+        InvalidInput,
+        match=r"q_near: expected the whole hand's configuration \(8 values, joints A_joint1.*got 4 values; "
+        r"finger 'A' reads q\[\[0, 1, 2, 3\]\]",
+    ):
         closed_form(hand, "A", [0.0, 0.0, 0.1], 1.0, q_near=np.zeros(4))
     with pytest.raises(InvalidInput, match=r"q_near: expected the whole hand's configuration \(8 values"):
         closed_form_batch(hand, "A", np.zeros((3, 3)), np.zeros(3), q_near=np.zeros((3, 7)))

@@ -165,7 +165,9 @@ def test_contact_points_match_pinocchio(source: str) -> None:
     assert all(v.shape == (25, 3) for v in batch.values())
 
 
-@pytest.mark.parametrize(("source", "finger"), [("prototype", "B"), ("allegro-right", "index"), ("allegro-right", "thumb")])
+@pytest.mark.parametrize(
+    ("source", "finger"), [("prototype", "B"), ("allegro-right", "index"), ("allegro-right", "thumb")]
+)
 def test_contact_jacobian_matches_finite_differences(source: str, finger: str) -> None:
     hand = load_hand(source)
     rng = np.random.default_rng(2)
@@ -263,7 +265,9 @@ def test_pad_normals_face_each_other_at_the_papers_start(proto: Hand) -> None:
     towards_b = (c["B"] - c["A"]) / np.linalg.norm(c["B"] - c["A"])
     assert np.allclose(n_a, towards_b, atol=1e-12) and np.allclose(n_b, -towards_b, atol=1e-12)
     centre = np.array([0.0, 0.0, height])
-    assert float(n_a @ (centre - c["A"])) == pytest.approx(radius) and float(n_b @ (centre - c["B"])) == pytest.approx(radius)
+    assert float(n_a @ (centre - c["A"])) == pytest.approx(radius) and float(n_b @ (centre - c["B"])) == pytest.approx(
+        radius
+    )
 
 
 def test_pad_normals_point_at_the_palm_axis_on_a_three_finger_hand() -> None:
@@ -282,18 +286,27 @@ def test_pad_normals_point_at_the_palm_axis_on_a_three_finger_hand() -> None:
 
 
 def finger_urdf(
-    *, joint2: str = "revolute", l3: float = 0.04, lateral: float = 0.0, child3: str = "l3",
-    limit2: bool = True, extra: str = "",
+    *,
+    joint2: str = "revolute",
+    l3: float = 0.04,
+    lateral: float = 0.0,
+    child3: str = "l3",
+    limit2: bool = True,
+    extra: str = "",
 ) -> str:
     """A one-finger hand with the prototype's structure, to be broken one way at a time."""
     lim = '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
     return f"""<?xml version="1.0"?>
 <robot name="one_finger">
   <link name="palm"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="l4"/><link name="tip"/>{extra}
-  <joint name="j1" type="revolute"><parent link="palm"/><child link="l1"/><axis xyz="0 0 1"/>{lim}</joint>
-  <joint name="j2" type="{joint2}"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.02"/><axis xyz="0 1 0"/>{lim if limit2 else ""}</joint>
-  <joint name="j3" type="revolute"><parent link="l2"/><child link="{child3}"/><origin xyz="0 0 0.05"/><axis xyz="0 1 0"/>{lim}</joint>
-  <joint name="j4" type="revolute"><parent link="l3"/><child link="l4"/><origin xyz="0 {lateral} {l3}"/><axis xyz="0 1 0"/>{lim}</joint>
+  <joint name="j1" type="revolute"><parent link="palm"/><child link="l1"/>
+    <axis xyz="0 0 1"/>{lim}</joint>
+  <joint name="j2" type="{joint2}"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0 0 0.02"/><axis xyz="0 1 0"/>{lim if limit2 else ""}</joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="{child3}"/>
+    <origin xyz="0 0 0.05"/><axis xyz="0 1 0"/>{lim}</joint>
+  <joint name="j4" type="revolute"><parent link="l3"/><child link="l4"/>
+    <origin xyz="0 {lateral} {l3}"/><axis xyz="0 1 0"/>{lim}</joint>
   <joint name="tip_joint" type="fixed"><parent link="l4"/><child link="tip"/><origin xyz="0 0 0.03"/></joint>
 </robot>"""
 
@@ -321,7 +334,9 @@ def test_not_a_robot() -> None:
 
 
 def test_missing_link_referenced_by_a_joint() -> None:
-    with pytest.raises(FrameNotFound, match=r"joint 'j3': child link 'l3x' not found; available: l1, l2, l3, l4, palm, tip"):
+    with pytest.raises(
+        FrameNotFound, match=r"joint 'j3': child link 'l3x' not found; available: l1, l2, l3, l4, palm, tip"
+    ):
         load_hand(finger_urdf(child3="l3x"))
 
 
@@ -338,7 +353,9 @@ def test_revolute_joint_without_limits() -> None:
 def test_prismatic_joint_in_a_finger_is_refused_by_the_closed_form() -> None:
     hand = load_hand(finger_urdf(joint2="prismatic"))  # a valid URDF: loading works
     assert not hand.is_paper_structured("tip")
-    with pytest.raises(UnsupportedFingerStructure, match=r"finger 'tip': joint 'j2' is a JointModelP.*revolute") as info:
+    with pytest.raises(
+        UnsupportedFingerStructure, match=r"finger 'tip': joint 'j2' is a JointModelP.*revolute"
+    ) as info:
         solve_neutral(hand)
     assert info.value.joint == "j2" and info.value.finger == "tip"
 
@@ -356,7 +373,9 @@ def test_lateral_offset_is_refused() -> None:
 
 
 def test_allegro_thumb_is_refused_naming_its_joint(allegro: Hand) -> None:
-    with pytest.raises(UnsupportedFingerStructure, match=r"finger 'thumb': joint 'joint_14\.0' has an axis at 90\.000 deg") as info:
+    with pytest.raises(
+        UnsupportedFingerStructure, match=r"finger 'thumb': joint 'joint_14\.0' has an axis at 90\.000 deg"
+    ) as info:
         closed_form(allegro, "thumb", [0.0, 0.0, 0.1], 0.0)
     assert info.value.joint == "joint_14.0"
 
@@ -376,7 +395,9 @@ def test_unknown_tip_frame() -> None:
 
 def test_nonexistent_file(tmp_path: Path) -> None:
     missing = tmp_path / "no_such_hand.urdf"
-    with pytest.raises(HandModelError, match=r"no URDF file at .*no_such_hand\.urdf.*prototype, allegro-right, allegro-left"):
+    with pytest.raises(
+        HandModelError, match=r"no URDF file at .*no_such_hand\.urdf.*prototype, allegro-right, allegro-left"
+    ):
         load_hand(missing)
 
 

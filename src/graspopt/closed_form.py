@@ -182,10 +182,16 @@ def _sincos_array(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 #: The two arithmetic back-ends the one kernel below runs on: plain floats and numpy arrays.
-_SCALAR = SimpleNamespace(atan2=math.atan2, sincos=lambda a: (math.sin(a), math.cos(a)), sqrt=math.sqrt,
-                          clip=lambda v: min(1.0, max(-1.0, v)), where=lambda c, a, b: a if c else b)
-_ARRAY = SimpleNamespace(atan2=np.arctan2, sincos=_sincos_array, sqrt=np.sqrt,
-                         clip=lambda v: np.clip(v, -1.0, 1.0), where=_where_array)
+_SCALAR = SimpleNamespace(
+    atan2=math.atan2,
+    sincos=lambda a: (math.sin(a), math.cos(a)),
+    sqrt=math.sqrt,
+    clip=lambda v: min(1.0, max(-1.0, v)),
+    where=lambda c, a, b: a if c else b,
+)
+_ARRAY = SimpleNamespace(
+    atan2=np.arctan2, sincos=_sincos_array, sqrt=np.sqrt, clip=lambda v: np.clip(v, -1.0, 1.0), where=_where_array
+)
 #: Radial reach [m] below which the contact lies on the yaw axis: θ1 is then free and keeps
 #: its reference value (``q_near``'s, or the middle of its range) instead of atan2's noise.
 AXIS_TOLERANCE = 1e-12
@@ -212,7 +218,10 @@ class _Solver:
         self.upper = hand.upper[idx]
         self.middle = 0.5 * (self.lower + self.upper)
         # Plain-float copies for the single-target path (no numpy call per scalar).
-        self.limits_f = [(float(lo) - LIMIT_TOLERANCE, float(hi) + LIMIT_TOLERANCE) for lo, hi in zip(self.lower, self.upper, strict=True)]
+        self.limits_f = [
+            (float(lo) - LIMIT_TOLERANCE, float(hi) + LIMIT_TOLERANCE)
+            for lo, hi in zip(self.lower, self.upper, strict=True)
+        ]
         self.middle_f = [float(v) for v in self.middle]
         self.base_f = [float(v) for v in self.p_base]
         self.axes_f = [[float(v) for v in row] for row in self.axes_world]
@@ -253,7 +262,9 @@ class _Solver:
 
         Args:
             xp: :data:`_SCALAR` or :data:`_ARRAY`.
-            x, y, z: Target in the base frame [m].
+            x: Target along the base frame's e_x [m].
+            y: Target along e_y [m].
+            z: Target along e_z [m].
             omega: Distal angle [rad].
             theta1_ref: θ1 to keep when the target lies on the yaw axis [rad].
 
@@ -356,6 +367,8 @@ def _check_q_near(hand: Hand, s: _Solver, q_near: object, n: int | None, *, fini
 
 #: Targets solved per pass of the batch solver: small enough that its arrays stay in cache.
 _CHUNK = 12288
+
+
 def _usable_cpus() -> int:
     """Logical CPUs this process may run on."""
     try:
@@ -398,8 +411,13 @@ class _BatchBuffers:
 
 
 def _solve_chunk(
-    s: _Solver, sl: slice, point: np.ndarray, omega: np.ndarray, q_near: np.ndarray | None,
-    respect_limits: bool, out: _BatchBuffers,
+    s: _Solver,
+    sl: slice,
+    point: np.ndarray,
+    omega: np.ndarray,
+    q_near: np.ndarray | None,
+    respect_limits: bool,
+    out: _BatchBuffers,
 ) -> bool:
     """Solve the targets ``sl`` of a batch and write them into ``out``; False if an input is not finite.
 
@@ -440,17 +458,14 @@ def _solve_chunk(
         reach[2 * i + 1] = reach[2 * i]
     ok = reach[0] | reach[2]
     inside = np.empty((4, m), dtype=bool)  # (branch, target)
-    for b in range(4):
-        row = inside[b]
-        if b % 2:  # θ1 as the other elbow's
+    for i in range(2):  # θ1's test is shared by the two elbows of a reach
+        theta1_inside = (q[0, 2 * i] >= s.lower_f[0]) & (q[0, 2 * i] <= s.upper_f[0])
+        for b in (2 * i, 2 * i + 1):
+            row = inside[b]
             np.copyto(row, theta1_inside)
-        else:
-            np.greater_equal(q[0, b], s.lower_f[0], out=row)
-            row &= q[0, b] <= s.upper_f[0]
-            theta1_inside = row.copy()
-        for j in range(1, 4):
-            row &= q[j, b] >= s.lower_f[j]
-            row &= q[j, b] <= s.upper_f[j]
+            for j in range(1, 4):
+                row &= q[j, b] >= s.lower_f[j]
+                row &= q[j, b] <= s.upper_f[j]
     valid = np.logical_and(reach, inside, out=out.valid[:, sl])
     usable = valid if respect_limits else reach
     anyusable = usable[0] | usable[1] | usable[2] | usable[3]
@@ -462,14 +477,14 @@ def _solve_chunk(
     # behind every branch in it.
     cost = np.empty((4, m))
     d = np.empty((3, m))
-    for b in range(4):
-        if not b % 2:  # θ1's term, shared by the two elbows
-            theta1_cost = np.square(q[0, b] - c[0])
-        np.subtract(q[1:, b], c[1:], out=d)
-        np.square(d, out=d)
-        np.add(theta1_cost, d[0], out=cost[b])
-        cost[b] += d[1]
-        cost[b] += d[2]
+    for i in range(2):  # θ1's term is shared by the two elbows of a reach
+        theta1_cost = np.square(q[0, 2 * i] - c[0])
+        for b in (2 * i, 2 * i + 1):
+            np.subtract(q[1:, b], c[1:], out=d)
+            np.square(d, out=d)
+            np.add(theta1_cost, d[0], out=cost[b])
+            cost[b] += d[1]
+            cost[b] += d[2]
     if not pool.all():
         cost += np.logical_not(pool) * _OUT_OF_POOL
     best = out.branch[sl]
@@ -614,7 +629,8 @@ def closed_form(
     if q_near is None:
         centre = s.middle_f
     else:
-        qn = q_near if isinstance(q_near, np.ndarray) and q_near.dtype == np.float64 else np.asarray(q_near, dtype=float)
+        is_float_array = isinstance(q_near, np.ndarray) and q_near.dtype == np.float64
+        qn = q_near if is_float_array else np.asarray(q_near, dtype=float)
         if qn.shape != (s.nq,) or not _finite(qn.tolist()):
             _check_q_near(hand, s, qn, None)  # raises the documented InvalidInput
         centre = qn[s.q_cols].tolist()
@@ -633,8 +649,12 @@ def closed_form(
             continue
         # Each angle's 2π-representative nearest the centre (as _wrap_scalar, inlined).
         t0, t1, t2, t3 = joints[b]
-        d0, d1, d2, d3 = (remainder(t0 - c0, _TWO_PI), remainder(t1 - c1, _TWO_PI),
-                          remainder(t2 - c2, _TWO_PI), remainder(t3 - c3, _TWO_PI))
+        d0, d1, d2, d3 = (
+            remainder(t0 - c0, _TWO_PI),
+            remainder(t1 - c1, _TWO_PI),
+            remainder(t2 - c2, _TWO_PI),
+            remainder(t3 - c3, _TWO_PI),
+        )
         qb = [c0 + d0, c1 + d1, c2 + d2, c3 + d3]
         inside = lo0 <= qb[0] <= hi0 and lo1 <= qb[1] <= hi1 and lo2 <= qb[2] <= hi2 and lo3 <= qb[3] <= hi3
         solutions.append(FingerSolution(s.finger.name, s.finger.joint_names, np.array(qb), rs, es, inside))
@@ -646,7 +666,10 @@ def closed_form(
         nearest = solutions[min(range(len(solutions)), key=costs.__getitem__)]
         j = int(np.argmax(np.maximum(s.lower - nearest.q, nearest.q - s.upper)))
         raise OutsideJointLimits(
-            s.finger.joint_names[j], nearest.q[j], s.lower[j], s.upper[j],
+            s.finger.joint_names[j],
+            nearest.q[j],
+            s.lower[j],
+            s.upper[j],
             f"finger {s.finger.name!r}: every branch leaves the limits; nearest is reach={nearest.reach:+d} "
             f"elbow={nearest.elbow:+d}",
         )
