@@ -337,7 +337,9 @@ def _check_urdf_text(xml: str, where: str) -> None:
                 raise FrameNotFound(f"{where}: joint {name!r}: {role} link", link, links)
         kind = joint.get("type", "")
         if kind in ("revolute", "prismatic") and joint.find("limit") is None:
-            raise HandModelError(f"{where}: joint {name!r} is {kind} but has no <limit> (lower, upper, effort, velocity)")
+            raise HandModelError(
+                f"{where}: joint {name!r} is {kind} but has no <limit> (lower, upper, effort, velocity)"
+            )
     children = {child.get("link", "") for child in root.findall("joint/child")}
     roots = sorted(links - children)
     if len(roots) > 1:
