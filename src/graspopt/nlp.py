@@ -160,6 +160,7 @@ _IPOPT_OPTIONS = {
     "ipopt.mu_strategy": "monotone",
     "ipopt.hessian_approximation": "exact",
     "print_time": False,
+    "show_eval_warnings": False,  # a failed evaluation is reported in the result instead
 }
 _SQP_OPTIONS = {
     "hessian_approximation": "exact",
@@ -173,6 +174,7 @@ _SQP_OPTIONS = {
     "print_status": False,
     "print_time": False,
     "error_on_fail": False,
+    "show_eval_warnings": False,  # a failed evaluation is reported in the result instead
 }
 
 #: An answer that moves some joint by more than this from the previous configuration [rad]
@@ -200,8 +202,8 @@ CONTINUATION_STEPS = 4
 #: constraint Jacobian (near a fold) cannot reach ``tol_du``.
 _STATIONARY = frozenset({"Search_Direction_Becomes_Too_Small"})
 
-#: A failed iterate this far outside the bounds [rad] has diverged (an SQP whose QP failed):
-#: it is not reported as "the best point reached".
+#: An iterate this far outside the bounds [rad] has diverged (an SQP whose QP failed; it
+#: may even report success): a failure, and not reported as "the best point reached".
 _DIVERGED = 1e-3
 
 #: The QP solver of the second, robust SQP instance that a restart uses. Why: daqp (the
@@ -701,7 +703,7 @@ class _Program:
                                 extra, False), None
         converged = bool(stats.get("success", False)) or status in _STATIONARY
         outside = float(np.max(np.maximum(lbx - x, x - ubx)))
-        if not converged and outside > _DIVERGED:
+        if outside > _DIVERGED:
             return self._result(False, status, f"{status} after {iterations} iterations: the last iterate left the "
                                 f"bounds by {outside:.3g} rad (diverged); q is the previous configuration", q_out,
                                 iterations, elapsed, pd, lbx, ubx, extra, False), None
@@ -731,9 +733,12 @@ class _Program:
             if violated:
                 message += f"; violated: {', '.join(violated)}"
         elif success:
-            message = f"{status} in {iterations} iterations: every constraint met to {self.tolerance:g}"
+            message = (f"every constraint met to {self.tolerance:g} at the given q" if status == "evaluated" else
+                       f"{status} in {iterations} iterations: every constraint met to {self.tolerance:g}")
         else:
-            if converged:
+            if status == "evaluated":
+                head = "at the given q"
+            elif converged:
                 status = "converged_but_infeasible"
                 head = "the solver converged to a point that violates constraints"
             else:
@@ -1002,6 +1007,47 @@ class StepProblem(_Program):
                 with lower > upper, λ outside (0, π/2).
             SolverFailed: Only with ``strict=True``, when the step fails.
         """
+        p, qp, lbx, ubx, extra = self._inputs(targets, com, q_prev, betas, friction_angle, theta1_bounds)
+        return self._run(p, qp, self._check_x0(x0, qp), lbx, ubx, extra, strict, warm_start)
+
+    def evaluate(
+        self,
+        q: object,
+        targets: Mapping[str, object],
+        com: object,
+        *,
+        q_prev: object = None,
+        betas: Mapping[str, float] | None = None,
+        friction_angle: float | None = None,
+        theta1_bounds: Mapping[str, tuple[float, float]] | None = None,
+    ) -> StepResult:
+        """Every constraint of the step at a given configuration, without solving.
+
+        Args:
+            q: The hand configuration to evaluate (nq,) [rad].
+            targets: Finger -> target contact point (3,), world frame [m].
+            com: The object's centre of mass (3,), world frame [m].
+            q_prev: The objective's reference (default ``q``: objective 0).
+            betas: Finger -> β to keep [rad] (default: the grasp's).
+            friction_angle: λ [rad] (default: atan μ of the contact).
+            theta1_bounds: Finger -> (lower, upper) θ1 bounds [rad], as for :meth:`solve`.
+
+        Returns:
+            A :class:`StepResult` with status ``"evaluated"``, ``q`` as given, ``success``
+            True when no constraint is violated beyond ``tolerance``.
+
+        Raises:
+            InvalidInput: As for :meth:`solve`.
+        """
+        qq = self.hand.check_q(q)
+        ref = qq if q_prev is None else q_prev
+        p, _, lbx, ubx, extra = self._inputs(targets, com, ref, betas, friction_angle, theta1_bounds)
+        return self._result(True, "evaluated", "", qq.copy(), 0, 0.0, p, lbx, ubx, extra, False)
+
+    def _inputs(self, targets: Mapping[str, object], com: object, q_prev: object,
+                betas: Mapping[str, float] | None, friction_angle: float | None,
+                theta1_bounds: Mapping[str, tuple[float, float]] | None) -> tuple:
+        """Check the inputs of a step; return (p, q_prev, lbx, ubx, extra rows)."""
         tg = _per_finger("targets", targets, self.fingers, required=True)
         tvec = np.concatenate([_vector3(f"targets[{f!r}]", tg[f]) for f in self.fingers])
         m = _vector3("com", com)
@@ -1031,8 +1077,7 @@ class StepProblem(_Program):
                     ubx[offset] = min(ubx[offset], hi)
                     extra.append((f"theta1[{fo.name}]", "inequality", offset))
                 offset += len(fo.q_indices)
-        p = np.concatenate([tvec, m, qp, bvec, [lam]])
-        return self._run(p, qp, self._check_x0(x0, qp), lbx, ubx, extra, strict, warm_start)
+        return np.concatenate([tvec, m, qp, bvec, [lam]]), qp, lbx, ubx, extra
 
 
 def _bounds_pair(name: str, value: object) -> tuple[float, float]:
