@@ -431,14 +431,6 @@ def test_limits_choose_the_valid_branch_over_the_nearest() -> None:
         assert BRANCHES[batch.branch[0]] == label and batch.within_limits[0] == respect
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "closed_form wraps each angle to the 2π-representative nearest q_near even when that one is "
-        "outside the limits and another is inside: a q_near more than π from the solution in some "
-        "joint then gives a false OutsideJointLimits (reported to the owner of closed_form.py)"
-    ),
-)
 def test_a_far_q_near_does_not_hide_the_in_limits_representative() -> None:
     hand = hand_of("prototype")
     finger = hand.finger("B")

@@ -144,6 +144,13 @@ class ClosedFormBatch:
     branch_valid: np.ndarray
 
 
+#: How "nearest q_near" is read: each angle takes the 2π-representative nearest q_near's value
+#: brought within that joint's limits (q_near itself when it is within them). A q_near more
+#: than π outside a limit would otherwise hide an in-limits representative behind a false
+#: OutsideJointLimits. The branch cost is measured from the same point.
+_NEAREST = "q_near clipped to the joint limits"
+
+
 def _wrap_scalar(a: float, centre: float) -> float:
     """The 2π-representative of ``a`` nearest ``centre`` [rad]."""
     return centre + math.remainder(a - centre, _TWO_PI)
@@ -408,6 +415,8 @@ class _BatchBuffers:
         self.distance = np.zeros(n)  # written only where a target is unreachable
         #: The one centre ``(4, 1)`` of every target, when there is one (else per chunk).
         self.centre: np.ndarray | None = None
+        #: What unreachable rows hold (the unclipped q_near, or the middle), when shared.
+        self.fill: np.ndarray | None = None
 
 
 def _solve_chunk(
@@ -432,8 +441,10 @@ def _solve_chunk(
         return False
     if q_near is None:
         c = out.centre  # (4, 1), broadcast over the targets
+        fill = out.fill
     else:
-        c = np.ascontiguousarray(q_near[sl, s.q_cols].T)  # (4, m)
+        fill = np.ascontiguousarray(q_near[sl, s.q_cols].T)  # (4, m): what unreachable rows hold
+        c = np.clip(fill, s.lower[:, None], s.upper[:, None])  # see _NEAREST
     x, y, z = s.local((pt[:, 0], pt[:, 1], pt[:, 2]))
     joints, kappas, r2s = s.kernel(_ARRAY, x, y, z, w, c[0])
 
@@ -506,7 +517,7 @@ def _solve_chunk(
     if not ok.all():  # unreachable targets: the centre, no branch, their distance outside
         lost = np.flatnonzero(~ok)
         best[lost] = 0
-        chosen[:, lost] = c if c.shape[1] == 1 else c[:, lost]
+        chosen[:, lost] = fill if fill.shape[1] == 1 else fill[:, lost]
         within[lost] = False
         out.distance[sl][lost] = np.minimum(
             s.distance(kappas[0][lost], r2s[0][lost]), s.distance(kappas[1][lost], r2s[1][lost])
@@ -516,7 +527,7 @@ def _solve_chunk(
             if not reach[2 * i].all():
                 miss = np.flatnonzero(~reach[2 * i])
                 for b in (2 * i, 2 * i + 1):
-                    q[:, b, miss] = c if c.shape[1] == 1 else c[:, miss]
+                    q[:, b, miss] = fill if fill.shape[1] == 1 else fill[:, miss]
     return True
 
 
@@ -558,13 +569,14 @@ def closed_form_batch(
     out = _BatchBuffers(n, branches)
     rows = None
     if q_near is None:
-        out.centre = s.middle_col
+        out.centre = out.fill = s.middle_col
     else:
         qn = _check_q_near(hand, s, q_near, n, finite=False)
         if qn.ndim == 2:
             rows = qn
         else:
-            out.centre = qn[s.q_idx][:, None]
+            out.fill = qn[s.q_idx][:, None]
+            out.centre = np.clip(out.fill, s.lower[:, None], s.upper[:, None])  # see _NEAREST
     chunks = [slice(a, min(n, a + _CHUNK)) for a in range(0, n, _CHUNK)]
 
     def work(sl: slice) -> bool:
@@ -604,7 +616,8 @@ def closed_form(
         point: Target contact point ``(3,)`` in the world frame [m].
         omega: Target distal angle [rad] (see :meth:`Hand.distal_angle`).
         q_near: Hand configuration ``(nq,)`` [rad]; the branch nearest it is chosen (and each
-            angle is given the 2π-representative nearest it). Without it, the middle of the
+            angle is given the 2π-representative nearest it, read within the joint's limits:
+            see ``_NEAREST``). Without it, the middle of the
             joint ranges plays that role.
         respect_limits: Choose only among branches within the joint limits.
 
@@ -633,7 +646,7 @@ def closed_form(
         qn = q_near if is_float_array else np.asarray(q_near, dtype=float)
         if qn.shape != (s.nq,) or not _finite(qn.tolist()):
             _check_q_near(hand, s, qn, None)  # raises the documented InvalidInput
-        centre = qn[s.q_cols].tolist()
+        centre = [min(max(v, lo), hi) for v, lo, hi in zip(qn[s.q_cols].tolist(), s.lower, s.upper, strict=True)]
     x, y, z = s.local(target)
     solutions: list[FingerSolution] = []
     costs: list[float] = []
