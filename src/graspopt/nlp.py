@@ -71,9 +71,11 @@ paper-structured finger the closed form's (up to 4) — and the objective picks 
 A local solver finds the branch its start leads to, which is the nearest except near a fold,
 where two branches meet (an elbow almost straight, a contact almost on the yaw axis): there a
 small step moves the joints far, and the solver may land on the farther branch or stop at a
-joint limit. So an answer that failed, moved some joint by more than :data:`RESTART_MOVE`, or
-lies near a fold (:attr:`StepResult.fold_measure` below :data:`RESTART_FOLD`) is re-sought
-from more starts — the same start with the robust QP solver (SQP), a continuation along the
+joint limit. So an answer that failed, moved some joint by more than :data:`RESTART_MOVE`,
+lies across a fold from the previous configuration (:attr:`StepResult.crossed_fold`) or near
+one (:attr:`StepResult.fold_measure` below :data:`RESTART_FOLD`) is re-sought
+from more starts by a second, robust solver instance — SQP with the qrqp QP solver
+(:data:`ROBUST_QPSOL`), whichever solver was chosen: the same start, a continuation along the
 previous configuration's branch in :data:`CONTINUATION_STEPS` sub-steps, and the reflection
 of the first answer through the previous configuration (where a fold's mirror branch lies) —
 and the successful answer nearest the previous configuration is kept. The planner's smooth
@@ -202,13 +204,18 @@ CONTINUATION_STEPS = 4
 #: constraint Jacobian (near a fold) cannot reach ``tol_du``.
 _STATIONARY = frozenset({"Search_Direction_Becomes_Too_Small"})
 
-#: An iterate this far outside the bounds [rad] has diverged (an SQP whose QP failed; it
-#: may even report success): a failure, and not reported as "the best point reached".
-_DIVERGED = 1e-3
+#: An iterate this far outside the bounds [rad] has diverged (an SQP whose QP failed, seen at
+#: 1e12 rad; it may even report success): a failure, and not reported as "the best point
+#: reached". Nearer iterates are kept, even a little outside the bounds (qrqp ends so, 0.01
+#: rad out, next to a fold), since their reflection is a useful restart.
+_DIVERGED = 1.0
 
-#: The QP solver of the second, robust SQP instance that a restart uses. Why: daqp (the
-#: fast default) can fail on the near-singular QPs at a fold, where qrqp's QR factorisation
-#: does not (studies/crossval.py: 31 against 0 disagreements on the Allegro fingers).
+#: The QP solver of the second, robust SQP instance that every restart uses (for IPOPT
+#: problems too). Why: daqp (the fast default) can fail on the near-singular QPs at a fold,
+#: where qrqp's QR factorisation does not, and an interior-point solver stops on a joint limit
+#: it cannot leave, where qrqp's SQP ends a little beyond it, whose reflection leads to the
+#: mirror branch (studies/crossval.py, seed 0, Allegro fingers: SQP 31 -> 0 disagreements,
+#: IPOPT 14 -> 1).
 ROBUST_QPSOL = "qrqp"
 
 #: Statuses without a usable iterate (no second start from them).
@@ -292,26 +299,34 @@ class StepResult:
             ``"converged_but_infeasible"`` (the solver reported success, a constraint is
             violated beyond ``tolerance``), ``"casadi_error"`` (CasADi raised; the message
             says what), ``"non_finite_iterate"``, ``"empty_bounds"`` (θ1 bounds that miss the
-            joint limits), ``"theta1_outside_limits"`` (:class:`FingerProblem`).
+            joint limits), ``"theta1_outside_limits"`` (:class:`FingerProblem`),
+            ``"evaluated"`` (:meth:`StepProblem.evaluate`, no solve).
         message: One line saying what happened, naming the violated constraints.
         q: The whole hand's configuration [rad] (Pinocchio order): the optimum on success,
             otherwise the solver's last iterate — the best point it reached, *not* a solution
-            — or the previous configuration when the solver produced no finite iterate.
+            — or the previous configuration when the solver produced no finite iterate or its
+            iterate diverged out of the bounds.
         iterations: Solver iterations.
         solve_time: Wall time of the solver call alone [s] (no input checks, no report).
         objective: Weighted squared distance to the previous configuration [rad²].
         constraint_names: Name of every constraint, in the order of the arrays below.
-        constraint_values: Signed value of each (see :class:`ConstraintValue`) [m or rad].
+        constraint_values: Signed value of each (see :class:`ConstraintValue`) [m or rad];
+            −inf for one that cannot be evaluated at ``q`` (never NaN).
         constraint_violations: Violation of each (>= 0) [m or rad].
         violated: Names of the constraints violated beyond ``tolerance``.
-        solver: ``"ipopt"`` or ``"sqp"``.
+        solver: The selected solver, ``"ipopt"`` or ``"sqp"`` (a restart's answer may come
+            from the robust SQP instance, :data:`ROBUST_QPSOL`).
         tolerance: The violation threshold used [m or rad].
-        starts: Solver starts: 1, or 2 when the answer was re-sought from the reflected start
-            (see :data:`RESTART_MOVE`); ``iterations`` and ``solve_time`` count all.
+        starts: Solver calls: 1, more when the answer was re-sought from more starts (module
+            docstring, "Restarts"); ``iterations`` and ``solve_time`` count them all.
         fold_measure: How far ``q`` is from a fold of the equality constraints, where two
-            solution branches meet: the smallest over fingers of the Hadamard ratio
-            ``sqrt(det(J Jᵀ)) / Π |J_i|`` of the finger's equality Jacobian (rows as the
-            solver scales them), 1 for orthogonal rows, 0 on the fold.
+            solution branches meet: the smallest over fingers of ``|det J| / Π |J_i|`` of
+            the finger's equality Jacobian J (rows as the solver scales them; the Hadamard
+            ratio ``sqrt(det(J Jᵀ)) / Π |J_i|`` when J is not square), 1 for orthogonal rows,
+            0 on the fold.
+        crossed_fold: Some finger's ``det J`` has the opposite sign at ``q`` and at the
+            previous configuration: ``q`` is on another branch than the previous one, across
+            a fold.
     """
 
     success: bool
@@ -329,6 +344,7 @@ class StepResult:
     tolerance: float
     starts: int
     fold_measure: float
+    crossed_fold: bool
     _table: _Table = field(repr=False)
 
     def __post_init__(self) -> None:
@@ -529,13 +545,17 @@ class _Program:
             with _quiet_stdout():
                 self._nlpsol = ca.nlpsol("graspopt_step", plugin, nlp, opts)
                 self._robust = self._nlpsol
-                if self.solver == "sqp" and self.qpsol != ROBUST_QPSOL:
-                    ropts = dict(opts, qpsol=ROBUST_QPSOL, qpsol_options=dict(QP_SOLVERS[ROBUST_QPSOL]))
-                    self._robust = ca.nlpsol("graspopt_step_robust", plugin, nlp, ropts)
+                if self.solver == "ipopt" or self.qpsol != ROBUST_QPSOL:
+                    ropts = dict(_SQP_OPTIONS, qpsol=ROBUST_QPSOL, qpsol_options=dict(QP_SOLVERS[ROBUST_QPSOL]))
+                    ropts.update(self._jit_options())
+                    ropts["hess_lag"] = self._hessian(f, g, np.flatnonzero(lbg == ubg), solver="sqp")
+                    self._robust = ca.nlpsol("graspopt_step_robust", "sqpmethod", nlp, ropts)
         except RuntimeError as exc:  # pragma: no cover - e.g. a JIT compiler that is missing
             raise InvalidInput(f"CasADi could not build the {self.solver} problem: {str(exc).strip().splitlines()[-1]}"
                                + (" (try jit=False)" if self.jit else "")) from exc
-        self._report_fn = ca.Function("report", [x, self._p], [ca.vertcat(*self._report_rows), f, self._fold()],
+        folds = self._fold()
+        folds_prev = ca.substitute(folds, x, xp)  # the same ratios at the previous configuration
+        self._report_fn = ca.Function("report", [x, self._p], [ca.vertcat(*self._report_rows), f, folds, folds_prev],
                                       self._jit_options())
         self._lbg_dm, self._ubg_dm = ca.DM(lbg), ca.DM(ubg)
         self._lbx_dm, self._ubx_dm = ca.DM(self._lower), ca.DM(self._upper)
@@ -549,11 +569,13 @@ class _Program:
         self.constraint_names: tuple[str, ...] = self._table.names
 
     def _fold(self) -> ca.SX:
-        """The fold measure, an SX scalar in [0, 1].
+        """Per finger, the signed fold ratio of its equality Jacobian (an SX column).
 
-        The smallest over fingers of the Hadamard ratio ``sqrt(det(J Jᵀ)) / Π |J_i|`` of the
-        finger's equality Jacobian J (rows scaled as the solver sees them): 1 for orthogonal
-        rows, 0 where J loses rank — a fold, where two solution branches meet.
+        For a finger whose equality Jacobian J (rows scaled as the solver sees them) is square
+        — the fixed-β problem, 4 equations for 4 joints — ``det(J) / Π |J_i|``; otherwise the
+        Hadamard ratio ``sqrt(det(J Jᵀ)) / Π |J_i|`` (>= 0). Its magnitude is in [0, 1]: 1
+        for orthogonal rows, 0 where J loses rank — a fold, where two solution branches meet;
+        the sign of the square case flips across a fold.
         """
         ratios = []
         offset = 0
@@ -566,12 +588,15 @@ class _Program:
                 prod = norms2[0]
                 for i in range(1, norms2.shape[0]):
                     prod = prod * norms2[i]
-                gram = ca.mtimes(jac, jac.T)
-                ratios.append(ca.sqrt(ca.fmax(ca.det(gram), 0.0) / ca.fmax(prod, 1e-300)))
+                prod = ca.fmax(prod, 1e-300)
+                if jac.shape[0] == jac.shape[1]:
+                    ratios.append(ca.det(jac) / ca.sqrt(prod))
+                else:
+                    ratios.append(ca.sqrt(ca.fmax(ca.det(ca.mtimes(jac, jac.T)), 0.0) / prod))
             offset += n
-        return ca.mmin(ca.vertcat(*ratios)) if ratios else ca.SX(1.0)
+        return ca.vertcat(*ratios) if ratios else ca.SX(1, 1) + 1.0
 
-    def _hessian(self, f: ca.SX, g: ca.SX, eq: np.ndarray) -> ca.Function:
+    def _hessian(self, f: ca.SX, g: ca.SX, eq: np.ndarray, solver: str | None = None) -> ca.Function:
         """The Hessian of the Lagrangian without the curvature of the inequality rows.
 
         Exact wherever the inequalities are inactive (their multipliers are 0) — at every
@@ -588,7 +613,7 @@ class _Program:
             rows = eq.tolist()
             lag = lag + ca.dot(lam_g[rows], g[rows])
         hess = ca.hessian(lag, self._x)[0]
-        if self.solver == "ipopt":
+        if (solver or self.solver) == "ipopt":
             hess, out = ca.triu(hess), "triu_hess_gamma_x_x"
         else:
             out = "hess_gamma_x_x"
@@ -617,7 +642,7 @@ class _Program:
         if self.restart and best.status not in _NO_ITERATE:
             xp = q_prev[self._qi]
             x_first = best.q[self._qi]
-            if (not best.success or best.fold_measure < RESTART_FOLD
+            if (not best.success or best.crossed_fold or best.fold_measure < RESTART_FOLD
                     or float(np.max(np.abs(x_first - xp))) > RESTART_MOVE):
                 best, out = self._restart(best, out, p, pd, bx, q_prev, lbx, ubx, extra)
         if best.success and out is not None:
@@ -715,7 +740,11 @@ class _Program:
                 p: np.ndarray | ca.DM, lbx: np.ndarray, ubx: np.ndarray, extra: Sequence[_Extra],
                 strict: bool, x_dm: ca.DM | None = None) -> StepResult:
         x = q[self._qi]
-        rep, fval, fold = self._report_fn.call([x if x_dm is None else x_dm, p])
+        rep, fval, fold, fold_prev = self._report_fn.call([x if x_dm is None else x_dm, p])
+        ratios, ratios_prev = np.array(fold.elements()), np.array(fold_prev.elements())
+        finite = np.isfinite(ratios).all() and np.isfinite(ratios_prev).all()
+        fold_measure = float(min(np.min(np.abs(ratios)), 1.0)) if finite else 0.0
+        crossed = bool(finite and np.any(np.sign(ratios) * np.sign(ratios_prev) < 0))
         values = np.concatenate([rep.elements(), np.minimum(x - self._lower, self._upper - x)])
         if extra:
             idx = [e[2] for e in extra]
@@ -764,7 +793,8 @@ class _Program:
             solver=self.solver,
             tolerance=self.tolerance,
             starts=1,
-            fold_measure=min(max(float(fold.elements()[0]), 0.0), 1.0) if math.isfinite(float(fold)) else 0.0,
+            fold_measure=fold_measure,
+            crossed_fold=crossed,
             _table=table,
         )
         if strict:
@@ -861,11 +891,12 @@ class StepProblem(_Program):
             JIT): faster function evaluations for seconds of build time.
         qpsol: The QP solver of ``"sqp"``: ``"daqp"`` (default), ``"qpoases"`` or ``"qrqp"``
             (:data:`QP_SOLVERS`; all ship in the casadi wheel).
-        restart: Re-seek a far or failed answer from a second start (:data:`RESTART_MOVE`).
+        restart: Re-seek a failed, far or near-fold answer from more starts (module
+            docstring, "Restarts"; :data:`RESTART_MOVE`, :data:`RESTART_FOLD`).
 
     Raises:
-        InvalidInput: An unknown solver, bad weights or tolerance, a grasp or contact of the
-            wrong type, or a finger with a zero-length distal link.
+        InvalidInput: An unknown solver or QP solver, bad weights or tolerance, a grasp or
+            contact of the wrong type.
         FrameNotFound: A grasp finger the hand does not have.
 
     Attributes:
