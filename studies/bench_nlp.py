@@ -21,7 +21,8 @@ kept (the machine is shared):
 Times per finger-step: an NLP solve of the two fingers counts as two finger-steps (its time
 halved); the closed form and the IK run per finger. "solver" times are the solver call
 (``StepResult.solve_time``); "call" times include graspopt's input checks and report.
-Goal: SQP warm median <= 0.3 ms per finger-step.
+Goal: SQP warm median <= 0.3 ms per finger-step. On a shared machine the figures move by
+±50 % with its load; the ratios to the closed form, timed in the same run, move less.
 
     python studies/bench_nlp.py [--n 12] [--repeat 3] [--seed 0] [--json]
 """

@@ -27,6 +27,14 @@ A random reachable step of one finger:
 A step is *reachable* when some closed-form branch reaches c2 with ω2, limits aside
 (otherwise it is redrawn and counted in ``rejected``); joint limits are then part of the
 comparison: a method succeeds when it returns a configuration within them.
+
+What remains after the NLP's restarts (:mod:`graspopt.nlp`, "Restarts"), measured by
+``studies/crossval.py`` (1000 steps per finger, seeds 0–2, both solvers): where both succeed
+they agree to <= 1e-10 rad; the disagreements are all ``closed_form_only`` (2 to 8 of 5000
+steps a run): the previous configuration's branch leaves a joint limit within the step (an
+elbow almost straight next to its limit, or a contact near the yaw axis), and the closed
+form jumps to another branch 0.24–1.44 rad away, which a local method started at the
+previous configuration does not reach; the NLP then reports the violated constraint instead.
 """
 
 from __future__ import annotations
