@@ -11,7 +11,10 @@ SI units everywhere (m, rad, N); millimetres and degrees only at the command lin
 study tables (:mod:`graspopt.units`).
 """
 
+from .calibration import Calibration, calibrate_friction
 from .closed_form import ClosedFormBatch, ClosedFormResult, FingerSolution, closed_form, closed_form_batch
+from .continuation import ContinuationDomain, continuation_domain
+from .crossval import cross_validate
 from .domain import Theta1Domain, analytic_domain
 from .errors import (
     FrameNotFound,
@@ -36,6 +39,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "PROTOTYPE",
+    "Calibration",
+    "ContinuationDomain",
     "ClosedFormBatch",
     "ClosedFormResult",
     "Cube",
@@ -63,8 +68,11 @@ __all__ = [
     "UnsupportedFingerStructure",
     "analytic_domain",
     "beta",
+    "calibrate_friction",
     "closed_form",
     "closed_form_batch",
+    "continuation_domain",
+    "cross_validate",
     "equilibrium",
     "get_material",
     "hand_urdf",
