@@ -138,7 +138,9 @@ def initial_grasp(
     names = tuple(hand.finger(f).name for f in (fingers if fingers is not None else [f.name for f in hand.fingers]))
     twice = sorted({f for f in names if names.count(f) > 1})
     if twice:
-        raise InvalidInput(f"fingers: expected distinct fingers, got {', '.join(map(repr, twice))} more than once in {list(names)}")
+        raise InvalidInput(
+            f"fingers: expected distinct fingers, got {', '.join(map(repr, twice))} more than once in {list(names)}"
+        )
     if q is not None:
         qq = hand.check_q(q)
         contacts = hand.contact_points(qq)
@@ -192,9 +194,9 @@ def _wrist_margin(hand: Hand, finger: str, q: np.ndarray) -> float:
     pf = hand.paper_finger(finger)
     L2, L3, _ = pf.lengths
     f = hand.finger(finger)
-    hand.frame_placement(f.contact_frame, q)  # runs FK once
-    data = hand._data  # noqa: SLF001 - FK just ran on it
-    r = float(np.linalg.norm(data.oMi[f.joint_ids[3]].translation - data.oMi[f.joint_ids[1]].translation))
+    # Pinocchio names each joint's frame after the joint: joint 4 (the wrist) and joint 2.
+    wrist, knuckle = (hand.frame_placement(f.joint_names[k], q).translation for k in (3, 1))
+    r = float(np.linalg.norm(wrist - knuckle))
     inner, outer = abs(L2 - L3), L2 + L3
     return min(r - inner, outer - r) / (outer - inner)
 

@@ -9,6 +9,7 @@ to the object moves to ``m + R (p − m) + t``, and the centre of mass to ``m + 
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -34,8 +35,8 @@ def _positive(name: str, value: object, unit: str) -> float:
 
 
 @dataclass(frozen=True, kw_only=True)
-class GraspedObject:
-    """Common part of a grasped object: its centre of mass at the start, world frame [m]."""
+class GraspedObject(ABC):
+    """A grasped object (abstract): its centre of mass at the start, world frame [m]."""
 
     com: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
@@ -44,18 +45,18 @@ class GraspedObject:
         return type(self)(**{**self.__dict__, "com": _vector3("com", com)})
 
     @property
+    @abstractmethod
     def half_width(self) -> float:
         """Distance from the centre of mass to the surface along a world axis [m]."""
-        raise NotImplementedError
 
+    @abstractmethod
     def surface_distance(self, points: object) -> np.ndarray:
         """Signed distance of world points ``(..., 3)`` to the surface at the start [m]."""
-        raise NotImplementedError
 
     @property
+    @abstractmethod
     def label(self) -> str:
         """Short label, e.g. ``"sphere 70 mm"``."""
-        raise NotImplementedError
 
 
 @dataclass(frozen=True, kw_only=True)
