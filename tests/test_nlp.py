@@ -348,6 +348,17 @@ def test_casadi_errors_and_nan_iterates_become_failures(proto, start, contact):
     assert np.isfinite(r.q).all()
 
 
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class _Ellipsoid(GraspedObject):
+    """A user-defined object kind the finger problem does not know (neither sphere nor cube)."""
+
+    half_width: float = 0.035
+    label: str = "ellipsoid"
+
+    def surface_distance(self, points: object) -> np.ndarray:
+        return np.linalg.norm(np.asarray(points, dtype=float) - self.com, axis=-1) - self.half_width
+
+
 def test_bad_inputs_raise_with_a_message(proto, start, contact, problems):
     p = problems["sqp"]
     t = dict(start.contacts)
@@ -380,7 +391,7 @@ def test_bad_inputs_raise_with_a_message(proto, start, contact, problems):
     with pytest.raises(FrameNotFound, match="finger 'C'"):
         FingerProblem(proto, start, "C")
     with pytest.raises(InvalidInput, match="Sphere or a Cube"):
-        FingerProblem(proto, dataclasses.replace(start, obj=GraspedObject(com=start.com)), "A")
+        FingerProblem(proto, dataclasses.replace(start, obj=_Ellipsoid(com=start.com)), "A")
     one = _one_finger_grasp(proto, "A", start.q)
     with pytest.raises(InvalidInput, match="'B' is not grasping"):
         FingerProblem(proto, one, "B")

@@ -31,6 +31,7 @@ the order of ``itertools.product((-1, 1), repeat=k)``. For ``k = 2``:
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import ArrayLike
 

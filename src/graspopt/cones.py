@@ -1,4 +1,4 @@
-"""Friction cones and the 16 lines: grasp equilibrium of two soft fingertips from their contact frames (paper section II).
+"""Friction cones and the 16 lines: equilibrium of two soft fingertips from their contact frames (sec. II).
 
 Array level: the inputs are :class:`~graspopt.contact.ContactFrame` s (points, pad normals,
 tangents in the world frame W, any batch shape), a friction coefficient μ and a clearance
@@ -327,7 +327,7 @@ def _batch_shape(
     try:
         return tuple(np.broadcast_shapes(*shapes))
     except ValueError as exc:
-        listed = ", ".join(f"{n} {s}" for n, s in zip(names, shapes))
+        listed = ", ".join(f"{n} {s}" for n, s in zip(names, shapes, strict=True))
         raise InvalidInput(f"expected {what} of broadcastable batch shapes, got {listed}") from exc
 
 

@@ -174,7 +174,9 @@ class Hand:
             raise InvalidInput(f"q: expected shape {want} (joints {', '.join(self.joint_names)}), got {arr.shape}")
         if not np.isfinite(arr).all():
             bad = np.argwhere(~np.isfinite(arr))[0]
-            raise InvalidInput(f"q: expected finite values, got {arr[tuple(bad)]} at index {tuple(int(i) for i in bad)}")
+            raise InvalidInput(
+                f"q: expected finite values, got {arr[tuple(bad)]} at index {tuple(int(i) for i in bad)}"
+            )
         return arr
 
     def within_limits(self, q: object, tol: float = 1e-12) -> np.ndarray:
@@ -238,7 +240,9 @@ class Hand:
         d = data.oMf[f.contact_frame_id].translation - data.oMi[f.joint_ids[-1]].translation
         n = float(np.linalg.norm(d))
         if n < 1e-9:
-            raise UnsupportedFingerStructure(f.name, f.joint_names[-1], "coincides with the contact frame (zero-length distal link)")
+            raise UnsupportedFingerStructure(
+                f.name, f.joint_names[-1], "coincides with the contact frame (zero-length distal link)"
+            )
         return d / n
 
     def distal_angle(self, finger: str | Finger, q: object) -> float:
@@ -276,7 +280,8 @@ def _discover_fingers(model: pin.Model, tips: Mapping[str, str] | Sequence[str] 
     if tips is None:
         has_child = {fr.parentFrame for fr in frames}
         leaf = [
-            i for i, fr in enumerate(frames)
+            i
+            for i, fr in enumerate(frames)
             if fr.type == pin.FrameType.BODY and i not in has_child and fr.parentJoint != 0
         ]
         # A generated hand's tips are "<finger>_contact"; other leaf links keep their name.

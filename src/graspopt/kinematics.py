@@ -107,7 +107,7 @@ def _sub(x: _Entry, y: _Entry) -> _Entry:
 
 def _lincomb(xs: list[_Entry], cs: list[_Entry]) -> _Entry:
     acc: _Entry = 0.0
-    for x, c in zip(xs, cs):
+    for x, c in zip(xs, cs, strict=True):
         acc = _add(acc, _mul(x, c))
     return acc
 
