@@ -6,11 +6,14 @@ without it.
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 import sys
 
 import numpy as np
 import pytest
+from helpers import MATERIALS as BUILTIN
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -18,7 +21,6 @@ from graspopt.errors import InvalidInput, MissingDependency
 from graspopt.materials import Material, get_material
 from graspopt.sim.contact import contact_parameters
 
-BUILTIN = ("dragon-skin-30", "ecoflex-00-50", "ecoflex-00-30")  # hardest first
 SETTINGS = settings(derandomize=True, max_examples=40, deadline=None)
 # Independent inputs of the Hertz model (materials.py's defaults, written from their sources).
 TIP_R = 0.010  # m: the prototype's pad radius
@@ -227,8 +229,16 @@ def test_sim_refuses_bad_input(mujoco, hand, grasp):
     from graspopt.sim.model import SimSettings, build_model
     from graspopt.sim.run import Simulation, simulate_task
 
+    @dataclasses.dataclass(frozen=True, kw_only=True)
+    class Torus(GraspedObject):  # an object kind the simulation does not model
+        half_width: float = 0.035
+        label: str = "torus"
+
+        def surface_distance(self, points: object) -> np.ndarray:
+            return np.zeros(np.shape(points)[:-1])
+
     with pytest.raises(InvalidInput, match="Sphere or a Cube"):
-        build_model(GraspedObject(), "ecoflex-00-30")
+        build_model(Torus(), "ecoflex-00-30")
     with pytest.raises(InvalidInput, match="kp"):
         SimSettings(kp=-1.0)
     sim = build_model(grasp.obj, "ecoflex-00-30")
