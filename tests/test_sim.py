@@ -7,7 +7,6 @@ without it.
 from __future__ import annotations
 
 import dataclasses
-
 import math
 import sys
 
