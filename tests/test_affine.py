@@ -6,6 +6,7 @@ import itertools
 
 import numpy as np
 import pytest
+from helpers import random_rotation
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -13,14 +14,6 @@ from graspopt.affine import AffineForm, Interval, sign_patterns
 from graspopt.errors import InvalidInput
 
 SETTINGS = settings(derandomize=True, max_examples=60, deadline=None)
-
-
-def random_rotation(rng: np.random.Generator) -> np.ndarray:
-    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
-    q = q * np.sign(np.diag(r))
-    if np.linalg.det(q) < 0:
-        q[:, 0] = -q[:, 0]
-    return q
 
 
 def random_form(rng: np.random.Generator, batch: tuple[int, ...], d: int, k: int) -> AffineForm:

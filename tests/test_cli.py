@@ -23,11 +23,6 @@ KNOWN = "dragon-skin-30, ecoflex-00-30, ecoflex-00-50"
 
 
 @pytest.fixture(scope="module")
-def hand():
-    return load_hand("prototype")
-
-
-@pytest.fixture(scope="module")
 def start(hand):
     return initial_grasp(hand, Sphere(diameter=0.070))
 

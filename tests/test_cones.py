@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 import pytest
+from helpers import random_rotation
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from graspopt.contact import ContactFrame
 from graspopt.cones import (
     LINE_CORNERS,
     MIN_LINE_LENGTH,
@@ -18,6 +18,7 @@ from graspopt.cones import (
     pair_equilibrium,
     pairwise_equilibrium,
 )
+from graspopt.contact import ContactFrame
 from graspopt.errors import InvalidInput
 
 SETTINGS = settings(derandomize=True, max_examples=30, deadline=None)
@@ -31,14 +32,6 @@ def unit(v: np.ndarray) -> np.ndarray:
 
 def tangent_to(rng: np.random.Generator, n: np.ndarray) -> np.ndarray:
     return unit(np.cross(n, rng.normal(size=n.shape)))
-
-
-def random_rotation(rng: np.random.Generator) -> np.ndarray:
-    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
-    q = q * np.sign(np.diag(r))
-    if np.linalg.det(q) < 0:
-        q[:, 0] = -q[:, 0]
-    return q
 
 
 def grasp_arrays(rng: np.random.Generator, n: int, tilt: float = 0.5):

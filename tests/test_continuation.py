@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from helpers import MATERIALS
 
 from graspopt.calibration import calibrate_friction, half_width
 from graspopt.continuation import continuation_domain
@@ -19,7 +20,6 @@ from graspopt.materials import Material, resolve_contact
 from graspopt.objects import Sphere
 
 TOL = math.radians(0.01)  # the bisection tolerance
-MATERIALS = ("dragon-skin-30", "ecoflex-00-50", "ecoflex-00-30")
 
 
 @pytest.fixture(scope="module")

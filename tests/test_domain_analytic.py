@@ -6,25 +6,14 @@ import math
 
 import numpy as np
 import pytest
+from helpers import MATERIALS
 
 from graspopt.domain import analytic_domain, paper_half_widths
 from graspopt.errors import InvalidInput, UnknownMaterial, UnsupportedFingerStructure
 from graspopt.grasp import initial_grasp
 from graspopt.hand import load_hand
 from graspopt.materials import TABLE_I_THETA1_DOMAIN_DEG, Material, get_material, resolve_contact
-from graspopt.objects import Cube, Sphere
-
-MATERIALS = ("dragon-skin-30", "ecoflex-00-50", "ecoflex-00-30")
-
-
-@pytest.fixture(scope="module")
-def hand():
-    return load_hand("prototype")
-
-
-@pytest.fixture(scope="module")
-def starts(hand):
-    return {"sphere": initial_grasp(hand, Sphere(diameter=0.070)), "cube": initial_grasp(hand, Cube(size=0.070))}
+from graspopt.objects import Sphere
 
 
 def expected(grasp, material) -> tuple[float, float, float]:

@@ -18,12 +18,12 @@ from types import ModuleType
 
 import numpy as np
 import pytest
+from helpers import MATERIALS
 
 from graspopt import InvalidInput, Material, resolve_contact
 from graspopt.materials import get_material
 
 STUDIES = Path(__file__).resolve().parents[1] / "studies"
-MATERIALS = ("dragon-skin-30", "ecoflex-00-50", "ecoflex-00-30")
 
 
 def load_study(name: str) -> ModuleType:

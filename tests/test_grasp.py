@@ -5,73 +5,22 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pinocchio as pin
 import pytest
+from helpers import beta_by_fk, fk, rodrigues
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from graspopt.closed_form import closed_form
 from graspopt.errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
 from graspopt.grasp import beta, distal_angle_keeping_beta, initial_grasp
-from graspopt.hand import load_hand
 from graspopt.objects import Cube, Sphere
 
 SETTINGS = settings(derandomize=True, max_examples=40, deadline=None)
 
 
-@pytest.fixture(scope="module")
-def hand():
-    return load_hand("prototype")
-
-
-@pytest.fixture(scope="module")
-def allegro():
-    return load_hand("allegro-right")
-
-
-@pytest.fixture(scope="module")
-def starts(hand):
-    return {"sphere": initial_grasp(hand, Sphere(diameter=0.070)), "cube": initial_grasp(hand, Cube(size=0.070))}
-
-
 @pytest.fixture(scope="module", params=["sphere", "cube"])
 def start(request, starts):
     return starts[request.param]
-
-
-def rodrigues(w: np.ndarray) -> np.ndarray:
-    theta = float(np.linalg.norm(w))
-    if theta == 0.0:
-        return np.eye(3)
-    k = w / theta
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + math.sin(theta) * K + (1.0 - math.cos(theta)) * K @ K
-
-
-def fk(hand, finger: str, q: np.ndarray):
-    """(contact c, distal direction d, flexion axis a of the last joint), world frame, from Pinocchio."""
-    model = hand.model
-    data = model.createData()
-    pin.framesForwardKinematics(model, data, q)
-    f = hand.finger(finger)
-    c = data.oMf[model.getFrameId(f.contact_frame)].translation.copy()
-    last = model.getJointId(f.joint_names[-1])
-    assert model.joints[last].shortname() == "JointModelRY"  # the prototype's flexion joints turn about their y
-    a = data.oMi[last].rotation[:, 1].copy()
-    d = c - data.oMi[last].translation
-    return c, d / np.linalg.norm(d), a
-
-
-def beta_by_fk(hand, finger: str, q: np.ndarray, com: np.ndarray) -> float:
-    """β: signed angle from the distal link d to u = m − c, turning about −a (a: flexion axis).
-
-    In the in-plane angle sense (from the finger's front e_x towards its yaw axis e_z), a
-    positive turn about the flexion axis lowers the angle, so the sense is about −a.
-    """
-    c, d, a = fk(hand, finger, q)
-    u = com - c
-    u = u - (u @ a) * a
-    return math.atan2(float(np.cross(d, u) @ -a), float(d @ u))
 
 
 # ----------------------------------------------------------------------------- the paper's start

@@ -16,6 +16,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pinocchio as pin
 import pytest
+from helpers import MATERIALS
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -35,18 +36,12 @@ from graspopt import (
 )
 from graspopt.hand import Hand
 
-MATERIALS = ("dragon-skin-30", "ecoflex-00-50", "ecoflex-00-30")
 SETTINGS = settings(derandomize=True, max_examples=40, deadline=None)
 CORNERS = ((-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0))  # (s1, s2) on (t1, t2), model.md
 TOL = 1e-12  # [rad], [m]: two float paths through ~10 operations on cm-sized numbers
 
 
 # -- fixtures ----------------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def hand() -> Hand:
-    return load_hand("prototype")
-
-
 @pytest.fixture(scope="module")
 def start(hand: Hand) -> np.ndarray:
     """The paper's start: 70 mm sphere, distal phalanges parallel, COM between the tips."""

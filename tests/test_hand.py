@@ -8,13 +8,13 @@ zero angles, right-handed flexion axes) and the pad normal against the paper's s
 
 from __future__ import annotations
 
-import importlib.metadata
 import math
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
+from helpers import allegro_urdf
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -38,25 +38,6 @@ ALLEGRO_FINGERS = {  # finger -> (joints, tip frame), from the URDF of example-r
     "middle": (("joint_4.0", "joint_5.0", "joint_6.0", "joint_7.0"), "link_7.0_tip"),
     "ring": (("joint_8.0", "joint_9.0", "joint_10.0", "joint_11.0"), "link_11.0_tip"),
 }
-
-
-def allegro_file(side: str) -> Path:
-    dist = importlib.metadata.distribution("example-robot-data")
-    rel = f"share/example-robot-data/robots/allegro_hand_description/urdf/allegro_{side}_hand.urdf"
-    for entry in dist.files or ():
-        if str(entry).endswith(rel):
-            return Path(str(dist.locate_file(entry)))
-    raise AssertionError(f"example-robot-data ships no {rel}")
-
-
-@pytest.fixture(scope="module")
-def proto() -> Hand:
-    return load_hand("prototype")
-
-
-@pytest.fixture(scope="module")
-def allegro() -> Hand:
-    return load_hand("allegro-right")
 
 
 def random_q(hand: Hand, rng: np.random.Generator, n: int | None = None) -> np.ndarray:
@@ -116,7 +97,7 @@ def test_load_generated_three_finger_hand() -> None:
 @pytest.mark.parametrize("side", ["right", "left"])
 def test_load_allegro(side: str) -> None:
     hand = load_hand(f"allegro-{side}")
-    assert hand.urdf == allegro_file(side).resolve()
+    assert hand.urdf == allegro_urdf(side).resolve()
     assert hand.nq == 16
     assert {f.name for f in hand.fingers} == set(ALLEGRO_FINGERS)
     ids = [f.contact_frame_id for f in hand.fingers]

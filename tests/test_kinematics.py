@@ -7,31 +7,18 @@ loop over ``pinocchio.framesForwardKinematics``); it is not a test.
 from __future__ import annotations
 
 import dataclasses
-import importlib.metadata
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
+from helpers import PROTOTYPE_URDF, allegro_urdf
 
 from graspopt.chain import FixedStep, FrameChain, JointStep, frame_chain
 from graspopt.errors import FrameNotFound, HandModelError, InvalidInput
 from graspopt.kinematics import FramePoses, forward, frame_jacobian
 
-REPO = Path(__file__).resolve().parents[1]
-PROTOTYPE_URDF = REPO / "src" / "graspopt" / "urdf" / "two_finger_hand.urdf"
 N_SAMPLES = 1000
 TOL = 1e-12
-
-
-def allegro_right_urdf() -> Path:
-    """The Allegro right hand from example-robot-data (data only, no Python module)."""
-    dist = importlib.metadata.distribution("example-robot-data")
-    rel = "robots/allegro_hand_description/urdf/allegro_right_hand.urdf"
-    for entry in dist.files or ():
-        if str(entry).endswith(rel):
-            return Path(str(dist.locate_file(entry)))
-    raise FileNotFoundError(rel)
 
 
 # Exercises what the hands do not: a general (Rodrigues) revolute axis, rpy origins, a frame
@@ -64,7 +51,7 @@ MIXED_URDF = f"""<robot name="mixed">
 def load_models() -> dict[str, pin.Model]:
     return {
         "prototype": pin.buildModelFromUrdf(str(PROTOTYPE_URDF)),
-        "allegro_right": pin.buildModelFromUrdf(str(allegro_right_urdf())),
+        "allegro_right": pin.buildModelFromUrdf(str(allegro_urdf())),
         "mixed": pin.buildModelFromXML(MIXED_URDF),
     }
 

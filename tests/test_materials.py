@@ -6,6 +6,7 @@ import dataclasses
 import math
 
 import pytest
+from helpers import MATERIALS as BUILTIN
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -26,7 +27,6 @@ from graspopt.materials import (
     unregister_material,
 )
 
-BUILTIN = ("dragon-skin-30", "ecoflex-00-50", "ecoflex-00-30")  # hardest first
 SETTINGS = settings(derandomize=True, max_examples=60, deadline=None)
 
 # Independent copies of the inputs, written from the sources, not read from the module.

@@ -25,7 +25,6 @@ from graspopt.contact import ContactFrame
 from graspopt.crossval import AGREEMENT_GOAL, cross_validate
 from graspopt.errors import FrameNotFound, InvalidInput, SolverFailed, UnsupportedFingerStructure
 from graspopt.grasp import beta, distal_angle_keeping_beta, initial_grasp
-from graspopt.hand import load_hand
 from graspopt.materials import resolve_contact
 from graspopt.nlp import FingerProblem, StepProblem
 from graspopt.objects import Cube, Displacement, GraspedObject, Sphere
@@ -35,16 +34,6 @@ from graspopt.tasks import TASKS
 REPO = Path(__file__).resolve().parents[1]
 SOLVERS = ("ipopt", "sqp")
 TOL = 1e-9  # [m] and [rad]: what a successful step must meet, checked by Pinocchio
-
-
-@pytest.fixture(scope="module")
-def proto():
-    return load_hand("prototype")
-
-
-@pytest.fixture(scope="module")
-def allegro():
-    return load_hand("allegro-right")
 
 
 @pytest.fixture(scope="module")

@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from helpers import rodrigues
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -20,16 +21,6 @@ small = st.floats(-0.05, 0.05, allow_nan=False)
 angle = st.floats(-math.pi + 1e-3, math.pi - 1e-3, allow_nan=False)
 vec3 = st.tuples(small, small, small).map(np.array)
 rotvec = st.tuples(st.floats(-1.5, 1.5), st.floats(-1.5, 1.5), st.floats(-1.5, 1.5)).map(np.array)
-
-
-def rodrigues(w: np.ndarray) -> np.ndarray:
-    """R = I + sin θ K + (1 − cos θ) K², K the cross matrix of the unit axis (no library)."""
-    theta = float(np.linalg.norm(w))
-    if theta == 0.0:
-        return np.eye(3)
-    k = w / theta
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + math.sin(theta) * K + (1.0 - math.cos(theta)) * K @ K
 
 
 # ----------------------------------------------------------------------------- Displacement

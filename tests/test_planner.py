@@ -8,58 +8,19 @@ import re
 import numpy as np
 import pinocchio as pin
 import pytest
-from hypothesis import assume, given, settings
+from helpers import MATERIALS, beta_by_fk, fk, rodrigues
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from graspopt.errors import InvalidInput, UnknownMaterial, UnsupportedFingerStructure
 from graspopt.grasp import initial_grasp
 from graspopt.hand import load_hand
 from graspopt.hands import PROTOTYPE
-from graspopt.objects import Cube, Displacement, Sphere
+from graspopt.objects import Displacement, Sphere
 from graspopt.planner import DEFAULT_STEP_ANGLE, DEFAULT_STEP_LENGTH, default_steps, plan
 from graspopt.report import achieved_motion
 
 SETTINGS = settings(derandomize=True, max_examples=40, deadline=None)
-MATERIALS = ("dragon-skin-30", "ecoflex-00-50", "ecoflex-00-30")
-
-
-@pytest.fixture(scope="module")
-def hand():
-    return load_hand("prototype")
-
-
-@pytest.fixture(scope="module")
-def starts(hand):
-    return {"sphere": initial_grasp(hand, Sphere(diameter=0.070)), "cube": initial_grasp(hand, Cube(size=0.070))}
-
-
-def rodrigues(w: np.ndarray) -> np.ndarray:
-    theta = float(np.linalg.norm(w))
-    if theta == 0.0:
-        return np.eye(3)
-    k = w / theta
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + math.sin(theta) * K + (1.0 - math.cos(theta)) * K @ K
-
-
-def fk(hand, finger: str, q: np.ndarray):
-    """(contact, distal direction, flexion axis) in the world frame, from Pinocchio directly."""
-    model = hand.model
-    data = model.createData()
-    pin.framesForwardKinematics(model, data, q)
-    f = hand.finger(finger)
-    c = data.oMf[model.getFrameId(f.contact_frame)].translation.copy()
-    last = model.getJointId(f.joint_names[-1])
-    d = c - data.oMi[last].translation
-    return c, d / np.linalg.norm(d), data.oMi[last].rotation[:, 1].copy()
-
-
-def beta_by_fk(hand, finger: str, q: np.ndarray, com: np.ndarray) -> float:
-    """Signed angle from the distal link to m − c about −(flexion axis) (see test_grasp.py)."""
-    c, d, a = fk(hand, finger, q)
-    u = com - c
-    u = u - (u @ a) * a
-    return math.atan2(float(np.cross(d, u) @ -a), float(d @ u))
 
 
 def moved(grasp, disp: Displacement, s: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:

@@ -5,13 +5,11 @@ Every check builds its casadi.Function once and evaluates it with ``.map(N)``.
 
 from __future__ import annotations
 
-import importlib.metadata
-from pathlib import Path
-
 import casadi as ca
 import numpy as np
 import pinocchio as pin
 import pytest
+from helpers import PROTOTYPE_URDF, allegro_urdf
 
 from graspopt.chain import frame_chain
 from graspopt.errors import FrameNotFound, HandModelError, InvalidInput
@@ -23,20 +21,8 @@ from graspopt.symbolic import (
     frame_placement_sx,
 )
 
-REPO = Path(__file__).resolve().parents[1]
-PROTOTYPE_URDF = REPO / "src" / "graspopt" / "urdf" / "two_finger_hand.urdf"
 N_SAMPLES = 1000
 TOL = 1e-12
-
-
-def allegro_right_urdf() -> Path:
-    """The Allegro right hand from example-robot-data (data only, no Python module)."""
-    dist = importlib.metadata.distribution("example-robot-data")
-    rel = "robots/allegro_hand_description/urdf/allegro_right_hand.urdf"
-    for entry in dist.files or ():
-        if str(entry).endswith(rel):
-            return Path(str(dist.locate_file(entry)))
-    raise FileNotFoundError(rel)
 
 
 # A general (Rodrigues) revolute axis, an unaligned prismatic axis, rpy origins, a frame behind
@@ -61,7 +47,7 @@ MIXED_URDF = f"""<robot name="mixed_sx">
 
 MODELS = {
     "prototype": pin.buildModelFromUrdf(str(PROTOTYPE_URDF)),
-    "allegro_right": pin.buildModelFromUrdf(str(allegro_right_urdf())),
+    "allegro_right": pin.buildModelFromUrdf(str(allegro_urdf())),
     "mixed": pin.buildModelFromXML(MIXED_URDF),
 }
 UNSUPPORTED_FRAMES = {"mixed": {"a_spin", "c1"}}  # behind the continuous joint

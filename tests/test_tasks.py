@@ -7,35 +7,20 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from helpers import MATERIALS, rodrigues
 
-from graspopt.hand import load_hand
 from graspopt.materials import materials
 from graspopt.objects import Cube, Displacement, Sphere
 from graspopt.report import achieved_motion, task_rows
 from graspopt.tasks import PAPER_TABLE_III, TASKS, run_task, run_tasks
 
-MATERIALS = ("dragon-skin-30", "ecoflex-00-50", "ecoflex-00-30")
 OBJECTS = ("sphere", "cube")
 DEG = math.pi / 180
 
 
 @pytest.fixture(scope="module")
-def hand():
-    return load_hand("prototype")
-
-
-@pytest.fixture(scope="module")
 def results(hand):
     return run_tasks(hand, list(TASKS), OBJECTS, MATERIALS)
-
-
-def rodrigues(w: np.ndarray) -> np.ndarray:
-    theta = float(np.linalg.norm(w))
-    if theta == 0.0:
-        return np.eye(3)
-    k = w / theta
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + math.sin(theta) * K + (1.0 - math.cos(theta)) * K @ K
 
 
 def test_the_tasks_are_the_papers() -> None:
