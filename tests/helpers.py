@@ -30,6 +30,25 @@ def allegro_urdf(side: str = "right") -> Path:
     raise FileNotFoundError(f"example-robot-data ships no {rel}")
 
 
+def random_configurations(model: pin.Model, n: int, seed: int) -> np.ndarray:
+    """n configurations (n, nq), uniform within the joint limits; continuous joints get a
+    uniform angle written as (cos, sin)."""
+    rng = np.random.default_rng(seed)
+    lo, hi = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
+    q = np.empty((n, model.nq))
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        i = jm.idx_q
+        if jm.nq == 1:
+            q[:, i] = rng.uniform(lo[i], hi[i], n)
+        elif jm.shortname().startswith(("JointModelRUB", "JointModelRevoluteUnbounded")):
+            angle = rng.uniform(-np.pi, np.pi, n)
+            q[:, i], q[:, i + 1] = np.cos(angle), np.sin(angle)
+        else:  # pragma: no cover - the test models hold no other joint types
+            raise AssertionError(jm.shortname())
+    return q
+
+
 def rodrigues(w: np.ndarray) -> np.ndarray:
     """R = I + sin θ K + (1 − cos θ) K², K the cross matrix of the unit axis (no library)."""
     theta = float(np.linalg.norm(w))

@@ -11,7 +11,7 @@ import dataclasses
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import PROTOTYPE_URDF, allegro_urdf
+from helpers import PROTOTYPE_URDF, allegro_urdf, random_configurations
 
 from graspopt.chain import FixedStep, FrameChain, JointStep, frame_chain
 from graspopt.errors import FrameNotFound, HandModelError, InvalidInput
@@ -68,25 +68,6 @@ def chain_frames(model_name: str) -> list[int]:
     model = MODELS[model_name]
     skip = UNSUPPORTED_FRAMES.get(model_name, set())
     return [f for f in range(model.nframes) if model.frames[f].name not in skip]
-
-
-def random_configurations(model: pin.Model, n: int, seed: int) -> np.ndarray:
-    """n configurations (n, nq), uniform within the joint limits; continuous joints get a
-    uniform angle written as (cos, sin)."""
-    rng = np.random.default_rng(seed)
-    lo, hi = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
-    q = np.empty((n, model.nq))
-    for j in range(1, model.njoints):
-        jm = model.joints[j]
-        i = jm.idx_q
-        if jm.nq == 1:
-            q[:, i] = rng.uniform(lo[i], hi[i], n)
-        elif jm.shortname().startswith(("JointModelRUB", "JointModelRevoluteUnbounded")):
-            angle = rng.uniform(-np.pi, np.pi, n)
-            q[:, i], q[:, i + 1] = np.cos(angle), np.sin(angle)
-        else:  # pragma: no cover - the test models hold no other joint types
-            raise AssertionError(jm.shortname())
-    return q
 
 
 def pinocchio_reference(model: pin.Model, qs: np.ndarray):

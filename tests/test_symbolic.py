@@ -9,7 +9,7 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import PROTOTYPE_URDF, allegro_urdf
+from helpers import PROTOTYPE_URDF, allegro_urdf, random_configurations
 
 from graspopt.chain import frame_chain
 from graspopt.errors import FrameNotFound, HandModelError, InvalidInput
@@ -57,20 +57,6 @@ def chain_frame_names(model_name: str) -> list[str]:
     model = MODELS[model_name]
     skip = UNSUPPORTED_FRAMES.get(model_name, set())
     return [f.name for f in model.frames if f.name not in skip]
-
-
-def random_configurations(model: pin.Model, n: int, seed: int) -> np.ndarray:
-    """(n, nq) uniform within the limits; continuous joints as (cos, sin) of a uniform angle."""
-    rng = np.random.default_rng(seed)
-    q = np.empty((n, model.nq))
-    for j in range(1, model.njoints):
-        jm, i = model.joints[j], model.joints[j].idx_q
-        if jm.nq == 1:
-            q[:, i] = rng.uniform(model.lowerPositionLimit[i], model.upperPositionLimit[i], n)
-        else:  # the continuous joint of the mixed model
-            angle = rng.uniform(-np.pi, np.pi, n)
-            q[:, i], q[:, i + 1] = np.cos(angle), np.sin(angle)
-    return q
 
 
 def mapped(fn: ca.Function, qs: np.ndarray) -> dict[str, np.ndarray]:
