@@ -208,6 +208,20 @@ class PairEquilibrium:
 _BLOCK = 2048
 
 
+def _cos2(d: np.ndarray, n: np.ndarray, len2: np.ndarray) -> np.ndarray:
+    """cos² of each line's angle to the normal, ``(d · n)² / |d|²``: one new array, updated in place.
+
+    ``d``: lines ``(3, 16, b)``; ``n``: normals ``(3, b)``; ``len2``: ``|d|²`` ``(16, b)``.
+    """
+    n0, n1, n2 = n
+    q = d[0] * n0
+    q += d[1] * n1
+    q += d[2] * n2
+    q *= q
+    q /= len2
+    return q
+
+
 def _columns(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     """``a`` broadcast to ``shape + (3,)`` as a contiguous ``(3, M)`` array (components first)."""
     return np.ascontiguousarray(np.broadcast_to(a, shape + (3,)).reshape(-1, 3).T)
@@ -272,19 +286,8 @@ def _evaluate(
                 f"(and finite), got a line of length {float(np.sqrt(len2[line, col]))!r} m at "
                 f"batch index {where}, line {line}"
             )
-        # cos² of each line's angle to each normal: (d · n)² / |d|²
-        n0, n1, n2 = na[:, e]
-        qa = d[0] * n0
-        qa += d[1] * n1
-        qa += d[2] * n2
-        qa *= qa
-        qa /= len2
-        n0, n1, n2 = nb[:, e]
-        qb = d[0] * n0
-        qb += d[1] * n1
-        qb += d[2] * n2
-        qb *= qb
-        qb /= len2
+        qa = _cos2(d, na[:, e], len2)
+        qb = _cos2(d, nb[:, e], len2)
         k2 = kappa2[e]
         np.greater_equal(qa, k2, out=in_a[:, e])
         np.greater_equal(qb, k2, out=in_b[:, e])
