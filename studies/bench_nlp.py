@@ -60,8 +60,11 @@ def trajectories(n: int, seed: int) -> list[Displacement]:
         t = rng.standard_normal(3)
         t *= 0.010 * rng.uniform() / np.linalg.norm(t)  # up to 10 mm
         axis = rng.standard_normal(3)
-        out.append(Displacement(translation=t, rotation_vector=axis / np.linalg.norm(axis)
-                                * math.radians(10.0) * rng.uniform()))
+        out.append(
+            Displacement(
+                translation=t, rotation_vector=axis / np.linalg.norm(axis) * math.radians(10.0) * rng.uniform()
+            )
+        )
     return out
 
 
@@ -228,20 +231,28 @@ def main(argv: list[str] | None = None) -> int:
     ms_call = {k: _stats(v, 1e3) for k, v in call_t.items()}
     cf = _stats(cf_t, 1e3)
     ik = _stats(ik_t, 1e3)
-    print(f"{len(trajs)} trajectories, {n_steps} steps x {nf} fingers = {n_steps * nf} finger-steps; "
-          f"fastest of {args.repeat} per step")
+    print(
+        f"{len(trajs)} trajectories, {n_steps} steps x {nf} fingers = {n_steps * nf} finger-steps; "
+        f"fastest of {args.repeat} per step"
+    )
     print("| method | median [ms] | p95 [ms] | call median [ms] | / closed form | max |dq| vs ref [rad] | failures |")
     print("|---|---|---|---|---|---|---|")
     for key in ("sqp_warm", "sqp_cold", "ipopt_warm", "ipopt_cold"):
-        print(f"| {key.replace('_', ' ')} | {ms[key]['median']:.4f} | {ms[key]['p95']:.4f} | "
-              f"{ms_call[key]['median']:.4f} | {ms[key]['median'] / cf['median']:.1f}x | {max_diff[key]:.1e} | "
-              f"{fails[key]} |")
+        print(
+            f"| {key.replace('_', ' ')} | {ms[key]['median']:.4f} | {ms[key]['p95']:.4f} | "
+            f"{ms_call[key]['median']:.4f} | {ms[key]['median'] / cf['median']:.1f}x | {max_diff[key]:.1e} | "
+            f"{fails[key]} |"
+        )
     print(f"| closed form | {cf['median']:.4f} | {cf['p95']:.4f} | - | 1.0x | {cf_diff:.1e} | 0 |")
-    print(f"| iterative IK (DLS) | {ik['median']:.4f} | {ik['p95']:.4f} | - | {ik['median'] / cf['median']:.1f}x | "
-          f"{ik_diff:.1e} | - |")
+    print(
+        f"| iterative IK (DLS) | {ik['median']:.4f} | {ik['p95']:.4f} | - | {ik['median'] / cf['median']:.1f}x | "
+        f"{ik_diff:.1e} | - |"
+    )
     goal = ms["sqp_warm"]["median"] <= GOAL_SQP_WARM_MS
-    print(f"SQP warm median {ms['sqp_warm']['median']:.4f} ms per finger-step (goal <= {GOAL_SQP_WARM_MS} ms: "
-          f"{'met' if goal else 'NOT met'}); iterative IK median {statistics.median(ik_iter):.0f} iterations")
+    print(
+        f"SQP warm median {ms['sqp_warm']['median']:.4f} ms per finger-step (goal <= {GOAL_SQP_WARM_MS} ms: "
+        f"{'met' if goal else 'NOT met'}); iterative IK median {statistics.median(ik_iter):.0f} iterations"
+    )
     if args.json:
         summary = {
             "sqp_warm_median_ms": ms["sqp_warm"]["median"],

@@ -84,21 +84,64 @@ def write_csv(path: Path, results: dict[str, CrossValidation]) -> None:
     """One row per sample."""
     with path.open("w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow([
-            "hand", "finger", "index", "kind", *(f"q_prev_{i}" for i in range(4)), "target_x", "target_y",
-            "target_z", "com_x", "com_y", "com_z", "beta", "omega", "cf_ok", "cf_branch",
-            *(f"cf_q_{i}" for i in range(4)), "cf_position_residual_m", "cf_beta_residual_rad", "nlp_ok",
-            "nlp_status", *(f"nlp_q_{i}" for i in range(4)), "nlp_iterations", "nlp_starts", "nlp_time_ms",
-            "nlp_max_residual", "joint_diff_rad",
-        ])
+        w.writerow(
+            [
+                "hand",
+                "finger",
+                "index",
+                "kind",
+                *(f"q_prev_{i}" for i in range(4)),
+                "target_x",
+                "target_y",
+                "target_z",
+                "com_x",
+                "com_y",
+                "com_z",
+                "beta",
+                "omega",
+                "cf_ok",
+                "cf_branch",
+                *(f"cf_q_{i}" for i in range(4)),
+                "cf_position_residual_m",
+                "cf_beta_residual_rad",
+                "nlp_ok",
+                "nlp_status",
+                *(f"nlp_q_{i}" for i in range(4)),
+                "nlp_iterations",
+                "nlp_starts",
+                "nlp_time_ms",
+                "nlp_max_residual",
+                "joint_diff_rad",
+            ]
+        )
         for hand, cv in results.items():
             for s in cv.samples:
-                w.writerow([
-                    hand, s.finger, s.index, s.kind, *s.q_prev, *s.target, *s.com, s.beta, s.omega,
-                    int(s.closed_form_ok), s.closed_form_branch, *s.closed_form_q, s.closed_form_position_residual,
-                    s.closed_form_beta_residual, int(s.nlp_ok), s.nlp_status, *s.nlp_q, s.nlp_iterations,
-                    s.nlp_starts, 1e3 * s.nlp_time, s.nlp_max_residual, "" if s.joint_diff is None else s.joint_diff,
-                ])
+                w.writerow(
+                    [
+                        hand,
+                        s.finger,
+                        s.index,
+                        s.kind,
+                        *s.q_prev,
+                        *s.target,
+                        *s.com,
+                        s.beta,
+                        s.omega,
+                        int(s.closed_form_ok),
+                        s.closed_form_branch,
+                        *s.closed_form_q,
+                        s.closed_form_position_residual,
+                        s.closed_form_beta_residual,
+                        int(s.nlp_ok),
+                        s.nlp_status,
+                        *s.nlp_q,
+                        s.nlp_iterations,
+                        s.nlp_starts,
+                        1e3 * s.nlp_time,
+                        s.nlp_max_residual,
+                        "" if s.joint_diff is None else s.joint_diff,
+                    ]
+                )
 
 
 def main(argv: list[str] | None = None) -> int:

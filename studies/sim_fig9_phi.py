@@ -40,11 +40,20 @@ def main(argv: list[str] | None = None) -> int:
     trials = {(m, g): phi_drop(m, gravity=g, hand=hand) for m in names for g in (True, False)}
     with open(args.out / "sim_fig9_phi.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["material", "gravity", "dropped", "phi_commanded_rad", "phi_measured_rad", "reason",
-                    "grip_force_N", "force_while_held_N"])
+        w.writerow(
+            [
+                "material",
+                "gravity",
+                "dropped",
+                "phi_commanded_rad",
+                "phi_measured_rad",
+                "reason",
+                "grip_force_N",
+                "force_while_held_N",
+            ]
+        )
         for (m, g), t in trials.items():
-            w.writerow([m, g, t.dropped, t.phi_commanded, t.phi_measured, t.reason, t.grip_force,
-                        t.force_while_held()])
+            w.writerow([m, g, t.dropped, t.phi_commanded, t.phi_measured, t.reason, t.grip_force, t.force_while_held()])
     rows = []
     for m in names:
         lam = get_material(m).friction_angle
@@ -54,14 +63,34 @@ def main(argv: list[str] | None = None) -> int:
             phi = math.degrees(t.phi_measured)
             return f"{phi:.1f}" if t.dropped else f"none up to {phi:.0f}"
 
-        rows.append([
-            m, f"{get_material(m).friction_coefficient:.3f}", cell(with_g), cell(without),
-            f"{math.degrees(2 * lam):.1f}", f"{with_g.grip_force:.2f}", f"{with_g.force_while_held():.2f}",
-            f"{math.degrees(_coulomb_phi(get_material(m).friction_coefficient, with_g.force_while_held())):.1f}",
-        ])
+        rows.append(
+            [
+                m,
+                f"{get_material(m).friction_coefficient:.3f}",
+                cell(with_g),
+                cell(without),
+                f"{math.degrees(2 * lam):.1f}",
+                f"{with_g.grip_force:.2f}",
+                f"{with_g.force_while_held():.2f}",
+                f"{math.degrees(_coulomb_phi(get_material(m).friction_coefficient, with_g.force_while_held())):.1f}",
+            ]
+        )
     print("φ (angle between the distal links, measured in MuJoCo) when the sphere is lost [deg]")
-    print(table(["material", "μ", "MuJoCo, gravity (drop)", "MuJoCo, no gravity (escape)", "model 2λ",
-                 "grip after settle [N]", "pad force, last held step [N]", "Coulomb φ at that force"], rows))
+    print(
+        table(
+            [
+                "material",
+                "μ",
+                "MuJoCo, gravity (drop)",
+                "MuJoCo, no gravity (escape)",
+                "model 2λ",
+                "grip after settle [N]",
+                "pad force, last held step [N]",
+                "Coulomb φ at that force",
+            ],
+            rows,
+        )
+    )
     _figure(args.out / "sim_fig9_phi.png", names, trials)
     print(f"wrote {args.out / 'sim_fig9_phi.csv'} and .png; {time.perf_counter() - t0:.1f} s")
     return 0
@@ -96,13 +125,29 @@ def _figure(path: Path, names: list[str], trials: dict) -> None:
         for off, g, label in ((0.15, True, "gravity"), (-0.15, False, "no gravity")):
             t = trials[m, g]
             end = math.degrees(t.phi_measured)
-            ax.barh(i + off, end, height=0.25, color="tab:green" if g else "tab:olive",
-                    label=f"held ({label})" if i == 0 else None)
+            ax.barh(
+                i + off,
+                end,
+                height=0.25,
+                color="tab:green" if g else "tab:olive",
+                label=f"held ({label})" if i == 0 else None,
+            )
             if t.dropped:
-                ax.barh(i + off, 140 - end, left=end, height=0.25, color="tab:red", alpha=0.5 if g else 0.3,
-                        label=f"lost ({label})" if i == 0 else None)
-        ax.plot([math.degrees(2 * get_material(m).friction_angle)] * 2, [i - 0.35, i + 0.35], "k--",
-                label="model 2λ" if i == 0 else None)
+                ax.barh(
+                    i + off,
+                    140 - end,
+                    left=end,
+                    height=0.25,
+                    color="tab:red",
+                    alpha=0.5 if g else 0.3,
+                    label=f"lost ({label})" if i == 0 else None,
+                )
+        ax.plot(
+            [math.degrees(2 * get_material(m).friction_angle)] * 2,
+            [i - 0.35, i + 0.35],
+            "k--",
+            label="model 2λ" if i == 0 else None,
+        )
     ax.set_yticks(range(len(names)), names)
     ax.set_xlim(0, 140)
     ax.set_xlabel("intersection angle φ [deg]")

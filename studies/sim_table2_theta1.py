@@ -67,25 +67,40 @@ def main(argv: list[str] | None = None) -> int:
         cont = continuation_domain(hand, grasp, m, "A")
         fmt = lambda d: "[{:.1f} {:.1f}]".format(*map(math.degrees, d)) if d else "empty"  # noqa: E731
         summary[m] = (lo.mean(), hi.mean())
-        rows.append([
-            m,
-            f"[{lo.mean():.1f} {hi.mean():.1f}]",
-            f"±{lo.std():.1f} / ±{hi.std():.1f}",
-            "yes" if all_dropped else "NO (limit reached)",
-            "[{:g} {:g}]".format(*TABLE_II_THETA1_DOMAIN_DEG[m]),
-            "[{:g} {:g}]".format(*TABLE_I_THETA1_DOMAIN_DEG[m]),
-            fmt(dom.main),
-            fmt(dom.sub),
-            fmt(cont.main),
-            fmt(cont.sub),
-            f"{np.mean([t.grip_force for d in (-1, 1) for t in trials[m, d]]):.2f}",
-        ])
+        rows.append(
+            [
+                m,
+                f"[{lo.mean():.1f} {hi.mean():.1f}]",
+                f"±{lo.std():.1f} / ±{hi.std():.1f}",
+                "yes" if all_dropped else "NO (limit reached)",
+                "[{:g} {:g}]".format(*TABLE_II_THETA1_DOMAIN_DEG[m]),
+                "[{:g} {:g}]".format(*TABLE_I_THETA1_DOMAIN_DEG[m]),
+                fmt(dom.main),
+                fmt(dom.sub),
+                fmt(cont.main),
+                fmt(cont.sub),
+                f"{np.mean([t.grip_force for d in (-1, 1) for t in trials[m, d]]):.2f}",
+            ]
+        )
     print(f"θ1 of finger A at the drop, mean of {args.trials} perturbed trials per direction [deg]")
-    print(table(
-        ["material", "MuJoCo [lo hi]", "std", "all dropped", "paper Table II (exp.)", "paper Table I (model)",
-         "analytic main", "analytic sub", "continuation main", "continuation sub", "grip [N]"],
-        rows,
-    ))
+    print(
+        table(
+            [
+                "material",
+                "MuJoCo [lo hi]",
+                "std",
+                "all dropped",
+                "paper Table II (exp.)",
+                "paper Table I (model)",
+                "analytic main",
+                "analytic sub",
+                "continuation main",
+                "continuation sub",
+                "grip [N]",
+            ],
+            rows,
+        )
+    )
     _figure(args.out / "sim_table2_theta1.png", names, summary)
     print(f"wrote {args.out / 'sim_table2_theta1.csv'} and .png; {time.perf_counter() - t0:.1f} s")
     return 0

@@ -77,15 +77,41 @@ def main(argv: list[str] | None = None) -> int:
     rows = [r.to_json() for r in results]
     with open(args.out / "sim_table3_tasks.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["task", "object", "material", "commanded_translation_m", "commanded_rotation_rad",
-                    "achieved_translation_m", "achieved_rotation_rad", "translation_percent",
-                    "rotation_percent", "dropped", "grip_force_N", "squeeze_depth_m", "seconds"])
+        w.writerow(
+            [
+                "task",
+                "object",
+                "material",
+                "commanded_translation_m",
+                "commanded_rotation_rad",
+                "achieved_translation_m",
+                "achieved_rotation_rad",
+                "translation_percent",
+                "rotation_percent",
+                "dropped",
+                "grip_force_N",
+                "squeeze_depth_m",
+                "seconds",
+            ]
+        )
         for r in rows:
-            w.writerow([r["task"], r["object"], r["material"], r["commanded"]["translation"],
-                        r["commanded"]["rotation_vector"], r["achieved"]["translation"],
-                        r["achieved"]["rotation_vector"], r["achieved_percent"]["translation"],
-                        r["achieved_percent"]["rotation"], r["dropped"], r["grip_force"],
-                        r["squeeze_depth"], r["seconds"]])
+            w.writerow(
+                [
+                    r["task"],
+                    r["object"],
+                    r["material"],
+                    r["commanded"]["translation"],
+                    r["commanded"]["rotation_vector"],
+                    r["achieved"]["translation"],
+                    r["achieved"]["rotation_vector"],
+                    r["achieved_percent"]["translation"],
+                    r["achieved_percent"]["rotation"],
+                    r["dropped"],
+                    r["grip_force"],
+                    r["squeeze_depth"],
+                    r["seconds"],
+                ]
+            )
     print("Table III in MuJoCo: achieved / commanded, beside the paper's experiment (sphere, 5 trials)")
     print(text_table(rows))
     print()
@@ -98,8 +124,10 @@ def main(argv: list[str] | None = None) -> int:
     soft = [r for r in results if r.material == SOFTEST]
     worst = min(p for r in soft for p in (r.translation_percent, r.rotation_percent) if p is not None)
     ok = all(not r.dropped for r in soft) and worst >= GOAL_PERCENT
-    print(f"goal (>= {GOAL_PERCENT:g} % on every task, {SOFTEST}, no drop): {'met' if ok else 'NOT met'} "
-          f"(worst {worst:.1f} %); {time.perf_counter() - t0:.1f} s")
+    print(
+        f"goal (>= {GOAL_PERCENT:g} % on every task, {SOFTEST}, no drop): {'met' if ok else 'NOT met'} "
+        f"(worst {worst:.1f} %); {time.perf_counter() - t0:.1f} s"
+    )
     return 0 if ok else 1
 
 

@@ -6,12 +6,13 @@ import itertools
 
 import numpy as np
 import pytest
-from helpers import random_rotation
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from graspopt.affine import AffineForm, Interval, sign_patterns
 from graspopt.errors import InvalidInput
+
+from helpers import random_rotation
 
 SETTINGS = settings(derandomize=True, max_examples=60, deadline=None)
 
@@ -220,7 +221,9 @@ def test_affine_form_is_frozen():
 
 
 def test_affine_form_rejects_bad_input():
-    with pytest.raises(InvalidInput, match=r"expected deviations of shape center.shape \+ \(k,\) = \(3,\) \+ \(k,\), got \(2, 2\)"):
+    with pytest.raises(
+        InvalidInput, match=r"expected deviations of shape center.shape \+ \(k,\) = \(3,\) \+ \(k,\), got \(2, 2\)"
+    ):
         AffineForm(np.zeros(3), np.zeros((2, 2)))
     with pytest.raises(InvalidInput, match=r"expected finite values in AffineForm.center, got nan"):
         AffineForm([np.nan, 0.0, 0.0], np.eye(3))

@@ -47,8 +47,21 @@ def is_vec(v: object, n: int = 3) -> bool:
 
 # ----------------------------------------------------------------------------- plan
 def test_plan_json_has_the_documented_fields(capsys, hand, start) -> None:
-    data = run_json(capsys, "plan", "--material", "dragon-skin-30", "--translate", "5", "0", "2",
-                    "--rotate", "y", "3", "--steps", "4")
+    data = run_json(
+        capsys,
+        "plan",
+        "--material",
+        "dragon-skin-30",
+        "--translate",
+        "5",
+        "0",
+        "2",
+        "--rotate",
+        "y",
+        "3",
+        "--steps",
+        "4",
+    )
     urdf = Path(data["urdf"])
     assert urdf.is_absolute() and urdf.is_file() and urdf.name == "two_finger_hand.urdf"
     assert data["joint_names"] == list(hand.joint_names)
@@ -80,7 +93,9 @@ def test_plan_json_has_the_documented_fields(capsys, hand, start) -> None:
             assert s["branch"][f] is None or (isinstance(s["branch"][f], list) and len(s["branch"][f]) == 2)
         assert s["equilibrium"]["holds"] is True
         assert isinstance(s["equilibrium"]["margin"], float) and s["equilibrium"]["margin"] > 0
-    np.testing.assert_allclose(data["steps"][-1]["com"], np.array(data["object"]["com"]) + [0.005, 0.0, 0.002], atol=1e-15)
+    np.testing.assert_allclose(
+        data["steps"][-1]["com"], np.array(data["object"]["com"]) + [0.005, 0.0, 0.002], atol=1e-15
+    )
 
 
 def test_plan_table_by_default(capsys) -> None:
@@ -150,7 +165,10 @@ def test_plan_plot_writes_a_png(capsys, tmp_path) -> None:
 def test_tasks_json(capsys) -> None:
     data = run_json(capsys, "tasks", "--task", "a", "c", "--object", "cube", "--material", "ecoflex-00-50")
     rows = data["tasks"]
-    assert [(r["task"], r["object"], r["material"]) for r in rows] == [("a", "cube", "ecoflex-00-50"), ("c", "cube", "ecoflex-00-50")]
+    assert [(r["task"], r["object"], r["material"]) for r in rows] == [
+        ("a", "cube", "ecoflex-00-50"),
+        ("c", "cube", "ecoflex-00-50"),
+    ]
     for r in rows:
         assert r["status"] == "ok" and r["holds_throughout"] is True
         np.testing.assert_allclose(r["planned"]["translation"], r["commanded"]["translation"], atol=1e-9)
@@ -194,7 +212,9 @@ def test_domain_analytic_json(capsys, hand, start) -> None:
         lo, hi = data["analytic"][key]
         assert lo < 0 < hi
         np.testing.assert_allclose([lo, hi], getattr(dom, key), atol=1e-12)
-    np.testing.assert_allclose(data["analytic"]["main"], np.radians([-38.0, 38.0]), atol=1e-9)  # Table I, μ fitted to it
+    np.testing.assert_allclose(
+        data["analytic"]["main"], np.radians([-38.0, 38.0]), atol=1e-9
+    )  # Table I, μ fitted to it
 
 
 def test_materials_json(capsys) -> None:
@@ -247,14 +267,17 @@ def test_hand_generate_bad_parameters_exit_1(capsys, tmp_path) -> None:
 
 
 def test_python_dash_m_entry_point() -> None:
-    done = subprocess.run([sys.executable, "-m", "graspopt", "hand"], capture_output=True, text=True, timeout=60, check=False)
+    done = subprocess.run(
+        [sys.executable, "-m", "graspopt", "hand"], capture_output=True, text=True, timeout=60, check=False
+    )
     assert done.returncode == 0, done.stderr
     assert "A_contact" in done.stdout and "B_contact" in done.stdout and "(8 joints)" in done.stdout
 
 
 def test_tasks_plot_dir_writes_one_png_per_task(capsys, tmp_path) -> None:
-    code, out, err = run(capsys, "tasks", "--task", "c", "--object", "cube", "--material", "dragon-skin-30",
-                         "--plot-dir", str(tmp_path))
+    code, out, err = run(
+        capsys, "tasks", "--task", "c", "--object", "cube", "--material", "dragon-skin-30", "--plot-dir", str(tmp_path)
+    )
     assert code == 0, err
     pngs = sorted(tmp_path.glob("*.png"))
     assert len(pngs) == 1 and pngs[0].read_bytes()[:4] == b"\x89PNG"

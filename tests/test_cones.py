@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-from helpers import random_rotation
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -20,6 +19,8 @@ from graspopt.cones import (
 )
 from graspopt.contact import ContactFrame
 from graspopt.errors import InvalidInput
+
+from helpers import random_rotation
 
 SETTINGS = settings(derandomize=True, max_examples=30, deadline=None)
 OBJECT = 0.070  # [m] the paper's 70 mm sphere: distance between the two contacts
@@ -56,7 +57,7 @@ def reference(arrays, mu: float, r: float):
     """Brute force, one grasp and one line at a time: corners, unit lines, arccos angles."""
     lam = math.atan(mu)
     out_margin, out_in_a, out_in_b = [], [], []
-    for ca, na, ta, cb, nb, tb in zip(*arrays):
+    for ca, na, ta, cb, nb, tb in zip(*arrays, strict=True):
         tas, tbs = np.cross(na, ta), np.cross(nb, tb)
         pa = [ca + s1 * r * ta + s2 * r * tas for s1 in (-1, 1) for s2 in (-1, 1)]
         pb = [cb + s1 * r * tb + s2 * r * tbs for s1 in (-1, 1) for s2 in (-1, 1)]
@@ -97,12 +98,8 @@ def fig7_frames(phi: np.ndarray, r_half_gap: float = OBJECT / 2):
     phi = np.asarray(phi, dtype=float)
     s, c = np.sin(phi / 2), np.cos(phi / 2)
     z = np.zeros_like(phi)
-    fa = ContactFrame(
-        np.stack([-r_half_gap + z, z, z], -1), np.stack([c, z, -s], -1), np.stack([s, z, c], -1)
-    )
-    fb = ContactFrame(
-        np.stack([r_half_gap + z, z, z], -1), np.stack([-c, z, -s], -1), np.stack([-s, z, c], -1)
-    )
+    fa = ContactFrame(np.stack([-r_half_gap + z, z, z], -1), np.stack([c, z, -s], -1), np.stack([s, z, c], -1))
+    fb = ContactFrame(np.stack([r_half_gap + z, z, z], -1), np.stack([-c, z, -s], -1), np.stack([-s, z, c], -1))
     return fa, fb
 
 
@@ -176,7 +173,7 @@ def test_swapping_the_fingers_transposes_the_lines():
     fa, fb = frames(grasp_arrays(rng, 300))
     ab = pair_equilibrium(fa, fb, 0.6, 0.004)
     ba = pair_equilibrium(fb, fa, 0.6, 0.004)
-    transpose = (4 * LINE_CORNERS[:, 1] + LINE_CORNERS[:, 0])
+    transpose = 4 * LINE_CORNERS[:, 1] + LINE_CORNERS[:, 0]
     np.testing.assert_array_equal(ba.holds, ab.holds)
     np.testing.assert_allclose(ba.margin, ab.margin, atol=1e-15)
     np.testing.assert_array_equal(ba.holding[:, transpose], ab.holding)
@@ -405,7 +402,10 @@ def test_pairwise_equals_each_pair_alone():
         np.testing.assert_array_equal(res.pair(a, b).holding, alone.holding)
     np.testing.assert_array_equal(res.any_holds, res.holds.any(axis=1))
     np.testing.assert_array_equal(res.best_pair, np.argmax(res.margin, axis=1))
-    with pytest.raises(InvalidInput, match=r"expected one of the tested pairs .* got \('thumb', 'index'\) \(tested as \('index', 'thumb'\)\)"):
+    with pytest.raises(
+        InvalidInput,
+        match=r"expected one of the tested pairs .* got \('thumb', 'index'\) \(tested as \('index', 'thumb'\)\)",
+    ):
         res.pair("thumb", "index")
     seq = pairwise_equilibrium([tips["index"], tips["thumb"]], 0.7, 0.003)
     assert seq.pairs == (("0", "1"),)
@@ -420,7 +420,9 @@ def test_bad_input_is_rejected():
         pair_equilibrium(fa, fb, 0.0, 0.001)
     with pytest.raises(InvalidInput, match=r"expected a finite friction coefficient > 0 \[-\], got -0.5"):
         pair_equilibrium(fa, fb, -0.5, 0.001)
-    with pytest.raises(InvalidInput, match=r"expected a finite friction coefficient > 0 \[-\], got nan at index \(1,\)"):
+    with pytest.raises(
+        InvalidInput, match=r"expected a finite friction coefficient > 0 \[-\], got nan at index \(1,\)"
+    ):
         pair_equilibrium(fa, fb, [0.5, np.nan, 0.5], 0.001)
     with pytest.raises(InvalidInput, match=r"expected a finite friction coefficient > 0 \[-\], got inf"):
         friction_angle(np.inf)
@@ -430,7 +432,10 @@ def test_bad_input_is_rejected():
         pair_equilibrium(fa, fb, 0.5, np.nan)
     with pytest.raises(InvalidInput, match=r"expected frame_b as a graspopt.contact.ContactFrame, got ndarray"):
         pair_equilibrium(fa, np.zeros((3, 3)), 0.5, 0.001)
-    with pytest.raises(InvalidInput, match=r"broadcastable batch shapes, got frame_a \(3,\), frame_b \(3,\), friction coefficient \(2,\)"):
+    with pytest.raises(
+        InvalidInput,
+        match=r"broadcastable batch shapes, got frame_a \(3,\), frame_b \(3,\), friction coefficient \(2,\)",
+    ):
         pair_equilibrium(fa, fb, [0.5, 0.6], 0.001)
     other = ContactFrame(np.zeros((4, 3)), [1.0, 0, 0], [0, 0, 1.0])
     with pytest.raises(InvalidInput, match=r"got frame_a \(3,\), frame_b \(4,\)"):
@@ -441,7 +446,10 @@ def test_bad_input_is_rejected():
         ContactFrame([np.nan, 0, 0], [1.0, 0, 0], [0, 0, 1.0])
     # coincident interval points: no direction, no NaN out
     same = ContactFrame([0.0, 0, 0], [1.0, 0, 0], [0, 0, 1.0])
-    with pytest.raises(InvalidInput, match=rf"at least {MIN_LINE_LENGTH:g} m apart .* got a line of length 0.0 m at batch index \(\), line 0"):
+    with pytest.raises(
+        InvalidInput,
+        match=rf"at least {MIN_LINE_LENGTH:g} m apart .* got a line of length 0.0 m at batch index \(\), line 0",
+    ):
         pair_equilibrium(same, same, 0.5, 0.0)
     with pytest.raises(InvalidInput, match=r"expected at least two fingertip frames, got 1"):
         pairwise_equilibrium({"a": fa}, 0.5, 0.001)

@@ -120,15 +120,21 @@ def test_bad_input_is_rejected():
     c, n, t = [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]
     with pytest.raises(InvalidInput, match=r"expected contact point of shape \(\.\.\., 3\), got shape \(2,\)"):
         ContactFrame([0.0, 0.0], n, t)
-    with pytest.raises(InvalidInput, match=r"expected finite values in pad normal, got \[nan, 0.0, 0.0\] at batch index \(\)"):
+    with pytest.raises(
+        InvalidInput, match=r"expected finite values in pad normal, got \[nan, 0.0, 0.0\] at batch index \(\)"
+    ):
         ContactFrame(c, [np.nan, 0.0, 0.0], t)
-    with pytest.raises(InvalidInput, match=r"expected finite values in contact point, got .*inf.* at batch index \(1,\)"):
+    with pytest.raises(
+        InvalidInput, match=r"expected finite values in contact point, got .*inf.* at batch index \(1,\)"
+    ):
         ContactFrame([[0.0, 0.0, 0.0], [np.inf, 0.0, 0.0]], n, t)
     with pytest.raises(InvalidInput, match=r"expected a unit pad normal \(\| \|v\| - 1 \| <= 1e-09\), got \|v\| = 2.0"):
         ContactFrame(c, [2.0, 0.0, 0.0], t)
     with pytest.raises(InvalidInput, match=r"expected a unit tangent t1 .* got \|v\| = 0.0"):
         ContactFrame(c, n, [0.0, 0.0, 0.0])
-    with pytest.raises(InvalidInput, match=r"expected tangent t1 perpendicular to the pad normal .* got \|n . t1\| = 0.6"):
+    with pytest.raises(
+        InvalidInput, match=r"expected tangent t1 perpendicular to the pad normal .* got \|n . t1\| = 0.6"
+    ):
         ContactFrame(c, n, [0.6, 0.0, 0.8])
     with pytest.raises(InvalidInput, match=r"broadcastable shapes, got \(2, 3\), \(3,\) and \(4, 3\)"):
         ContactFrame(np.zeros((2, 3)), n, np.tile(t, (4, 1)))
@@ -138,7 +144,9 @@ def test_bad_input_is_rejected():
         clearance_box(c, n, t, np.nan)
     with pytest.raises(InvalidInput, match=r"expected a finite clearance radius >= 0 \[m\], got inf at index \(1,\)"):
         interval_points(c, n, t, [0.0, np.inf])
-    with pytest.raises(InvalidInput, match=r"expected a clearance radius broadcastable to the batch shape \(2,\), got shape \(3,\)"):
+    with pytest.raises(
+        InvalidInput, match=r"expected a clearance radius broadcastable to the batch shape \(2,\), got shape \(3,\)"
+    ):
         interval_points(np.zeros((2, 3)), n, t, [0.1, 0.2, 0.3])
     with pytest.raises(InvalidInput, match=r"expected clearance radius as a real number \[m\], got 'big'"):
         interval_points(c, n, t, "big")

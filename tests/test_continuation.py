@@ -7,7 +7,6 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from helpers import MATERIALS
 
 from graspopt.calibration import calibrate_friction, half_width
 from graspopt.continuation import continuation_domain
@@ -18,6 +17,8 @@ from graspopt.hand import load_hand
 from graspopt.hands import PROTOTYPE
 from graspopt.materials import Material, resolve_contact
 from graspopt.objects import Sphere
+
+from helpers import MATERIALS
 
 TOL = math.radians(0.01)  # the bisection tolerance
 

@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-from helpers import MATERIALS
 
 from graspopt.domain import analytic_domain, paper_half_widths
 from graspopt.errors import InvalidInput, UnknownMaterial, UnsupportedFingerStructure
@@ -14,6 +13,8 @@ from graspopt.grasp import initial_grasp
 from graspopt.hand import load_hand
 from graspopt.materials import TABLE_I_THETA1_DOMAIN_DEG, Material, get_material, resolve_contact
 from graspopt.objects import Sphere
+
+from helpers import MATERIALS
 
 
 def expected(grasp, material) -> tuple[float, float, float]:

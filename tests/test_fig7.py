@@ -18,10 +18,11 @@ from types import ModuleType
 
 import numpy as np
 import pytest
-from helpers import MATERIALS
 
 from graspopt import InvalidInput, Material, resolve_contact
 from graspopt.materials import get_material
+
+from helpers import MATERIALS
 
 STUDIES = Path(__file__).resolve().parents[1] / "studies"
 

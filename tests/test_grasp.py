@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-from helpers import beta_by_fk, fk, rodrigues
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -14,6 +13,8 @@ from graspopt.closed_form import closed_form
 from graspopt.errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
 from graspopt.grasp import beta, distal_angle_keeping_beta, initial_grasp
 from graspopt.objects import Cube, Sphere
+
+from helpers import beta_by_fk, fk, rodrigues
 
 SETTINGS = settings(derandomize=True, max_examples=40, deadline=None)
 
@@ -138,7 +139,9 @@ def test_user_q_off_the_surface_raises(hand) -> None:
         initial_grasp(hand, Cube(size=0.072, com=g0.com), q=g0.q)
     with pytest.raises(InvalidInput, match=r"q: expected shape \(8,\)"):
         initial_grasp(hand, Sphere(), q=np.zeros(3))
-    with pytest.raises(InvalidInput, match=r"fingers: expected distinct fingers, got 'A' more than once in \['A', 'A'\]"):
+    with pytest.raises(
+        InvalidInput, match=r"fingers: expected distinct fingers, got 'A' more than once in \['A', 'A'\]"
+    ):
         initial_grasp(hand, Sphere(com=g0.com), q=g0.q, fingers=("A", "A"))
     with pytest.raises(KeyError, match=r"finger 'Z' not found; available: A, B"):
         initial_grasp(hand, Sphere(com=g0.com), q=g0.q, fingers=("A", "Z"))

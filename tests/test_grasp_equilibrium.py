@@ -16,7 +16,6 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import MATERIALS
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -35,6 +34,8 @@ from graspopt import (
     resolve_contact,
 )
 from graspopt.hand import Hand
+
+from helpers import MATERIALS
 
 SETTINGS = settings(derandomize=True, max_examples=40, deadline=None)
 CORNERS = ((-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0))  # (s1, s2) on (t1, t2), model.md

@@ -14,7 +14,6 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import allegro_urdf
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -27,6 +26,8 @@ from graspopt.errors import (
 )
 from graspopt.hand import Hand, load_hand
 from graspopt.hands import PROTOTYPE, HandParameters, hand_urdf
+
+from helpers import allegro_urdf
 
 REPO = Path(__file__).resolve().parents[1]
 PROTOTYPE_FILE = REPO / "urdf" / "two_finger_hand.urdf"

@@ -11,11 +11,12 @@ import dataclasses
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import PROTOTYPE_URDF, allegro_urdf, random_configurations
 
 from graspopt.chain import FixedStep, FrameChain, JointStep, frame_chain
 from graspopt.errors import FrameNotFound, HandModelError, InvalidInput
 from graspopt.kinematics import FramePoses, forward, frame_jacobian
+
+from helpers import PROTOTYPE_URDF, allegro_urdf, random_configurations
 
 N_SAMPLES = 1000
 TOL = 1e-12
@@ -126,9 +127,7 @@ def test_jacobian_matches_central_differences(case):
             dq[step.idx_q] = h
             plus, minus = forward(chain, qs + dq).position, forward(chain, qs - dq).position
             fd[:, :, step.idx_v] = (plus - minus) / (2 * h)
-        np.testing.assert_allclose(
-            jac, fd, rtol=0, atol=1e-7, err_msg=f"{name}: {chain.frame_name}"
-        )
+        np.testing.assert_allclose(jac, fd, rtol=0, atol=1e-7, err_msg=f"{name}: {chain.frame_name}")
 
 
 def test_blocks_of_a_large_batch_are_stitched_correctly(monkeypatch):
@@ -201,7 +200,7 @@ def test_consecutive_fixed_steps_are_collapsed():
     """The mixed tool frame sits behind a fixed URDF joint: one fixed step after rev_x."""
     model = MODELS["mixed"]
     chain = frame_chain(model, "tool")
-    for a, b in zip(chain.steps, chain.steps[1:]):
+    for a, b in zip(chain.steps[:-1], chain.steps[1:], strict=True):
         assert not (isinstance(a, FixedStep) and isinstance(b, FixedStep))
     assert isinstance(chain.steps[-1], FixedStep) and isinstance(chain.steps[-2], JointStep)
     assert chain.steps[-2].name == "rev_x"
@@ -383,10 +382,7 @@ def _timing_report(n_batch: int = 100_000, n_loop: int = 20_000) -> None:
     print(f"prototype A_contact, N = {n_batch}:")
     timings = [("forward", fk_best, fk_med), ("frame_jacobian", jac_best, jac_med)]
     for label, t_best, t_med in timings:
-        print(
-            f"  numpy {label:<15}{t_best / n_batch * us:.3f} us/config "
-            f"(median {t_med / n_batch * us:.3f})"
-        )
+        print(f"  numpy {label:<15}{t_best / n_batch * us:.3f} us/config (median {t_med / n_batch * us:.3f})")
     print(
         f"  Python loop over pin.framesForwardKinematics ({n_loop} configs) "
         f"{loop_best / n_loop * us:.3f} us/config (median {loop_med / n_loop * us:.3f})"

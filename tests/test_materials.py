@@ -6,7 +6,6 @@ import dataclasses
 import math
 
 import pytest
-from helpers import MATERIALS as BUILTIN
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -26,6 +25,8 @@ from graspopt.materials import (
     resolve_contact,
     unregister_material,
 )
+
+from helpers import MATERIALS as BUILTIN
 
 SETTINGS = settings(derandomize=True, max_examples=60, deadline=None)
 
@@ -258,9 +259,7 @@ def test_fit_inverts_the_main_domain_half_width(mu, r, d):
 
 
 def test_fit_with_point_contact_is_tan_of_half_width():
-    assert fit_friction_to_domain(math.radians(30.0), 0.0, 0.07) == pytest.approx(
-        1.0 / math.sqrt(3.0), rel=1e-14
-    )
+    assert fit_friction_to_domain(math.radians(30.0), 0.0, 0.07) == pytest.approx(1.0 / math.sqrt(3.0), rel=1e-14)
 
 
 # ---------------------------------------------------------------------------------------------

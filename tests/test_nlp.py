@@ -127,8 +127,11 @@ def test_restarts_find_the_nearest_branch_near_the_elbow_fold(proto, contact, so
             c1 = proto.contact_points(q1)[f]
             m1 = c1 + 0.035 * _unit(proto.pad_normal(f, q1) + 0.5 * rng.standard_normal(3))
             b1 = beta(proto, f, q1, m1)
-            step = Displacement.from_axis_angle(rng.standard_normal(3), math.radians(rng.uniform(0, 1)),
-                                                0.001 * rng.uniform() * _unit(rng.standard_normal(3)))
+            step = Displacement.from_axis_angle(
+                rng.standard_normal(3),
+                math.radians(rng.uniform(0, 1)),
+                0.001 * rng.uniform() * _unit(rng.standard_normal(3)),
+            )
             c2, m2 = step.apply(c1, m1), m1 + step.translation
             t1 = q1[idx[0]]
             e_x = math.cos(t1) * (pf.base_rotation @ pf.e_x) + math.sin(t1) * (pf.base_rotation @ pf.e_y)
@@ -196,8 +199,10 @@ def test_position_and_cone_values_match_fk_and_the_cones_module(proto, start, co
 # ------------------------------------------------------------------ cones
 @pytest.mark.parametrize("solver", SOLVERS)
 def test_cone_lines_are_the_holding_lines_and_a_too_narrow_cone_names_them(proto, start, contact, problems, solver):
-    frames = [ContactFrame(start.contacts[f], proto.pad_normal(f, start.q), proto.distal_direction(f, start.q))
-              for f in ("A", "B")]
+    frames = [
+        ContactFrame(start.contacts[f], proto.pad_normal(f, start.q), proto.distal_direction(f, start.q))
+        for f in ("A", "B")
+    ]
     eq = pair_equilibrium(*frames, contact.friction_coefficient, contact.clearance_radius)
     p = problems[solver]
     assert [ln.line for ln in p.cone_lines] == list(np.flatnonzero(eq.holding))
@@ -316,8 +321,14 @@ class _NaN:
         self.nx, self.ng = nx, ng
 
     def call(self, args):
-        return [ca.DM.nan(self.nx, 1), ca.DM(0), ca.DM.zeros(self.ng, 1), ca.DM.zeros(self.nx, 1),
-                ca.DM.zeros(self.ng, 1), ca.DM(0)]
+        return [
+            ca.DM.nan(self.nx, 1),
+            ca.DM(0),
+            ca.DM.zeros(self.ng, 1),
+            ca.DM.zeros(self.nx, 1),
+            ca.DM.zeros(self.ng, 1),
+            ca.DM(0),
+        ]
 
     def stats(self):
         return {"return_status": "Solve_Succeeded", "success": True, "iter_count": 2}
@@ -432,7 +443,13 @@ def test_crossval_study_smoke(tmp_path):
 
 def test_bench_nlp_study_smoke():
     summary, _ = _last_json([sys.executable, "studies/bench_nlp.py", "--n", "1", "--repeat", "1", "--json"])
-    for key in ("sqp_warm_median_ms", "sqp_cold_median_ms", "ipopt_warm_median_ms", "ipopt_cold_median_ms",
-                "closed_form_us", "iterative_ik_ms"):
+    for key in (
+        "sqp_warm_median_ms",
+        "sqp_cold_median_ms",
+        "ipopt_warm_median_ms",
+        "ipopt_cold_median_ms",
+        "closed_form_us",
+        "iterative_ik_ms",
+    ):
         assert summary[key] > 0
     assert summary["max_joint_diff_rad"] <= 1e-8

@@ -8,12 +8,13 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import rodrigues
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from graspopt.errors import InvalidInput
 from graspopt.objects import Cube, Displacement, Sphere, parse_object
+
+from helpers import rodrigues
 
 SETTINGS = settings(derandomize=True, max_examples=60, deadline=None)
 
@@ -162,7 +163,10 @@ def cube_sdf(p: np.ndarray, com: np.ndarray, half: float) -> np.ndarray:
 
 
 @SETTINGS
-@given(com=vec3, pts=st.lists(st.tuples(st.floats(-0.1, 0.1), st.floats(-0.1, 0.1), st.floats(-0.1, 0.1)), min_size=1, max_size=8))
+@given(
+    com=vec3,
+    pts=st.lists(st.tuples(st.floats(-0.1, 0.1), st.floats(-0.1, 0.1), st.floats(-0.1, 0.1)), min_size=1, max_size=8),
+)
 def test_cube_surface_distance_against_clip(com, pts) -> None:
     cube = Cube(size=0.07, com=com)
     p = com + np.array(pts)

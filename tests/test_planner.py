@@ -8,7 +8,6 @@ import re
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import MATERIALS, beta_by_fk, fk, rodrigues
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -19,6 +18,8 @@ from graspopt.hands import PROTOTYPE
 from graspopt.objects import Displacement, Sphere
 from graspopt.planner import DEFAULT_STEP_ANGLE, DEFAULT_STEP_LENGTH, default_steps, plan
 from graspopt.report import achieved_motion
+
+from helpers import MATERIALS, beta_by_fk, fk, rodrigues
 
 SETTINGS = settings(derandomize=True, max_examples=40, deadline=None)
 
@@ -76,7 +77,9 @@ def test_random_small_displacements_meet_targets_and_keep_beta(hand, starts, t, 
 @pytest.mark.parametrize("w", [(0.1, 0.0, 0.0), (0.05, 0.2, 0.0), (-1e-6, 0.0, 0.1)])
 def test_a_turn_about_the_contact_line_is_refused_with_the_nearest_achievable(hand, starts, w) -> None:
     g = starts["sphere"]
-    with pytest.raises(InvalidInput, match=r"turn about the line through the contacts of 'A' and 'B'.*nearest achievable"):
+    with pytest.raises(
+        InvalidInput, match=r"turn about the line through the contacts of 'A' and 'B'.*nearest achievable"
+    ):
         plan(hand, g, Displacement(rotation_vector=w), "ecoflex-00-30")
     # Without that component the same motion plans (and nothing is clamped silently).
     rest = np.array(w) * np.array([0.0, 1.0, 1.0])

@@ -12,13 +12,14 @@ import sys
 
 import numpy as np
 import pytest
-from helpers import MATERIALS as BUILTIN
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from graspopt.errors import InvalidInput, MissingDependency
 from graspopt.materials import Material, get_material
 from graspopt.sim.contact import contact_parameters
+
+from helpers import MATERIALS as BUILTIN
 
 SETTINGS = settings(derandomize=True, max_examples=40, deadline=None)
 # Independent inputs of the Hertz model (materials.py's defaults, written from their sources).
@@ -119,8 +120,9 @@ def test_mujoco_hand_is_the_urdf_hand(mujoco, hand, grasp):
     sim = build_model(grasp.obj, "ecoflex-00-30")
     assert sim.joint_names == tuple(hand.joint_names)
     m = sim.model
-    np.testing.assert_allclose(m.jnt_range[[m.joint(j).id for j in sim.joint_names]],
-                               np.c_[hand.lower, hand.upper], atol=1e-12)
+    np.testing.assert_allclose(
+        m.jnt_range[[m.joint(j).id for j in sim.joint_names]], np.c_[hand.lower, hand.upper], atol=1e-12
+    )
     data = sim.data()
     rng = np.random.default_rng(6)
     for _ in range(5):

@@ -9,7 +9,6 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import PROTOTYPE_URDF, allegro_urdf, random_configurations
 
 from graspopt.chain import frame_chain
 from graspopt.errors import FrameNotFound, HandModelError, InvalidInput
@@ -20,6 +19,8 @@ from graspopt.symbolic import (
     frame_jacobian_sx,
     frame_placement_sx,
 )
+
+from helpers import PROTOTYPE_URDF, allegro_urdf, random_configurations
 
 N_SAMPLES = 1000
 TOL = 1e-12
@@ -169,7 +170,7 @@ def test_mx_symbol_gives_the_same_placement():
     f_sx = ca.Function("sx", [q_sx], [pl_sx.rotation, pl_sx.position, jac_sx])
     f_mx = ca.Function("mx", [q_mx], [pl_mx.rotation, pl_mx.position, jac_mx])
     q_val = random_configurations(model, 1, seed=19)[0]
-    for a, b in zip(f_sx(q_val), f_mx(q_val)):
+    for a, b in zip(f_sx(q_val), f_mx(q_val), strict=True):
         np.testing.assert_allclose(np.array(a), np.array(b), rtol=0, atol=TOL)
 
 

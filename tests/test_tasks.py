@@ -7,12 +7,13 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import MATERIALS, rodrigues
 
 from graspopt.materials import materials
 from graspopt.objects import Cube, Displacement, Sphere
 from graspopt.report import achieved_motion, task_rows
 from graspopt.tasks import PAPER_TABLE_III, TASKS, run_task, run_tasks
+
+from helpers import MATERIALS, rodrigues
 
 OBJECTS = ("sphere", "cube")
 DEG = math.pi / 180

@@ -62,9 +62,7 @@ def _finite_array(name: str, value: ArrayLike) -> np.ndarray:
         raise InvalidInput(f"expected {name} as an array of real numbers, got {value!r}") from exc
     if not np.all(np.isfinite(arr)):
         where = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
-        raise InvalidInput(
-            f"expected finite values in {name}, got {float(arr[where])!r} at index {where}"
-        )
+        raise InvalidInput(f"expected finite values in {name}, got {float(arr[where])!r} at index {where}")
     return arr
 
 
@@ -82,9 +80,7 @@ def sign_patterns(k: int) -> np.ndarray:
         InvalidInput: If ``k`` is out of range.
     """
     if not isinstance(k, (int, np.integer)) or not 0 <= k <= MAX_CORNER_SYMBOLS:
-        raise InvalidInput(
-            f"expected a number of noise symbols in [0, {MAX_CORNER_SYMBOLS}], got {k!r}"
-        )
+        raise InvalidInput(f"expected a number of noise symbols in [0, {MAX_CORNER_SYMBOLS}], got {k!r}")
     j = np.arange(2**k)[:, None]
     bits = (j >> np.arange(k - 1, -1, -1)[None, :]) & 1
     return (2.0 * bits - 1.0).reshape(2**k, k)
@@ -112,14 +108,12 @@ class Interval:
             lo, hi = np.broadcast_arrays(lo, hi)
         except ValueError as exc:
             raise InvalidInput(
-                f"expected Interval.lo and Interval.hi of broadcastable shapes, got "
-                f"{lo.shape} and {hi.shape}"
+                f"expected Interval.lo and Interval.hi of broadcastable shapes, got {lo.shape} and {hi.shape}"
             ) from exc
         if np.any(lo > hi):
             where = tuple(int(i) for i in np.argwhere(lo > hi)[0])
             raise InvalidInput(
-                f"expected lo <= hi, got lo = {float(lo[where])!r} > hi = {float(hi[where])!r} "
-                f"at index {where}"
+                f"expected lo <= hi, got lo = {float(lo[where])!r} > hi = {float(hi[where])!r} at index {where}"
             )
         object.__setattr__(self, "lo", _frozen(lo))
         object.__setattr__(self, "hi", _frozen(hi))
@@ -195,9 +189,7 @@ class Interval:
     def hull(self, other: Interval) -> Interval:
         """The smallest interval containing both ``self`` and ``other`` (elementwise)."""
         if not isinstance(other, Interval):
-            raise InvalidInput(
-                f"expected an Interval to take the hull with, got {type(other).__name__}"
-            )
+            raise InvalidInput(f"expected an Interval to take the hull with, got {type(other).__name__}")
         return Interval(np.minimum(self.lo, other.lo), np.maximum(self.hi, other.hi))
 
     def contains(self, x: ArrayLike, atol: float = 0.0) -> np.ndarray:
@@ -255,14 +247,10 @@ class AffineForm:
             shape = np.broadcast_shapes(c.shape, dev.shape[:-1])
         except ValueError as exc:
             raise InvalidInput(
-                f"expected deviations of shape center.shape + (k,) = {c.shape} + (k,), got "
-                f"{dev.shape}"
+                f"expected deviations of shape center.shape + (k,) = {c.shape} + (k,), got {dev.shape}"
             ) from exc
         if self.value_ndim == 1 and dev.shape[-2:-1] != c.shape[-1:]:
-            raise InvalidInput(
-                f"expected deviations of shape center.shape + (k,) = {c.shape} + (k,), got "
-                f"{dev.shape}"
-            )
+            raise InvalidInput(f"expected deviations of shape center.shape + (k,) = {c.shape} + (k,), got {dev.shape}")
         object.__setattr__(self, "center", _frozen(np.broadcast_to(c, shape)))
         dev = np.broadcast_to(dev, shape + dev.shape[-1:])
         object.__setattr__(self, "deviations", _frozen(dev))
@@ -315,22 +303,17 @@ class AffineForm:
         pad = k - self.n_symbols
         if pad <= 0:
             return self.deviations
-        return np.concatenate(
-            [self.deviations, np.zeros(self.deviations.shape[:-1] + (pad,))], axis=-1
-        )
+        return np.concatenate([self.deviations, np.zeros(self.deviations.shape[:-1] + (pad,))], axis=-1)
 
     # -- affine operations ------------------------------------------------------------------
     def __add__(self, other: AffineForm | ArrayLike) -> AffineForm:
         if isinstance(other, AffineForm):
             if other.value_ndim != self.value_ndim:
                 raise InvalidInput(
-                    f"expected forms of the same value_ndim, got {self.value_ndim} and "
-                    f"{other.value_ndim}"
+                    f"expected forms of the same value_ndim, got {self.value_ndim} and {other.value_ndim}"
                 )
             k = max(self.n_symbols, other.n_symbols)
-            return self._like(
-                self.center + other.center, self._with_symbols(k) + other._with_symbols(k)
-            )
+            return self._like(self.center + other.center, self._with_symbols(k) + other._with_symbols(k))
         return self.translate(other)
 
     __radd__ = __add__
@@ -382,10 +365,7 @@ class AffineForm:
             A vector-valued form of dimension ``m``.
         """
         if self.value_ndim != 1:
-            raise InvalidInput(
-                "expected a vector-valued form (value_ndim=1) for a linear map, got a "
-                "scalar-valued one"
-            )
+            raise InvalidInput("expected a vector-valued form (value_ndim=1) for a linear map, got a scalar-valued one")
         M = _finite_array("matrix", matrix)
         d = self.value_shape[0]
         if M.ndim < 2 or M.shape[-1] != d:
@@ -405,9 +385,7 @@ class AffineForm:
                 :data:`ROTATION_TOLERANCE`.
         """
         if self.value_ndim != 1:
-            raise InvalidInput(
-                "expected a vector-valued form (value_ndim=1) to rotate, got a scalar-valued one"
-            )
+            raise InvalidInput("expected a vector-valued form (value_ndim=1) to rotate, got a scalar-valued one")
         R = _finite_array("rotation", rotation)
         d = self.value_shape[0]
         if R.ndim < 2 or R.shape[-2:] != (d, d):
@@ -439,9 +417,7 @@ class AffineForm:
             raise InvalidInput("expected a vector-valued form for dot, got a scalar-valued one")
         w = _finite_array("vector", vector)
         if w.ndim < 1 or w.shape[-1] != self.value_shape[0]:
-            raise InvalidInput(
-                f"expected a vector of shape (..., {self.value_shape[0]}), got {w.shape}"
-            )
+            raise InvalidInput(f"expected a vector of shape (..., {self.value_shape[0]}), got {w.shape}")
         center = np.einsum("...i,...i->...", w, self.center)
         dev = np.einsum("...i,...ik->...k", w, self.deviations)
         return AffineForm(center, dev, 0)
@@ -464,9 +440,7 @@ class AffineForm:
         if e.ndim < 1 or e.shape[-1] != self.n_symbols:
             raise InvalidInput(f"expected eps of shape (..., {self.n_symbols}), got {e.shape}")
         if np.any(np.abs(e) > 1.0):
-            raise InvalidInput(
-                f"expected noise symbols in [-1, 1], got max |eps| = {float(np.abs(e).max())!r}"
-            )
+            raise InvalidInput(f"expected noise symbols in [-1, 1], got max |eps| = {float(np.abs(e).max())!r}")
         if self.value_ndim == 1:
             return self.center + np.einsum("...ik,...k->...i", self.deviations, e)
         return self.center + np.einsum("...k,...k->...", self.deviations, e)
@@ -499,7 +473,4 @@ class AffineForm:
         return self.center[..., None] + self.deviations @ S.T
 
     def __repr__(self) -> str:
-        return (
-            f"AffineForm(batch_shape={self.batch_shape}, value_shape={self.value_shape}, "
-            f"n_symbols={self.n_symbols})"
-        )
+        return f"AffineForm(batch_shape={self.batch_shape}, value_shape={self.value_shape}, n_symbols={self.n_symbols})"

@@ -54,8 +54,7 @@ _SUPPORTED: dict[str, tuple[str, int | None]] = {
 
 #: What the unsupported types are, and what to write instead, for the error message.
 _UNSUPPORTED_HINT: dict[str, str] = {
-    "JointModelFreeFlyer": "a floating joint (6 dof); fix the base (no root free-flyer, "
-    "no 'floating' URDF joint)",
+    "JointModelFreeFlyer": "a floating joint (6 dof); fix the base (no root free-flyer, no 'floating' URDF joint)",
     "JointModelPlanar": "a planar joint (3 dof); use revolute/prismatic joints",
     "JointModelSpherical": "a spherical joint (3 dof); use three revolute joints",
     "JointModelSphericalZYX": "a spherical ZYX joint (3 dof); use three revolute joints",
@@ -65,8 +64,7 @@ _UNSUPPORTED_HINT: dict[str, str] = {
     "JointModelRUBZ": "a continuous joint (unbounded, nq = 2); use a 'revolute' joint with limits",
     "JointModelRevoluteUnboundedUnaligned": "a continuous joint (unbounded, nq = 2); use a "
     "'revolute' joint with limits",
-    "JointModelMimic": "a mimic joint; load the URDF with mimic=False or model the coupling "
-    "outside the chain",
+    "JointModelMimic": "a mimic joint; load the URDF with mimic=False or model the coupling outside the chain",
     "JointModelHX": "a helical joint; use a revolute and a prismatic joint",
     "JointModelHY": "a helical joint; use a revolute and a prismatic joint",
     "JointModelHZ": "a helical joint; use a revolute and a prismatic joint",
@@ -173,8 +171,7 @@ def _frame_id(model: pin.Model, frame: str | int) -> int:
     fid = int(frame)
     if not 0 <= fid < model.nframes:
         raise InvalidInput(
-            f"frame id {fid} is out of range: the model has {model.nframes} frames "
-            f"(ids 0..{model.nframes - 1})"
+            f"frame id {fid} is out of range: the model has {model.nframes} frames (ids 0..{model.nframes - 1})"
         )
     return fid
 

@@ -227,9 +227,7 @@ def _columns(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     return np.ascontiguousarray(np.broadcast_to(a, shape + (3,)).reshape(-1, 3).T)
 
 
-def _corner_columns(
-    c: np.ndarray, t1: np.ndarray, t2: np.ndarray, r: np.ndarray, out: np.ndarray
-) -> None:
+def _corner_columns(c: np.ndarray, t1: np.ndarray, t2: np.ndarray, r: np.ndarray, out: np.ndarray) -> None:
     """Interval points in ``(3, 4, m)`` layout, corner order of :data:`contact.CORNER_SIGNS`."""
     rt1 = r * t1
     rt2 = r * t2
@@ -253,10 +251,8 @@ def _evaluate(
     Works on the flattened batch in blocks of :data:`_BLOCK` grasps, components first
     (``(3, 16, m)`` arrays, so numpy's inner loops run along the batch); no loop per grasp.
     """
-    ca, t1a, t2a, na = (_columns(x, shape) for x in
-                        (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal))
-    cb, t1b, t2b, nb = (_columns(x, shape) for x in
-                        (frame_b.point, frame_b.tangent1, frame_b.tangent2, frame_b.normal))
+    ca, t1a, t2a, na = (_columns(x, shape) for x in (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal))
+    cb, t1b, t2b, nb = (_columns(x, shape) for x in (frame_b.point, frame_b.tangent1, frame_b.tangent2, frame_b.normal))
     lam_f = np.ascontiguousarray(np.broadcast_to(lam, shape)).reshape(-1)
     r = np.ascontiguousarray(np.broadcast_to(radius, shape)).reshape(-1)
     kappa2 = np.cos(lam_f) ** 2  # cos² λ
@@ -318,15 +314,11 @@ def _evaluate(
 
 def _check_frame(name: str, frame: object) -> ContactFrame:
     if not isinstance(frame, ContactFrame):
-        raise InvalidInput(
-            f"expected {name} as a graspopt.contact.ContactFrame, got {type(frame).__name__}"
-        )
+        raise InvalidInput(f"expected {name} as a graspopt.contact.ContactFrame, got {type(frame).__name__}")
     return frame
 
 
-def _batch_shape(
-    what: str, shapes: Sequence[tuple[int, ...]], names: Sequence[str]
-) -> tuple[int, ...]:
+def _batch_shape(what: str, shapes: Sequence[tuple[int, ...]], names: Sequence[str]) -> tuple[int, ...]:
     try:
         return tuple(np.broadcast_shapes(*shapes))
     except ValueError as exc:
@@ -405,9 +397,7 @@ class PairwiseEquilibrium:
             p = self.pairs.index((a, b))
         except ValueError:
             hint = " (tested as " + repr((b, a)) + ")" if (b, a) in self.pairs else ""
-            raise InvalidInput(
-                f"expected one of the tested pairs {list(self.pairs)}, got {(a, b)!r}{hint}"
-            ) from None
+            raise InvalidInput(f"expected one of the tested pairs {list(self.pairs)}, got {(a, b)!r}{hint}") from None
         return self.per_pair.select(p)
 
 
@@ -458,9 +448,7 @@ def pairwise_equilibrium(
         names = tuple(str(i) for i in range(len(frames)))
         items = [_check_frame(f"frames[{i}]", v) for i, v in enumerate(frames)]
     else:
-        raise InvalidInput(
-            f"expected a mapping or sequence of ContactFrames, got {type(frames).__name__}"
-        )
+        raise InvalidInput(f"expected a mapping or sequence of ContactFrames, got {type(frames).__name__}")
     if len(items) < 2:
         raise InvalidInput(f"expected at least two fingertip frames, got {len(items)}")
     lam = friction_angle(friction_coefficient)

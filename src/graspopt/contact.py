@@ -82,8 +82,7 @@ def as_vectors(name: str, value: ArrayLike) -> np.ndarray:
         flat = int(np.argmin(finite.ravel()))
         where = _index_text(finite.shape, flat)
         raise InvalidInput(
-            f"expected finite values in {name}, got {arr.reshape(-1, 3)[flat].tolist()} at "
-            f"batch index {where}"
+            f"expected finite values in {name}, got {arr.reshape(-1, 3)[flat].tolist()} at batch index {where}"
         )
     return arr
 
@@ -104,9 +103,7 @@ def as_batch_scalar(name: str, value: ArrayLike, *, positive: bool, unit: str) -
         flat = int(np.argmax(bad.ravel()))
         rel = "> 0" if positive else ">= 0"
         at = f" at index {_index_text(arr.shape, flat)}" if arr.ndim else ""
-        raise InvalidInput(
-            f"expected a finite {name} {rel} [{unit}], got {float(arr.ravel()[flat])!r}{at}"
-        )
+        raise InvalidInput(f"expected a finite {name} {rel} [{unit}], got {float(arr.ravel()[flat])!r}{at}")
     return arr
 
 
@@ -221,12 +218,13 @@ class ContactFrame:
     def broadcast_to(self, batch_shape: tuple[int, ...]) -> ContactFrame:
         """The same frame(s) broadcast to ``batch_shape``."""
         try:
-            arrays = [np.broadcast_to(a, tuple(batch_shape) + (3,)) for a in
-                      (self.point, self.normal, self.tangent1, self.tangent2)]
+            arrays = [
+                np.broadcast_to(a, tuple(batch_shape) + (3,))
+                for a in (self.point, self.normal, self.tangent1, self.tangent2)
+            ]
         except ValueError as exc:
             raise InvalidInput(
-                f"expected a batch shape the contact frame {self.batch_shape} broadcasts to, "
-                f"got {tuple(batch_shape)}"
+                f"expected a batch shape the contact frame {self.batch_shape} broadcasts to, got {tuple(batch_shape)}"
             ) from exc
         return ContactFrame._trusted(*arrays)
 
@@ -246,8 +244,7 @@ class ContactFrame:
             dev = r[..., None, None] * self.basis
         except ValueError as exc:
             raise InvalidInput(
-                f"expected a clearance radius broadcastable to the batch shape "
-                f"{self.batch_shape}, got shape {r.shape}"
+                f"expected a clearance radius broadcastable to the batch shape {self.batch_shape}, got shape {r.shape}"
             ) from exc
         center = np.broadcast_to(self.point, dev.shape[:-1])
         return AffineForm(center, dev)
@@ -267,8 +264,7 @@ class ContactFrame:
             shape = np.broadcast_shapes(self.batch_shape, r.shape)
         except ValueError as exc:
             raise InvalidInput(
-                f"expected a clearance radius broadcastable to the batch shape "
-                f"{self.batch_shape}, got shape {r.shape}"
+                f"expected a clearance radius broadcastable to the batch shape {self.batch_shape}, got shape {r.shape}"
             ) from exc
         return _corner_points(self.point, self.tangent1, self.tangent2, r, shape)
 
@@ -296,9 +292,7 @@ def _corner_points(
     return out
 
 
-def clearance_box(
-    point: ArrayLike, normal: ArrayLike, tangent1: ArrayLike, radius: ArrayLike
-) -> AffineForm:
+def clearance_box(point: ArrayLike, normal: ArrayLike, tangent1: ArrayLike, radius: ArrayLike) -> AffineForm:
     """The affine cover of a soft contact's clearance sphere, ``c + r (ε1 n + ε2 t1 + ε3 t2)``.
 
     Args:
@@ -316,9 +310,7 @@ def clearance_box(
     return ContactFrame(point, normal, tangent1).clearance_box(radius)
 
 
-def interval_points(
-    point: ArrayLike, normal: ArrayLike, tangent1: ArrayLike, radius: ArrayLike
-) -> np.ndarray:
+def interval_points(point: ArrayLike, normal: ArrayLike, tangent1: ArrayLike, radius: ArrayLike) -> np.ndarray:
     """The four interval values ``c ± r t1 ± r t2`` of a fingertip, ``(..., 4, 3)`` [m].
 
     Corner order: see the module docstring (:data:`CORNER_SIGNS`).

@@ -227,8 +227,9 @@ class CrossValidation:
         return tuple(s for s in self.samples if not s.agrees)
 
 
-def _summarise(label: str, fingers: Sequence[str], solver: str, samples: Sequence[CrossValSample],
-               rejected: int) -> CrossValSummary:
+def _summarise(
+    label: str, fingers: Sequence[str], solver: str, samples: Sequence[CrossValSample], rejected: int
+) -> CrossValSummary:
     n = len(samples)
     diffs = np.array([s.joint_diff for s in samples if s.joint_diff is not None])
     times = np.array([s.nlp_time for s in samples]) * 1e3
@@ -344,8 +345,11 @@ def cross_validate(
     step_len, step_ang = float(step_length), float(step_angle)
     if not (math.isfinite(step_len) and step_len >= 0 and math.isfinite(step_ang) and step_ang >= 0):
         raise InvalidInput(f"step_length, step_angle: expected finite values >= 0, got {step_length!r}, {step_angle!r}")
-    names = [f.name for f in hand.fingers if hand.is_paper_structured(f)] if fingers is None else \
-        [hand.finger(f).name for f in fingers]
+    names = (
+        [f.name for f in hand.fingers if hand.is_paper_structured(f)]
+        if fingers is None
+        else [hand.finger(f).name for f in fingers]
+    )
     if not names:
         raise InvalidInput("fingers: the hand has no paper-structured finger to cross-validate")
     for f in names:
@@ -399,8 +403,17 @@ def cross_validate(
     )
 
 
-def _sample(hand: Hand, problem: StepProblem, f: str, index: int, q1: np.ndarray, c2: np.ndarray,
-            m2: np.ndarray, beta1: float, omega: float) -> CrossValSample:
+def _sample(
+    hand: Hand,
+    problem: StepProblem,
+    f: str,
+    index: int,
+    q1: np.ndarray,
+    c2: np.ndarray,
+    m2: np.ndarray,
+    beta1: float,
+    omega: float,
+) -> CrossValSample:
     idx = list(hand.finger(f).q_indices)
     cf_ok, cf_q, branch, error = False, q1[idx].copy(), -1, ""
     pos_res = beta_res = 0.0

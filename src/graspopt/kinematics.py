@@ -51,14 +51,11 @@ def _as_batch(chain: FrameChain, q: object) -> tuple[np.ndarray, bool]:
     arr = np.asarray(q, dtype=float)
     if arr.ndim not in (1, 2) or arr.shape[-1] != chain.nq:
         raise InvalidInput(
-            f"q for frame {chain.frame_name!r}: expected shape ({chain.nq},) or (N, {chain.nq}), "
-            f"got {arr.shape}"
+            f"q for frame {chain.frame_name!r}: expected shape ({chain.nq},) or (N, {chain.nq}), got {arr.shape}"
         )
     if not np.isfinite(arr).all():
         bad = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
-        raise InvalidInput(
-            f"q for frame {chain.frame_name!r} has a non-finite value at index {bad}: {arr[bad]}"
-        )
+        raise InvalidInput(f"q for frame {chain.frame_name!r} has a non-finite value at index {bad}: {arr[bad]}")
     single = arr.ndim == 1
     if single:
         arr = arr[None, :]
@@ -143,8 +140,7 @@ def _rotate_about_axis(rot: _Mat, axis: np.ndarray, c: np.ndarray, s: np.ndarray
     skew = [[0.0, -ax[2], ax[1]], [ax[2], 0.0, -ax[0]], [-ax[1], ax[0], 0.0]]
     one_c = 1.0 - c
     m = [
-        [_add(_add(c if j == k else 0.0, _mul(s, skew[j][k])), _mul(one_c, ax[j] * ax[k]))
-         for k in range(3)]
+        [_add(_add(c if j == k else 0.0, _mul(s, skew[j][k])), _mul(one_c, ax[j] * ax[k])) for k in range(3)]
         for j in range(3)
     ]
     return [[_lincomb(row, [m[j][k] for j in range(3)]) for k in range(3)] for row in rot]

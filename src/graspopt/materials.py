@@ -235,8 +235,7 @@ class Material:
             slug = _slug(self.name) if isinstance(self.name, str) else ""
             hint = f"; try {slug!r}" if slug else ""
             raise InvalidInput(
-                f"name: expected lowercase letters, digits and '-' (e.g. 'dragon-skin-30'), "
-                f"got {self.name!r}{hint}"
+                f"name: expected lowercase letters, digits and '-' (e.g. 'dragon-skin-30'), got {self.name!r}{hint}"
             )
         set_ = object.__setattr__
         mu = _positive("friction_coefficient", self.friction_coefficient)
@@ -259,9 +258,7 @@ class Material:
             )
         if self.shore_scale is not None:
             if self.shore_scale not in _SHORE_SCALES:
-                raise InvalidInput(
-                    f"shore_scale: expected one of {_SHORE_SCALES}, got {self.shore_scale!r}"
-                )
+                raise InvalidInput(f"shore_scale: expected one of {_SHORE_SCALES}, got {self.shore_scale!r}")
             hardness = _real("shore_hardness", self.shore_hardness)
             if not 0.0 <= hardness <= 100.0:
                 raise InvalidInput(f"shore_hardness: expected 0..100, got {hardness!r}")
@@ -271,9 +268,7 @@ class Material:
         if not self.display_name:
             set_(self, "display_name", self.name)
         if not isinstance(self.sources, Mapping):
-            raise InvalidInput(
-                f"sources: expected a mapping field name -> str, got {self.sources!r}"
-            )
+            raise InvalidInput(f"sources: expected a mapping field name -> str, got {self.sources!r}")
         set_(self, "sources", MappingProxyType({str(k): str(v) for k, v in self.sources.items()}))
         if self.datasheet is not None and not isinstance(self.datasheet, Datasheet):
             raise InvalidInput(f"datasheet: expected a Datasheet or None, got {self.datasheet!r}")
@@ -397,9 +392,7 @@ def hertz_contact_radius(
     return a
 
 
-def fit_friction_to_domain(
-    half_width_rad: float, clearance_radius: float, contact_distance: float
-) -> float:
+def fit_friction_to_domain(half_width_rad: float, clearance_radius: float, contact_distance: float) -> float:
     """Friction coefficient that gives a θ1 main domain of ±``half_width_rad``.
 
     In the paper's start (model.md, "The θ1 domain") the main domain is ±(λ + γ0) with
@@ -460,9 +453,7 @@ def get_material(name_or_material: str | Material) -> Material:
     if isinstance(name_or_material, Material):
         return name_or_material
     if not isinstance(name_or_material, str):
-        raise InvalidInput(
-            f"material: expected a material name (str) or a Material, got {name_or_material!r}"
-        )
+        raise InvalidInput(f"material: expected a material name (str) or a Material, got {name_or_material!r}")
     found = _REGISTRY.get(_slug(name_or_material))
     if found is None:
         raise UnknownMaterial(name_or_material, _REGISTRY)
@@ -493,8 +484,7 @@ def register_material(material: Material, *, overwrite: bool = False) -> Materia
         )
     if material.name in _REGISTRY and not overwrite:
         raise InvalidInput(
-            f"material {material.name!r} is already registered: expected overwrite=True to "
-            "replace it, or a new name"
+            f"material {material.name!r} is already registered: expected overwrite=True to replace it, or a new name"
         )
     _REGISTRY[material.name] = material
     return material
@@ -515,9 +505,7 @@ def unregister_material(name: str | Material) -> Material:
     """
     material = get_material(name)
     if material.name in _BUILTIN:
-        raise InvalidInput(
-            f"material {material.name!r} is built in: expected a user-registered one"
-        )
+        raise InvalidInput(f"material {material.name!r} is built in: expected a user-registered one")
     if _REGISTRY.get(material.name) is not material:
         raise UnknownMaterial(material.name, _REGISTRY)
     return _REGISTRY.pop(material.name)
@@ -621,9 +609,7 @@ def resolve_contact(
     big_r = DEFAULT_FINGERTIP_RADIUS if fingertip_radius is None else fingertip_radius
     force = DEFAULT_GRIP_FORCE if grip_force is None else grip_force
     r = hertz_contact_radius(force, big_r, youngs, mat.poisson_ratio)
-    return SoftContact(
-        mat, r, mu, model="hertz", fingertip_radius=float(big_r), grip_force=float(force)
-    )
+    return SoftContact(mat, r, mu, model="hertz", fingertip_radius=float(big_r), grip_force=float(force))
 
 
 # --------------------------------------------------------------------------------------------
@@ -664,21 +650,16 @@ _FIT_PROVENANCE = (
 def _paper_silicone(name: str) -> Material:
     sheet = _DATASHEETS[name]
     youngs = neo_hookean_youngs_modulus(sheet.modulus_100)
-    r = hertz_contact_radius(
-        DEFAULT_GRIP_FORCE, DEFAULT_FINGERTIP_RADIUS, youngs, _NU_INCOMPRESSIBLE
-    )
+    r = hertz_contact_radius(DEFAULT_GRIP_FORCE, DEFAULT_FINGERTIP_RADIUS, youngs, _NU_INCOMPRESSIBLE)
     half_width = math.radians(TABLE_I_THETA1_DOMAIN_DEG[name][1])
     mu = fit_friction_to_domain(half_width, r, DEFAULT_CONTACT_DISTANCE)
     misprint = (
-        f"; the paper (sec. IV-A) prints {_PAPER_HARDNESS[name]!r}, a misprint of "
-        f"00-{sheet.shore_hardness:g}"
+        f"; the paper (sec. IV-A) prints {_PAPER_HARDNESS[name]!r}, a misprint of 00-{sheet.shore_hardness:g}"
         if sheet.shore_scale == "00"
         else "; the paper (sec. IV-A) prints '30A'"
     )
     sources = {
-        "shore_hardness": (
-            f"{sheet.title}: {_shore_text(sheet.shore_hardness, sheet.shore_scale)}{misprint}"
-        ),
+        "shore_hardness": (f"{sheet.title}: {_shore_text(sheet.shore_hardness, sheet.shore_scale)}{misprint}"),
         "youngs_modulus": (
             f"12/7 × the 100 % modulus {sheet.modulus_100_psi:g} psi of {sheet.title} "
             "(incompressible neo-Hookean, uniaxial nominal stress at stretch 2 = 7E/12)"

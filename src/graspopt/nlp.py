@@ -222,11 +222,13 @@ ROBUST_QPSOL = "qrqp"
 _NO_ITERATE = frozenset({"casadi_error", "non_finite_iterate", "empty_bounds", "theta1_outside_limits"})
 
 #: QP solvers of CasADi's sqpmethod that ship in the casadi wheel, with their quiet options.
-QP_SOLVERS: Mapping[str, Mapping[str, object]] = MappingProxyType({
-    "daqp": {"error_on_fail": False},
-    "qpoases": {"printLevel": "none", "error_on_fail": False},
-    "qrqp": {"print_iter": False, "print_header": False, "print_info": False, "error_on_fail": False},
-})
+QP_SOLVERS: Mapping[str, Mapping[str, object]] = MappingProxyType(
+    {
+        "daqp": {"error_on_fail": False},
+        "qpoases": {"printLevel": "none", "error_on_fail": False},
+        "qrqp": {"print_iter": False, "print_header": False, "print_info": False, "error_on_fail": False},
+    }
+)
 
 
 @contextmanager
@@ -357,8 +359,9 @@ class StepResult:
         t = self._table
         return tuple(
             ConstraintValue(n, "equality" if e else "inequality", float(v), float(w), u)
-            for n, e, u, v, w in zip(t.names, t.equality, t.units, self.constraint_values,
-                                     self.constraint_violations, strict=True)
+            for n, e, u, v, w in zip(
+                t.names, t.equality, t.units, self.constraint_values, self.constraint_violations, strict=True
+            )
         )
 
     @property
@@ -510,8 +513,17 @@ class _Program:
         return w
 
     # -- building
-    def _add(self, name: str, equality: bool, unit: str, rows: ca.SX, lower: Sequence[float],
-             upper: Sequence[float], report: ca.SX, finger: str | None = None) -> None:
+    def _add(
+        self,
+        name: str,
+        equality: bool,
+        unit: str,
+        rows: ca.SX,
+        lower: Sequence[float],
+        upper: Sequence[float],
+        report: ca.SX,
+        finger: str | None = None,
+    ) -> None:
         if finger is not None:
             self._fold_rows.setdefault(finger, []).append(rows)
         self._g_rows.append(rows)
@@ -551,12 +563,15 @@ class _Program:
                     ropts["hess_lag"] = self._hessian(f, g, np.flatnonzero(lbg == ubg), solver="sqp")
                     self._robust = ca.nlpsol("graspopt_step_robust", "sqpmethod", nlp, ropts)
         except RuntimeError as exc:  # pragma: no cover - e.g. a JIT compiler that is missing
-            raise InvalidInput(f"CasADi could not build the {self.solver} problem: {str(exc).strip().splitlines()[-1]}"
-                               + (" (try jit=False)" if self.jit else "")) from exc
+            raise InvalidInput(
+                f"CasADi could not build the {self.solver} problem: {str(exc).strip().splitlines()[-1]}"
+                + (" (try jit=False)" if self.jit else "")
+            ) from exc
         folds = self._fold()
         folds_prev = ca.substitute(folds, x, xp)  # the same ratios at the previous configuration
-        self._report_fn = ca.Function("report", [x, self._p], [ca.vertcat(*self._report_rows), f, folds, folds_prev],
-                                      self._jit_options())
+        self._report_fn = ca.Function(
+            "report", [x, self._p], [ca.vertcat(*self._report_rows), f, folds, folds_prev], self._jit_options()
+        )
         self._lbg_dm, self._ubg_dm = ca.DM(lbg), ca.DM(ubg)
         self._lbx_dm, self._ubx_dm = ca.DM(self._lower), ca.DM(self._upper)
         self._table = _Table(
@@ -583,7 +598,7 @@ class _Program:
             n = len(fo.q_indices)
             rows = self._fold_rows.get(fo.name)
             if rows:
-                jac = ca.jacobian(ca.vertcat(*rows), self._x[offset:offset + n])
+                jac = ca.jacobian(ca.vertcat(*rows), self._x[offset : offset + n])
                 norms2 = ca.sum2(jac * jac)
                 prod = norms2[0]
                 for i in range(1, norms2.shape[0]):
@@ -617,8 +632,14 @@ class _Program:
             hess, out = ca.triu(hess), "triu_hess_gamma_x_x"
         else:
             out = "hess_gamma_x_x"
-        return ca.Function("nlp_hess_l", [self._x, self._p, lam_f, lam_g], [hess],
-                           ["x", "p", "lam_f", "lam_g"], [out], self._jit_options())
+        return ca.Function(
+            "nlp_hess_l",
+            [self._x, self._p, lam_f, lam_g],
+            [hess],
+            ["x", "p", "lam_f", "lam_g"],
+            [out],
+            self._jit_options(),
+        )
 
     def reset(self) -> None:
         """Forget the multipliers kept for warm-starting the next solve."""
@@ -626,12 +647,23 @@ class _Program:
         self._lam_g = None
 
     # -- solving
-    def _run(self, p: np.ndarray, q_prev: np.ndarray, x0: np.ndarray, lbx: np.ndarray, ubx: np.ndarray,
-             extra: Sequence[_Extra], strict: bool, warm: bool) -> StepResult:
+    def _run(
+        self,
+        p: np.ndarray,
+        q_prev: np.ndarray,
+        x0: np.ndarray,
+        lbx: np.ndarray,
+        ubx: np.ndarray,
+        extra: Sequence[_Extra],
+        strict: bool,
+        warm: bool,
+    ) -> StepResult:
         if np.any(lbx > ubx):
             k = int(np.argmax(lbx > ubx))
-            msg = (f"the bounds of {self.joint_names[k]!r} are empty: [{lbx[k]:.6f}, {ubx[k]:.6f}] rad "
-                   f"(its joint limits are [{self._lower[k]:.6f}, {self._upper[k]:.6f}] rad)")
+            msg = (
+                f"the bounds of {self.joint_names[k]!r} are empty: [{lbx[k]:.6f}, {ubx[k]:.6f}] rad "
+                f"(its joint limits are [{self._lower[k]:.6f}, {self._upper[k]:.6f}] rad)"
+            )
             return self._result(False, "empty_bounds", msg, q_prev.copy(), 0, 0.0, p, lbx, ubx, extra, strict)
         # numpy -> DM costs ~15 µs an array: convert p once (reused by the report), and keep
         # the default bounds as DM.
@@ -642,8 +674,12 @@ class _Program:
         if self.restart and best.status not in _NO_ITERATE:
             xp = q_prev[self._qi]
             x_first = best.q[self._qi]
-            if (not best.success or best.crossed_fold or best.fold_measure < RESTART_FOLD
-                    or float(np.max(np.abs(x_first - xp))) > RESTART_MOVE):
+            if (
+                not best.success
+                or best.crossed_fold
+                or best.fold_measure < RESTART_FOLD
+                or float(np.max(np.abs(x_first - xp))) > RESTART_MOVE
+            ):
                 best, out = self._restart(best, out, p, pd, bx, q_prev, lbx, ubx, extra)
         if best.success and out is not None:
             self._lam_x, self._lam_g = out[3], out[4]
@@ -651,9 +687,18 @@ class _Program:
             best.raise_for_status()
         return best
 
-    def _restart(self, first: StepResult, out: list | None, p: np.ndarray, pd: ca.DM, bx: tuple,
-                 q_prev: np.ndarray, lbx: np.ndarray, ubx: np.ndarray,
-                 extra: Sequence[_Extra]) -> tuple[StepResult, list | None]:
+    def _restart(
+        self,
+        first: StepResult,
+        out: list | None,
+        p: np.ndarray,
+        pd: ca.DM,
+        bx: tuple,
+        q_prev: np.ndarray,
+        lbx: np.ndarray,
+        ubx: np.ndarray,
+        extra: Sequence[_Extra],
+    ) -> tuple[StepResult, list | None]:
         """Re-seek a far or failed answer from two more starts; keep the nearest success.
 
         The starts (see :data:`RESTART_MOVE`): (1) continuation — the step is split into
@@ -700,14 +745,31 @@ class _Program:
         """Parameters of the fraction ``s`` of the step from the previous state (subclasses)."""
         raise NotImplementedError
 
-    def _attempt(self, x0: np.ndarray, pd: ca.DM, bx: tuple, q_prev: np.ndarray, lbx: np.ndarray,
-                 ubx: np.ndarray, extra: Sequence[_Extra], duals: bool,
-                 robust: bool = False) -> tuple[StepResult, list | None]:
+    def _attempt(
+        self,
+        x0: np.ndarray,
+        pd: ca.DM,
+        bx: tuple,
+        q_prev: np.ndarray,
+        lbx: np.ndarray,
+        ubx: np.ndarray,
+        extra: Sequence[_Extra],
+        duals: bool,
+        robust: bool = False,
+    ) -> tuple[StepResult, list | None]:
         """One solver call from ``x0``, turned into a (non-strict) result."""
         q_out = q_prev.copy()
         solver = self._robust if robust else self._nlpsol
-        args = [ca.DM(x0), pd, bx[0], bx[1], self._lbg_dm, self._ubg_dm,
-                self._lam_x if duals else 0, self._lam_g if duals else 0]
+        args = [
+            ca.DM(x0),
+            pd,
+            bx[0],
+            bx[1],
+            self._lbg_dm,
+            self._ubg_dm,
+            self._lam_x if duals else 0,
+            self._lam_g if duals else 0,
+        ]
         t0 = time.perf_counter()
         try:
             out = solver.call(args)
@@ -715,30 +777,75 @@ class _Program:
             elapsed = time.perf_counter() - t0
             text = str(exc).strip()
             last = text.splitlines()[-1] if text else type(exc).__name__
-            return self._result(False, "casadi_error", f"CasADi's {self.solver} raised: {last}", q_out, 0, elapsed,
-                                pd, lbx, ubx, extra, False), None
+            return self._result(
+                False,
+                "casadi_error",
+                f"CasADi's {self.solver} raised: {last}",
+                q_out,
+                0,
+                elapsed,
+                pd,
+                lbx,
+                ubx,
+                extra,
+                False,
+            ), None
         elapsed = time.perf_counter() - t0
         stats = solver.stats()
         status = str(stats.get("return_status", "unknown"))
         iterations = int(stats.get("iter_count", 0))
         x = np.array(out[0].elements())
         if not np.isfinite(x).all():
-            return self._result(False, "non_finite_iterate", f"the solver ({status}) returned non-finite joint "
-                                "values; q is the previous configuration", q_out, iterations, elapsed, pd, lbx, ubx,
-                                extra, False), None
+            return self._result(
+                False,
+                "non_finite_iterate",
+                f"the solver ({status}) returned non-finite joint values; q is the previous configuration",
+                q_out,
+                iterations,
+                elapsed,
+                pd,
+                lbx,
+                ubx,
+                extra,
+                False,
+            ), None
         converged = bool(stats.get("success", False)) or status in _STATIONARY
         outside = float(np.max(np.maximum(lbx - x, x - ubx)))
         if outside > _DIVERGED:
-            return self._result(False, status, f"{status} after {iterations} iterations: the last iterate left the "
-                                f"bounds by {outside:.3g} rad (diverged); q is the previous configuration", q_out,
-                                iterations, elapsed, pd, lbx, ubx, extra, False), None
+            return self._result(
+                False,
+                status,
+                f"{status} after {iterations} iterations: the last iterate left the "
+                f"bounds by {outside:.3g} rad (diverged); q is the previous configuration",
+                q_out,
+                iterations,
+                elapsed,
+                pd,
+                lbx,
+                ubx,
+                extra,
+                False,
+            ), None
         q_out[self._qi] = x
-        return self._result(converged, status, "", q_out, iterations, elapsed, pd, lbx,
-                            ubx, extra, False, x_dm=out[0]), out
+        return self._result(
+            converged, status, "", q_out, iterations, elapsed, pd, lbx, ubx, extra, False, x_dm=out[0]
+        ), out
 
-    def _result(self, converged: bool, status: str, message: str, q: np.ndarray, iterations: int, elapsed: float,
-                p: np.ndarray | ca.DM, lbx: np.ndarray, ubx: np.ndarray, extra: Sequence[_Extra],
-                strict: bool, x_dm: ca.DM | None = None) -> StepResult:
+    def _result(
+        self,
+        converged: bool,
+        status: str,
+        message: str,
+        q: np.ndarray,
+        iterations: int,
+        elapsed: float,
+        p: np.ndarray | ca.DM,
+        lbx: np.ndarray,
+        ubx: np.ndarray,
+        extra: Sequence[_Extra],
+        strict: bool,
+        x_dm: ca.DM | None = None,
+    ) -> StepResult:
         x = q[self._qi]
         rep, fval, fold, fold_prev = self._report_fn.call([x if x_dm is None else x_dm, p])
         ratios, ratios_prev = np.array(fold.elements()), np.array(fold_prev.elements())
@@ -762,8 +869,11 @@ class _Program:
             if violated:
                 message += f"; violated: {', '.join(violated)}"
         elif success:
-            message = (f"every constraint met to {self.tolerance:g} at the given q" if status == "evaluated" else
-                       f"{status} in {iterations} iterations: every constraint met to {self.tolerance:g}")
+            message = (
+                f"every constraint met to {self.tolerance:g} at the given q"
+                if status == "evaluated"
+                else f"{status} in {iterations} iterations: every constraint met to {self.tolerance:g}"
+            )
         else:
             if status == "evaluated":
                 head = "at the given q"
@@ -774,8 +884,10 @@ class _Program:
                 head = f"{status} after {iterations} iterations"
             if violated:
                 k = int(np.argmax(violations))
-                message = (f"{head}; violated: {', '.join(violated)} (largest: {table.names[k]} by "
-                           f"{violations[k]:.3g} {table.units[k]})")
+                message = (
+                    f"{head}; violated: {', '.join(violated)} (largest: {table.names[k]} by "
+                    f"{violations[k]:.3g} {table.units[k]})"
+                )
             else:
                 message = f"{head}; no constraint is violated at the returned point, but it is not a certified optimum"
         result = StepResult(
@@ -926,8 +1038,10 @@ class StepProblem(_Program):
         if not isinstance(grasp, Grasp):
             raise InvalidInput(f"grasp: expected a graspopt.grasp.Grasp, got {type(grasp).__name__}")
         if not isinstance(contact, SoftContact):
-            raise InvalidInput(f"contact: expected a graspopt.materials.SoftContact (see resolve_contact), got "
-                               f"{type(contact).__name__}")
+            raise InvalidInput(
+                f"contact: expected a graspopt.materials.SoftContact (see resolve_contact), got "
+                f"{type(contact).__name__}"
+            )
         super().__init__(hand, grasp.fingers, solver, weights, tolerance, jit, qpsol, restart)
         self.grasp = grasp
         self.contact = contact
@@ -945,9 +1059,10 @@ class StepProblem(_Program):
             # that the solver's tolerances compare radian-like numbers.
             tip = data.oMf[fo.contact_frame_id].translation
             reach = float(np.linalg.norm(tip - data.oMi[fo.joint_ids[0]].translation))
-            err = geo[f].c - targets[3 * k:3 * k + 3]
-            self._add(f"position[{f}]", True, "m", err / max(reach, 1e-3), [0.0] * 3, [0.0] * 3, ca.norm_2(err),
-                      finger=f)
+            err = geo[f].c - targets[3 * k : 3 * k + 3]
+            self._add(
+                f"position[{f}]", True, "m", err / max(reach, 1e-3), [0.0] * 3, [0.0] * 3, ca.norm_2(err), finger=f
+            )
             if self.fix_beta:
                 e = _beta_error_sx(geo[f], com, betas[k])
                 self._add(f"beta[{f}]", True, "rad", e, [0.0], [0.0], e, finger=f)
@@ -962,8 +1077,15 @@ class StepProblem(_Program):
             for end, gx, sign in ((ln.finger_a, ga, ln.sign_a), (ln.finger_b, gb, ln.sign_b)):
                 wn_dot = sign * ca.dot(w, gx.n)
                 margin = lam - ca.atan2(ca.norm_2(ca.cross(w, gx.n)), wn_dot)  # λ − angle, accurate at 0
-                self._add(f"cone[{ln.finger_a}-{ln.finger_b}:{ln.line}]@{end}", False, "rad",
-                          wn_dot / wn - ca.cos(lam), [0.0], [math.inf], margin)
+                self._add(
+                    f"cone[{ln.finger_a}-{ln.finger_b}:{ln.line}]@{end}",
+                    False,
+                    "rad",
+                    wn_dot / wn - ca.cos(lam),
+                    [0.0],
+                    [math.inf],
+                    margin,
+                )
         self._finish([targets, com, self._q_prev, betas, lam])
         # The state of a configuration (contacts, β) for the continuation start of a restart.
         state = []
@@ -982,11 +1104,11 @@ class StepProblem(_Program):
         nf = self._nf
         state = np.array(self._state_fn(x_prev, p)).reshape(nf, 4)
         out = p.copy()
-        tgt = p[:3 * nf].reshape(nf, 3)
-        out[:3 * nf] = (state[:, :3] + s * (tgt - state[:, :3])).reshape(-1)
+        tgt = p[: 3 * nf].reshape(nf, 3)
+        out[: 3 * nf] = (state[:, :3] + s * (tgt - state[:, :3])).reshape(-1)
         k = 3 * nf + 3 + self.hand.nq
-        b1 = p[k:k + nf]
-        out[k:k + nf] = state[:, 3] + s * np.remainder(b1 - state[:, 3] + math.pi, 2 * math.pi) - s * math.pi
+        b1 = p[k : k + nf]
+        out[k : k + nf] = state[:, 3] + s * np.remainder(b1 - state[:, 3] + math.pi, 2 * math.pi) - s * math.pi
         return out
 
     def _cone_lines(self, grasp: Grasp, contact: SoftContact) -> tuple[ConeLine, ...]:
@@ -1075,9 +1197,15 @@ class StepProblem(_Program):
         p, _, lbx, ubx, extra = self._inputs(targets, com, ref, betas, friction_angle, theta1_bounds)
         return self._result(True, "evaluated", "", qq.copy(), 0, 0.0, p, lbx, ubx, extra, False)
 
-    def _inputs(self, targets: Mapping[str, object], com: object, q_prev: object,
-                betas: Mapping[str, float] | None, friction_angle: float | None,
-                theta1_bounds: Mapping[str, tuple[float, float]] | None) -> tuple:
+    def _inputs(
+        self,
+        targets: Mapping[str, object],
+        com: object,
+        q_prev: object,
+        betas: Mapping[str, float] | None,
+        friction_angle: float | None,
+        theta1_bounds: Mapping[str, tuple[float, float]] | None,
+    ) -> tuple:
         """Check the inputs of a step; return (p, q_prev, lbx, ubx, extra rows)."""
         tg = _per_finger("targets", targets, self.fingers, required=True)
         tvec = np.concatenate([_vector3(f"targets[{f!r}]", tg[f]) for f in self.fingers])
@@ -1087,8 +1215,7 @@ class StepProblem(_Program):
             bvec = [self.grasp.betas[f] for f in self.fingers]
         else:
             bt = _per_finger("betas", betas, self.fingers, required=False)
-            bvec = [_finite(f"betas[{f!r}]", bt[f], " [rad]") if f in bt else self.grasp.betas[f]
-                    for f in self.fingers]
+            bvec = [_finite(f"betas[{f!r}]", bt[f], " [rad]") if f in bt else self.grasp.betas[f] for f in self.fingers]
         if friction_angle is None:
             lam = self.contact.friction_angle
         else:

@@ -47,9 +47,7 @@ def _check_q(chain: FrameChain, q: ca.SX | ca.MX) -> None:
             f"{chain.nq}, got {type(q).__name__}"
         )
     if q.shape != (chain.nq, 1):
-        raise InvalidInput(
-            f"q for frame {chain.frame_name!r}: expected shape ({chain.nq}, 1), got {q.shape}"
-        )
+        raise InvalidInput(f"q for frame {chain.frame_name!r}: expected shape ({chain.nq}, 1), got {q.shape}")
 
 
 def _axis_rotation(axis: np.ndarray, qi: ca.SX | ca.MX) -> ca.SX | ca.MX:
@@ -173,9 +171,7 @@ def fk_function(
         HandModelError: A chain holds an unsupported joint (see :func:`frame_chain`).
     """
     if isinstance(frames, (str, int)) or len(frames) == 0:
-        raise InvalidInput(
-            f"frames must be a non-empty sequence of frame names or ids, got {frames!r}"
-        )
+        raise InvalidInput(f"frames must be a non-empty sequence of frame names or ids, got {frames!r}")
     chains = [frame_chain(model, f) for f in frames]
     q = ca.SX.sym("q", model.nq)
     placements = [frame_placement_sx(ch, q) for ch in chains]
@@ -188,4 +184,3 @@ def fk_function(
         outputs.append(ca.mtimes(jq, _q_to_v(chains)))
         names.append("J")
     return ca.Function(name, [q], outputs, ["q"], names)
-

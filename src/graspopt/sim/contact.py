@@ -166,8 +166,7 @@ def contact_parameters(
     if isinstance(material, SoftContact):
         if fingertip_radius is not None or grip_force is not None:
             raise InvalidInput(
-                "fingertip_radius / grip_force: expected None with a resolved SoftContact "
-                "(pass the material instead)"
+                "fingertip_radius / grip_force: expected None with a resolved SoftContact (pass the material instead)"
             )
         contact = material
     else:

@@ -136,8 +136,16 @@ def _positive(name: str, value: float, unit: str) -> float:
     return v
 
 
-def _start(material: str, hand: Hand, settings: SimSettings | None, seed: int | None,
-           object_std: float, joint_std: float, gravity: bool = True, criterion: str = "fall"):  # noqa: ANN202
+def _start(
+    material: str,
+    hand: Hand,
+    settings: SimSettings | None,
+    seed: int | None,
+    object_std: float,
+    joint_std: float,
+    gravity: bool = True,
+    criterion: str = "fall",
+):  # noqa: ANN202
     grasp = initial_grasp(hand, Sphere())
     sim = build_model(grasp.obj, material, settings=settings)
     depths = squeeze_depths(sim, hand, grasp.q, grasp.fingers)
@@ -206,11 +214,9 @@ def theta1_drop(
         q[i1] = q_start[i1] + direction * min(rate * k * dt, abs(limit))
         run.step(q.copy())
         if run.dropped:
-            return Theta1Trial(material, f.name, direction, seed, True,
-                               float(run.data.qpos[adr]) - theta0, False, grip)
+            return Theta1Trial(material, f.name, direction, seed, True, float(run.data.qpos[adr]) - theta0, False, grip)
     run.hold(_END_HOLD)
-    return Theta1Trial(material, f.name, direction, seed, run.dropped,
-                       float(run.data.qpos[adr]) - theta0, False, grip)
+    return Theta1Trial(material, f.name, direction, seed, run.dropped, float(run.data.qpos[adr]) - theta0, False, grip)
 
 
 def _distal_angle_between(run: Simulation, sim) -> float:  # noqa: ANN001
@@ -291,13 +297,29 @@ def phi_drop(
                 target = centre - rolled * n - rolled * psi * d
                 target_q = closed_form(h, f, target, omega, q_near=target_q).solution.apply(h, target_q)
         except GraspoptError as exc:
-            return PhiTrial(material, gravity, False, phi - step, _distal_angle_between(run, sim),
-                            f"the hand cannot go on: {exc}", grip, tuple(history))
+            return PhiTrial(
+                material,
+                gravity,
+                False,
+                phi - step,
+                _distal_angle_between(run, sim),
+                f"the hand cannot go on: {exc}",
+                grip,
+                tuple(history),
+            )
         run.follow(target_q[None, :], step_time)
         q = target_q
         if run.dropped:
             return PhiTrial(material, gravity, True, phi, _distal_angle_between(run, sim), "", grip, tuple(history))
         record()
     run.hold(_END_HOLD)
-    return PhiTrial(material, gravity, run.dropped, phi, _distal_angle_between(run, sim),
-                    "" if run.dropped else "reached max_phi", grip, tuple(history))
+    return PhiTrial(
+        material,
+        gravity,
+        run.dropped,
+        phi,
+        _distal_angle_between(run, sim),
+        "" if run.dropped else "reached max_phi",
+        grip,
+        tuple(history),
+    )

@@ -179,9 +179,7 @@ def build_model(
     marker = f'<robot name="{name}">'
     if marker not in urdf:  # pragma: no cover - hand_urdf always writes this element
         raise InvalidInput(f"hand URDF: expected a <robot name={name!r}> element")
-    urdf = urdf.replace(
-        marker, marker + '<mujoco><compiler fusestatic="false" discardvisual="true"/></mujoco>', 1
-    )
+    urdf = urdf.replace(marker, marker + '<mujoco><compiler fusestatic="false" discardvisual="true"/></mujoco>', 1)
     spec = mujoco.MjSpec.from_string(urdf)
     # Every geom below gets contype = conaffinity = 0 (only explicit pairs collide), which
     # MuJoCo's discardvisual would take for visual-only geoms and drop: keep them all.

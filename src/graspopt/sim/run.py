@@ -247,7 +247,10 @@ class Simulation:
             self.model.opt.disableflags |= bit
 
     def grasp(
-        self, q_squeezed: object, ramp_time: float = GRASP_RAMP_TIME, settle_time: float = SETTLE_TIME,
+        self,
+        q_squeezed: object,
+        ramp_time: float = GRASP_RAMP_TIME,
+        settle_time: float = SETTLE_TIME,
         gravity: bool = True,
     ) -> None:
         """Ramp the servos to ``q_squeezed`` with gravity off, then settle (gravity on if asked).
@@ -550,10 +553,7 @@ def simulate_tasks(
     """
     h = load_hand() if hand is None else hand
     return [
-        simulate_task(t, o, m, hand=h, settings=settings).to_json()
-        for t in tasks
-        for o in objects
-        for m in materials
+        simulate_task(t, o, m, hand=h, settings=settings).to_json() for t in tasks for o in objects for m in materials
     ]
 
 
@@ -585,13 +585,32 @@ def text_table(rows: Sequence[Mapping]) -> str:
             quantities.append((label, math.degrees(cmd_w[i]), math.degrees(got_w[i]), percent))
         for label, commanded, achieved, percent in quantities:
             p_cmd, p_got = paper.get(label, (math.nan, math.nan))
-            out.append([
-                r["task"], r["object"], r["material"], label, f"{commanded:.2f}", f"{achieved:.2f}",
-                "-" if percent is None else f"{percent:.1f}", f"{p_got:.2f}", f"{100.0 * p_got / p_cmd:.1f}",
-                "YES" if r["dropped"] else "no",
-            ])
+            out.append(
+                [
+                    r["task"],
+                    r["object"],
+                    r["material"],
+                    label,
+                    f"{commanded:.2f}",
+                    f"{achieved:.2f}",
+                    "-" if percent is None else f"{percent:.1f}",
+                    f"{p_got:.2f}",
+                    f"{100.0 * p_got / p_cmd:.1f}",
+                    "YES" if r["dropped"] else "no",
+                ]
+            )
     return table(
-        ["task", "object", "material", "quantity", "commanded", "simulated", "sim %", "paper exp.",
-         "paper %", "dropped"],
+        [
+            "task",
+            "object",
+            "material",
+            "quantity",
+            "commanded",
+            "simulated",
+            "sim %",
+            "paper exp.",
+            "paper %",
+            "dropped",
+        ],
         out,
     )
