@@ -56,3 +56,19 @@ def test_bench_plan_prints_its_figures(capsys) -> None:
     assert code == 0 and summary["tasks_all_ok_closed_form"] and summary["tasks_all_ok_casadi"]
     for key in ("tasks_closed_form_s", "tasks_casadi_s", "continuation_boundary_ms"):
         assert summary[key] > 0
+
+
+@pytest.mark.parametrize(
+    ("name", "args"),
+    [
+        ("sim_table3_tasks.py", ["--no-pictures"]),
+        ("sim_table2_theta1.py", ["--trials", "1"]),
+        ("sim_fig9_phi.py", []),
+    ],
+)
+def test_mujoco_studies_run(tmp_path, capsys, name, args) -> None:
+    pytest.importorskip("mujoco")
+    code, out = run_study(name, ["--out", str(tmp_path), *args], capsys)
+    assert code == 0
+    assert list(tmp_path.glob("*.csv")), f"{name} wrote no CSV"
+    assert "ecoflex-00-30" in out
