@@ -20,6 +20,7 @@ import numpy as np
 
 from graspopt.hand import load_hand
 from graspopt.materials import materials
+from graspopt.progress import progress_bar
 from graspopt.report import task_rows, task_table
 from graspopt.tasks import TASKS, run_task
 
@@ -38,9 +39,12 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     hand = load_hand("prototype")
-    results = [
-        run_task(hand, t, o, m, solver=args.solver) for t in args.task for o in args.object for m in args.material
-    ]
+    combos = [(t, o, m) for t in args.task for o in args.object for m in args.material]
+    tick = progress_bar(len(combos), "tasks", enabled=not args.json)
+    results = []
+    for t, o, m in combos:
+        results.append(run_task(hand, t, o, m, solver=args.solver))
+        tick()
     rows = task_rows(results)
     if not args.no_plots:
         from graspopt.plots import plot_task

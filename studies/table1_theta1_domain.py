@@ -36,6 +36,7 @@ from graspopt.hand import load_hand
 from graspopt.hands import PROTOTYPE
 from graspopt.materials import TABLE_I_THETA1_DOMAIN_DEG, TABLE_II_THETA1_DOMAIN_DEG, materials, resolve_contact
 from graspopt.objects import Sphere
+from graspopt.progress import progress_bar
 from graspopt.report import table
 
 
@@ -47,7 +48,7 @@ def _fmt(r: list[float]) -> str:
     return f"[{r[0]:+.2f}, {r[1]:+.2f}]"
 
 
-def run(names: list[str], calibrate: bool, tolerance_deg: float) -> list[dict]:
+def run(names: list[str], calibrate: bool, tolerance_deg: float, show_progress: bool = True) -> list[dict]:
     hand = load_hand("prototype")
     grasp = initial_grasp(hand, Sphere(diameter=0.070))
     # The formula's assumption made exact: each yaw axis through its contact (bases 70 mm apart).
@@ -55,6 +56,7 @@ def run(names: list[str], calibrate: bool, tolerance_deg: float) -> list[dict]:
     grasp_axis = initial_grasp(on_axis, Sphere(diameter=0.070))
     tol = math.radians(tolerance_deg)
     rows = []
+    tick = progress_bar(len(names), "materials", enabled=show_progress)
     for name in names:
         contact = resolve_contact(name)
         a = analytic_domain(hand, grasp, contact, "A")
@@ -95,6 +97,7 @@ def run(names: list[str], calibrate: bool, tolerance_deg: float) -> list[dict]:
                 row["continuation_half_width_at_calibrated_mu_deg"] = math.degrees(cal.predicted_half_width)
                 row["analytic_main_at_calibrated_mu_deg"] = _deg(analytic_domain(hand, grasp, cal.contact, "A").main)
         rows.append(row)
+        tick()
     return rows
 
 
@@ -106,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-calibration", action="store_true", help="skip the μ calibration to Table II")
     parser.add_argument("--json", action="store_true", help="print the rows as JSON on the last line")
     args = parser.parse_args(argv)
-    rows = run(args.material, not args.no_calibration, args.tolerance)
+    rows = run(args.material, not args.no_calibration, args.tolerance, show_progress=not args.json)
 
     headers = [
         "material",

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import __version__
 from .errors import GraspoptError, InvalidInput
+from .progress import progress_bar
 from .units import deg, from_deg, from_mm, mm
 
 __all__ = ["main"]
@@ -31,24 +32,6 @@ def _hand_arg(p: argparse.ArgumentParser) -> None:
 
 def _json_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units) instead of tables")
-
-
-def _progress(enabled: bool, total: int, label: str):  # noqa: ANN202
-    """A minimal progress bar on stderr when it is a terminal (never in JSON mode)."""
-    show = enabled and sys.stderr.isatty()
-    state = {"n": 0}
-
-    def tick() -> None:
-        state["n"] += 1
-        if show:
-            k = state["n"]
-            bar = "#" * int(30 * k / total)
-            sys.stderr.write(f"\r{label} [{bar:<30}] {k}/{total}")
-            if k == total:
-                sys.stderr.write("\n")
-            sys.stderr.flush()
-
-    return tick
 
 
 # ---------------------------------------------------------------------------------- commands
@@ -267,7 +250,7 @@ def _cmd_domain(args: argparse.Namespace) -> int:
         from .continuation import continuation_domain
 
         cont = continuation_domain(
-            hand, grasp, args.material, finger, progress=_progress(not args.json, 2, "continuation")
+            hand, grasp, args.material, finger, progress=progress_bar(4, "continuation", enabled=not args.json)
         )
     if args.json:
         print(
@@ -277,6 +260,7 @@ def _cmd_domain(args: argparse.Namespace) -> int:
                     "material": args.material,
                     "analytic": {"sub": list(a.sub) if a.sub else None, "main": list(a.main) if a.main else None},
                     "continuation": (list(cont.main) if cont and cont.main else None),
+                    "continuation_sub": (list(cont.sub) if cont and cont.sub else None),
                 }
             )
         )
@@ -297,7 +281,7 @@ def _cmd_tasks(args: argparse.Namespace) -> int:
     hand = load_hand(args.hand)
     grasps = {o: initial_grasp(hand, PAPER_OBJECTS[o]) for o in args.object}
     combos = [(t, o, m) for t in args.task for o in args.object for m in args.material]
-    tick = _progress(not args.json, len(combos), "tasks")
+    tick = progress_bar(len(combos), "tasks", enabled=not args.json)
     results = []
     for t, o, m in combos:
         results.append(run_task(hand, t, o, m, solver=args.solver, steps=args.steps, grasp=grasps[o]))
