@@ -268,7 +268,8 @@ def _cmd_domain(args: argparse.Namespace) -> int:
     fmt = lambda r: f"[{deg(r[0]):+.2f}, {deg(r[1]):+.2f}] deg" if r else "empty"  # noqa: E731
     print(f"finger {finger}, {args.material}: analytic sub {fmt(a.sub)}, main {fmt(a.main)}")
     if cont is not None:
-        print(f"continuation (some equilibrium): {fmt(cont.main)}")
+        print(f"finger {finger}, {args.material}: continuation sub {fmt(cont.sub)}, main {fmt(cont.main)}")
+        print("(sub keeps the initial grasp equilibrium, main keeps some equilibrium; see graspopt.domain)")
     return 0
 
 
