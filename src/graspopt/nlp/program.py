@@ -110,16 +110,16 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 
-from .chain import frame_chain
-from .cones import LINE_CORNERS, pair_equilibrium
-from .contact import CORNER_SIGNS, ContactFrame
-from .errors import InvalidInput, SolverFailed
-from .grasp import Grasp
-from .hand import Finger, Hand
-from .materials import SoftContact
-from .objects import Cube, Sphere
-from .structure import joint_axis
-from .symbolic import frame_placement_sx
+from ..chain import frame_chain
+from ..cones import LINE_CORNERS, pair_equilibrium
+from ..contact import CORNER_SIGNS, ContactFrame
+from ..errors import InvalidInput, SolverFailed
+from ..grasp import Grasp
+from ..hand import Finger, Hand
+from ..materials import SoftContact
+from ..objects import Cube, Sphere
+from ..structure import joint_axis
+from ..symbolic import frame_placement_sx
 
 __all__ = [
     "DEFAULT_TOLERANCE",
