@@ -28,7 +28,7 @@ A step is *reachable* when some closed-form branch reaches c2 with ω2, limits a
 (otherwise it is redrawn and counted in ``rejected``); joint limits are then part of the
 comparison: a method succeeds when it returns a configuration within them.
 
-What remains after the NLP's restarts (:mod:`graspopt.nlp`, "Restarts"), measured by
+What remains after the NLP's restarts (:mod:`graspopt.nlp.program`, "Restarts"), measured by
 ``studies/crossval.py`` (1000 steps per finger, seeds 0–2, both solvers): where both succeed
 they agree to <= 1e-10 rad; the disagreements are all ``closed_form_only`` (2 to 8 of 5000
 steps a run): the previous configuration's branch leaves a joint limit within the step (an
