@@ -3,7 +3,7 @@
 - wall time to plan every paper task (4 tasks × 2 objects × 3 materials) with the closed form
   and with CasADi (initial grasps computed once per object, outside the timing);
 - the median time of one θ1-continuation boundary at 0.01° (finger A, upper end, main
-  domain), with IPOPT and with SQP re-solves;
+  domain), with the default re-solves (SQP, IPOPT where SQP fails), IPOPT only and SQP only;
 - baseline in the same process: one Pinocchio forward-kinematics pass per planned step and
   finger (what merely *checking* the plans costs), so the ratio holds on a noisy machine.
 
@@ -64,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
     boundary_ms = {}
     boundary_angle = {}
     contact = resolve_contact("ecoflex-00-30")
-    for solver in ("ipopt", "sqp"):
+    for solver in ("auto", "ipopt", "sqp"):
         tracker = _Tracker(hand, grasps["sphere"], contact, "A", "B", solver)
         times = []
         for _ in range(args.boundaries):
@@ -81,7 +81,8 @@ def main(argv: list[str] | None = None) -> int:
         "tasks_all_ok_casadi": all(ok for _, _, ok in nl),
         "planned_steps": steps,
         "baseline_fk_per_step_s": fk_s,
-        "continuation_boundary_ms": min(boundary_ms.values()),
+        "continuation_boundary_ms": boundary_ms["auto"],
+        "continuation_boundary_ms_auto": boundary_ms["auto"],
         "continuation_boundary_ms_ipopt": boundary_ms["ipopt"],
         "continuation_boundary_ms_sqp": boundary_ms["sqp"],
         "boundary_deg": {k: v * 180 / 3.141592653589793 for k, v in boundary_angle.items()},
@@ -95,8 +96,8 @@ def main(argv: list[str] | None = None) -> int:
         f"(closed form / baseline = {summary['tasks_closed_form_s'] / fk_s:.0f}x)"
     )
     print(
-        f"one continuation boundary at 0.01 deg: IPOPT {boundary_ms['ipopt']:.1f} ms, SQP {boundary_ms['sqp']:.1f} ms "
-        "(goal <= 20 ms)"
+        f"one continuation boundary at 0.01 deg: default (SQP, IPOPT fallback) {boundary_ms['auto']:.1f} ms "
+        f"(goal <= 20 ms); IPOPT only {boundary_ms['ipopt']:.1f} ms, SQP only {boundary_ms['sqp']:.1f} ms"
     )
     if args.json:
         print(json.dumps(summary))

@@ -35,6 +35,8 @@ from .materials import Material, SoftContact, resolve_contact
 
 __all__ = ["ContinuationDomain", "continuation_boundary", "continuation_domain"]
 
+#: The re-solve strategies of :func:`continuation_domain`.
+SOLVERS = ("auto", "sqp", "ipopt")
 #: Default θ1 step [rad] (1°) and bisection tolerance [rad] (0.01°, the issue's resolution).
 DEFAULT_STEP = math.radians(1.0)
 DEFAULT_TOLERANCE = math.radians(0.01)
@@ -90,9 +92,14 @@ class _Tracker:
     def __init__(self, hand: Hand, grasp: Grasp, contact: SoftContact, finger: str, other: str, solver: str) -> None:
         from .nlp import FingerProblem  # the optimiser; built once for the whole sweep
 
+        if solver not in SOLVERS:
+            raise InvalidInput(f"solver: expected one of {', '.join(SOLVERS)}, got {solver!r}")
         self.hand, self.grasp, self.contact = hand, grasp, contact
         self.finger, self.other = finger, other
-        self.problem = FingerProblem(hand, grasp, finger, solver=solver)
+        # "auto": SQP (fast, warm-started) first, IPOPT (robust near folds) when SQP fails.
+        first = "sqp" if solver == "auto" else solver
+        self.problem = FingerProblem(hand, grasp, finger, solver=first)
+        self.fallback = FingerProblem(hand, grasp, finger, solver="ipopt") if solver == "auto" else None
         self.index = hand.finger(finger).q_indices[0]
         self.theta0 = float(grasp.q[self.index])
         frames = contact_frames(hand, grasp.q, (finger, other))
@@ -105,6 +112,9 @@ class _Tracker:
         """Solve at θ1 = θ1_0 + delta from ``q_from``: (solved, q, holding lines, message)."""
         self.solves += 1
         result = self.problem.solve(self.theta0 + delta, q_from)
+        if not result.success and self.fallback is not None:
+            self.solves += 1
+            result = self.fallback.solve(self.theta0 + delta, q_from)
         if not result.success:
             return False, None, None, result.message
         frame = contact_frames(self.hand, result.q, (self.finger,))[self.finger]
@@ -159,7 +169,7 @@ def continuation_domain(
     step: float = DEFAULT_STEP,
     tolerance: float = DEFAULT_TOLERANCE,
     max_angle: float = math.radians(89.0),
-    solver: str = "ipopt",
+    solver: str = "auto",
     include_sub: bool = True,
     progress: Callable[[], None] | None = None,
 ) -> ContinuationDomain:
@@ -174,7 +184,9 @@ def continuation_domain(
         step: θ1 step of the sweep [rad].
         tolerance: Bisection tolerance on the boundary [rad].
         max_angle: Largest |θ1 change| swept [rad].
-        solver: ``"ipopt"`` or ``"sqp"`` for the re-solves.
+        solver: ``"auto"`` (SQP, and IPOPT where SQP fails: the speed of the one and the
+            robustness of the other near the fold where the finger plane leaves the object),
+            ``"sqp"`` or ``"ipopt"`` for the re-solves.
         include_sub: Also sweep the sub domain (``False``: main only, sub left None).
         progress: Called once per boundary found (for a progress bar).
 
