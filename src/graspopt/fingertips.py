@@ -37,7 +37,7 @@ from .chain import FrameChain, frame_chain
 from .contact import ContactFrame
 from .errors import UnsupportedFingerStructure
 from .hand import Hand
-from .kinematics import _walk
+from .kinematics import walk
 from .structure import joint_axis
 
 __all__ = ["contact_frames"]
@@ -115,7 +115,7 @@ def _frames_columns(tip: _FingerTip, q: np.ndarray) -> np.ndarray:
     n_q = q.shape[0]
     out = np.empty((4, 3, n_q))
     for s in range(0, n_q, _BLOCK):
-        rot, pos, _ = _walk(tip.chain, q[s : s + _BLOCK], False)
+        rot, pos, _ = walk(tip.chain, q[s : s + _BLOCK], False)
         blk = out[:, :, s : s + _BLOCK]
         for k, column in enumerate(tip.terms):  # the structural zeros of the frame cost nothing
             for i in range(3):

@@ -29,7 +29,7 @@ import numpy as np
 from .chain import FixedStep, FrameChain, JointStep
 from .errors import InvalidInput
 
-__all__ = ["FramePoses", "forward", "frame_jacobian"]
+__all__ = ["FramePoses", "forward", "frame_jacobian", "walk"]
 
 
 class FramePoses(NamedTuple):
@@ -146,13 +146,17 @@ def _rotate_about_axis(rot: _Mat, axis: np.ndarray, c: np.ndarray, s: np.ndarray
     return [[_lincomb(row, [m[j][k] for j in range(3)]) for k in range(3)] for row in rot]
 
 
-def _walk(
+def walk(
     chain: FrameChain, q: np.ndarray, record_joints: bool
 ) -> tuple[_Mat, _Vec, list[tuple[JointStep, _Vec, _Vec]]]:
-    """Compose the chain's steps for a batch q (N, nq), entry by entry.
+    """Compose the chain's steps for a batch q (N, nq), entry by entry (the kernel of :func:`forward`).
 
-    Returns the frame's rotation and position in W as entries, and, if asked, for each joint
-    step its unit axis and its origin in W [m].
+    For callers that combine entries themselves without building (N, 3, 3) arrays (e.g.
+    :mod:`graspopt.fingertips`). Each entry is a float shared by the batch or an (N,) array.
+
+    Returns:
+        The frame's rotation (3 × 3 entries) and position (3 entries) [m] in W, and, if
+        ``record_joints``, for each joint step its unit axis and its origin in W [m].
     """
     rot: _Mat = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
     pos: _Vec = [0.0, 0.0, 0.0]
@@ -211,7 +215,7 @@ def forward(chain: FrameChain, q: object) -> FramePoses:
     n = qb.shape[0]
     rot_arr, pos_arr = np.empty((n, 3, 3)), np.empty((n, 3))
     for start in range(0, n, _BLOCK):
-        rot, pos, _ = _walk(chain, qb[start : start + _BLOCK], record_joints=False)
+        rot, pos, _ = walk(chain, qb[start : start + _BLOCK], record_joints=False)
         rot_blk, pos_blk = rot_arr[start : start + _BLOCK], pos_arr[start : start + _BLOCK]
         for i in range(3):
             pos_blk[:, i] = pos[i]
@@ -243,7 +247,7 @@ def frame_jacobian(chain: FrameChain, q: object) -> np.ndarray:
     qb, single = _as_batch(chain, q)
     jac = np.zeros((qb.shape[0], 3, chain.nv))
     for start in range(0, qb.shape[0], _BLOCK):
-        _, pos, joints = _walk(chain, qb[start : start + _BLOCK], record_joints=True)
+        _, pos, joints = walk(chain, qb[start : start + _BLOCK], record_joints=True)
         jac_blk = jac[start : start + _BLOCK]
         for step, w, origin in joints:
             if step.kind == "prismatic":
