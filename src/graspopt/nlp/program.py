@@ -226,37 +226,23 @@ class _Program(_Builder):
         status = str(stats.get("return_status", "unknown"))
         iterations = int(stats.get("iter_count", 0))
         x = np.array(out[0].elements())
+
+        def failed(why: str, message: str):  # noqa: ANN202 - a failure result at the previous q
+            return self._result(False, why, message, q_out, iterations, elapsed, pd, lbx, ubx, extra, False), None
+
         if not np.isfinite(x).all():
-            return self._result(
-                False,
+            return failed(
                 "non_finite_iterate",
                 f"the solver ({status}) returned non-finite joint values; q is the previous configuration",
-                q_out,
-                iterations,
-                elapsed,
-                pd,
-                lbx,
-                ubx,
-                extra,
-                False,
-            ), None
+            )
         converged = bool(stats.get("success", False)) or status in _STATIONARY
         outside = float(np.max(np.maximum(lbx - x, x - ubx)))
         if outside > _DIVERGED:
-            return self._result(
-                False,
+            return failed(
                 status,
                 f"{status} after {iterations} iterations: the last iterate left the "
                 f"bounds by {outside:.3g} rad (diverged); q is the previous configuration",
-                q_out,
-                iterations,
-                elapsed,
-                pd,
-                lbx,
-                ubx,
-                extra,
-                False,
-            ), None
+            )
         q_out[self._qi] = x
         return self._result(
             converged, status, "", q_out, iterations, elapsed, pd, lbx, ubx, extra, False, x_dm=out[0]
