@@ -39,13 +39,13 @@ import time
 import numpy as np
 import pinocchio as pin
 
-from graspopt.closed_form import closed_form
 from graspopt.grasp import distal_angle_keeping_beta, initial_grasp
 from graspopt.hand import load_hand
 from graspopt.materials import resolve_contact
 from graspopt.nlp import StepProblem
 from graspopt.objects import Displacement, Sphere
 from graspopt.planner import default_steps
+from graspopt.positioning import closed_form
 from graspopt.structure import joint_axis
 from graspopt.tasks import TASKS
 

@@ -9,10 +9,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from graspopt.closed_form import closed_form
 from graspopt.errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
 from graspopt.grasp import beta, distal_angle_keeping_beta, initial_grasp
 from graspopt.objects import Cube, Sphere
+from graspopt.positioning import closed_form
 
 from helpers import beta_by_fk, fk, rodrigues
 

@@ -17,7 +17,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from graspopt.closed_form import closed_form
 from graspopt.errors import (
     FrameNotFound,
     HandModelError,
@@ -26,6 +25,7 @@ from graspopt.errors import (
 )
 from graspopt.hand import Hand, load_hand
 from graspopt.hands import PROTOTYPE, HandParameters, hand_urdf
+from graspopt.positioning import closed_form
 
 from helpers import allegro_urdf
 

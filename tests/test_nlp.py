@@ -19,7 +19,6 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from graspopt.closed_form import closed_form
 from graspopt.cones import pair_equilibrium
 from graspopt.contact import ContactFrame
 from graspopt.crossval import AGREEMENT_GOAL, cross_validate
@@ -29,6 +28,7 @@ from graspopt.materials import resolve_contact
 from graspopt.nlp import FingerProblem, StepProblem
 from graspopt.objects import Cube, Displacement, GraspedObject, Sphere
 from graspopt.planner import default_steps
+from graspopt.positioning import closed_form
 from graspopt.tasks import TASKS
 
 REPO = Path(__file__).resolve().parents[1]

@@ -5,14 +5,13 @@ The data flows one way, one module per concept::
     hands (URDF generation) -> hand (Pinocchio model, fingers) -> structure (paper finger)
     chain -> kinematics (numpy FK) / symbolic (CasADi FK)
     materials -> contact, affine -> cones (16-line test) -> fingertips -> grasp_equilibrium
-    closed_form, nlp -> grasp -> planner -> domain, continuation -> tasks -> report, plots, cli
+    positioning (the closed form), nlp -> grasp -> planner -> domain, continuation -> tasks -> report, plots, cli
 
 SI units everywhere (m, rad, N); millimetres and degrees only at the command line and in
 study tables (:mod:`graspopt.units`).
 """
 
 from .calibration import Calibration, calibrate_friction
-from .closed_form import ClosedFormBatch, ClosedFormResult, FingerSolution, closed_form, closed_form_batch
 from .continuation import ContinuationDomain, continuation_domain
 from .crossval import cross_validate
 from .domain import Theta1Domain, analytic_domain
@@ -34,6 +33,7 @@ from .hands import PROTOTYPE, HandParameters, hand_urdf, write_hand_urdf
 from .materials import Material, SoftContact, get_material, register_material, resolve_contact
 from .objects import Cube, Displacement, Sphere
 from .planner import Plan, PlanStep, plan
+from .positioning import ClosedFormBatch, ClosedFormResult, FingerSolution, closed_form, closed_form_batch
 
 __version__ = "0.1.0"
 

@@ -46,13 +46,13 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .closed_form import BRANCHES, closed_form
 from .errors import GraspoptError, InvalidInput, OutsideJointLimits, UnreachableTarget
 from .grasp import beta, distal_angle_keeping_beta, initial_grasp
 from .hand import Hand
 from .materials import SoftContact, resolve_contact
 from .nlp import SOLVERS, StepProblem
 from .objects import Sphere
+from .positioning import BRANCHES, closed_form
 
 __all__ = [
     "AGREEMENT_GOAL",
@@ -80,7 +80,7 @@ class CrossValSample:
         omega: ω2 from the fixed-β rule [rad].
         closed_form_ok: The closed form returned a branch within the limits.
         closed_form_q: Its joint values [rad] (``q_prev`` when it failed).
-        closed_form_branch: Index of its branch into :data:`graspopt.closed_form.BRANCHES`
+        closed_form_branch: Index of its branch into :data:`graspopt.positioning.BRANCHES`
             (-1 when it failed).
         closed_form_error: Why it failed ("" when it did not).
         closed_form_position_residual: |FK(closed_form_q) − c2| [m] (Pinocchio), 0 on failure.

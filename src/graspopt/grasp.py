@@ -20,10 +20,10 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .closed_form import closed_form
 from .errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
 from .hand import Finger, Hand
 from .objects import GraspedObject, Sphere
+from .positioning import closed_form
 
 __all__ = ["Grasp", "beta", "distal_angle_keeping_beta", "initial_grasp"]
 

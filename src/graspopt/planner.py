@@ -22,7 +22,6 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .closed_form import closed_form
 from .domain import Theta1Domain, analytic_domain
 from .errors import GraspoptError, InvalidInput
 from .grasp import Grasp, beta, distal_angle_keeping_beta
@@ -30,6 +29,7 @@ from .grasp_equilibrium import GraspEquilibrium, equilibrium
 from .hand import Hand
 from .materials import Material, SoftContact, resolve_contact
 from .objects import Displacement
+from .positioning import closed_form
 
 __all__ = ["DEFAULT_STEP_ANGLE", "DEFAULT_STEP_LENGTH", "Plan", "PlanStep", "default_steps", "plan"]
 

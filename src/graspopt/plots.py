@@ -15,12 +15,12 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .closed_form import closed_form
 from .errors import GraspoptError, InvalidInput
 from .grasp import distal_angle_keeping_beta
 from .hand import Hand
 from .objects import Cube, Sphere
 from .planner import Plan
+from .positioning import closed_form
 from .tasks import TaskResult
 
 __all__ = ["finger_polyline", "plot_plan", "plot_task"]

@@ -39,11 +39,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..closed_form import closed_form
 from ..errors import GraspoptError, InvalidInput
 from ..grasp import initial_grasp
 from ..hand import Hand, load_hand
 from ..objects import Sphere
+from ..positioning import closed_form
 from .model import SimSettings, build_model
 from .run import DEFAULT_DROP_DISTANCE, Simulation, squeeze_depths, squeezed
 

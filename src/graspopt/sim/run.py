@@ -36,11 +36,11 @@ from typing import Any
 
 import numpy as np
 
-from ..closed_form import closed_form
 from ..errors import InvalidInput
 from ..hand import Hand, load_hand
 from ..objects import GraspedObject, parse_object
 from ..planner import Plan
+from ..positioning import closed_form
 from ..tasks import PAPER_OBJECTS, TASKS, Task, run_task
 from ._mujoco import require_mujoco
 from .model import SimModel, SimSettings, build_model

@@ -6,7 +6,7 @@ the finger's Pinocchio model (:mod:`graspopt.structure`), so the same code serve
 prototype and the Allegro index, middle and ring fingers.
 
 What the printed equations get wrong, settled here by FK round trips
-(``tests/test_closed_form.py``):
+(``tests/test_positioning.py``):
 
 - Eq. (10) ``θ1 = atan(c2y / c2x)`` is ``atan2`` *and* a second branch ``θ1 + π`` with a
   negative radial reach; the paper's "sign(c2x)" in eq. (2) and "add π to θ2 when a_x < 0"
