@@ -39,8 +39,8 @@ import numpy as np
 import pinocchio as pin
 
 import graspopt
-from graspopt.hand import Hand, load_hand
-from graspopt.positioning import closed_form, closed_form_batch
+from graspopt.model.hand import Hand, load_hand
+from graspopt.solvers.closed_form import closed_form, closed_form_batch
 
 #: The IK baseline's stopping rule: max |task error| (m for the position, rad for ω).
 IK_TOLERANCE = 1e-10

@@ -5,10 +5,10 @@ start (:func:`graspopt.initial_grasp` with the 70 mm sphere; every joint drawn u
 within ±``--spread`` rad of the start and inside its limits):
 
 - ``with_fk``: ``graspopt.equilibrium(hand, Q, material)`` — forward kinematics of the
-  contact frames (:func:`graspopt.fingertips.contact_frames`) and the 16-line test, the whole
+  contact frames (:func:`graspopt.contact.fingertips.contact_frames`) and the 16-line test, the whole
   batch in one call;
 - ``contact_frames``: the FK part alone;
-- ``without_fk``: the array-level :func:`graspopt.cones.pair_equilibrium` on the
+- ``without_fk``: the array-level :func:`graspopt.contact.cones.pair_equilibrium` on the
   precomputed contact frames;
 - ``baseline``: in the same process, a Python loop over ``--baseline-n`` of the same
   configurations: Pinocchio's ``framesForwardKinematics``, the two contact frames read from
@@ -40,11 +40,11 @@ import numpy as np
 import pinocchio as pin
 
 import graspopt
-from graspopt.cones import pair_equilibrium
-from graspopt.contact import ContactFrame
-from graspopt.fingertips import contact_frames
-from graspopt.hand import Hand
-from graspopt.structure import joint_axis
+from graspopt.contact.cones import pair_equilibrium
+from graspopt.contact.fingertips import contact_frames
+from graspopt.contact.frames import ContactFrame
+from graspopt.model.hand import Hand
+from graspopt.model.structure import joint_axis
 
 GOAL_US_WITH_FK = 2.0  # [µs per grasp] issue 3 §5: "goal <= 2 µs per grasp with FK in batch"
 

@@ -8,12 +8,12 @@ it; those answers are the previous configurations every method starts each step 
 methods solve the same steps. Methods, each step timed ``--repeat`` times and the fastest
 kept (the machine is shared):
 
-- ``sqp warm`` / ``ipopt warm``: :class:`graspopt.nlp.StepProblem` (both fingers in one
+- ``sqp warm`` / ``ipopt warm``: :class:`graspopt.solvers.nlp.StepProblem` (both fingers in one
   problem) solved along the trajectory: x0 = the previous step's answer and, for SQP, its
   multipliers;
 - ``sqp cold`` / ``ipopt cold``: the same steps from x0 = the trajectory's start (the
   initial grasp) with no multipliers — what a solve without the previous answer costs;
-- ``closed form``: :func:`graspopt.grasp.distal_angle_keeping_beta` + :func:`closed_form`
+- ``closed form``: :func:`graspopt.model.grasp.distal_angle_keeping_beta` + :func:`closed_form`
   per finger, nearest the previous configuration;
 - ``iterative IK``: damped least squares on Pinocchio's frame Jacobians, per finger, on the
   same 4 equations (contact position + β), from the previous configuration to 1e-12.
@@ -39,15 +39,16 @@ import time
 import numpy as np
 import pinocchio as pin
 
-from graspopt.grasp import distal_angle_keeping_beta, initial_grasp
-from graspopt.hand import load_hand
-from graspopt.materials import resolve_contact
-from graspopt.nlp import StepProblem
-from graspopt.objects import Displacement, Sphere
-from graspopt.planner import default_steps
-from graspopt.positioning import closed_form
-from graspopt.structure import joint_axis
-from graspopt.tasks import TASKS
+from graspopt.contact.materials import resolve_contact
+from graspopt.model.grasp import distal_angle_keeping_beta
+from graspopt.model.hand import load_hand
+from graspopt.model.objects import Displacement, Sphere
+from graspopt.model.structure import joint_axis
+from graspopt.planning.planner import default_steps
+from graspopt.planning.start import initial_grasp
+from graspopt.planning.tasks import TASKS
+from graspopt.solvers.closed_form import closed_form
+from graspopt.solvers.nlp import StepProblem
 
 GOAL_SQP_WARM_MS = 0.3  # issue 4 §5 (TRAC-IK reports 0.38 ms mean per solve on a 7-DOF arm)
 

@@ -23,11 +23,11 @@ import time
 
 import pinocchio as pin
 
-from graspopt.continuation import _Tracker, continuation_boundary
-from graspopt.grasp import initial_grasp
-from graspopt.hand import load_hand
-from graspopt.materials import materials, resolve_contact
-from graspopt.tasks import PAPER_OBJECTS, TASKS, run_task
+from graspopt.contact.materials import materials, resolve_contact
+from graspopt.model.hand import load_hand
+from graspopt.planning.continuation import _Tracker, continuation_boundary
+from graspopt.planning.start import initial_grasp
+from graspopt.planning.tasks import PAPER_OBJECTS, TASKS, run_task
 
 
 def _plan_all(hand, grasps, solver: str) -> tuple[float, int, bool]:  # noqa: ANN001

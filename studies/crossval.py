@@ -1,6 +1,6 @@
 """Cross-validation: the redundancy-resolution NLP against the closed form (issue 4 §4).
 
-Seeded random reachable steps (``graspopt.crossval.cross_validate``: random q within the
+Seeded random reachable steps (``graspopt.solvers.crossval.cross_validate``: random q within the
 limits, a COM in front of the pad, a 1 mm / 1° displacement, ω from the fixed-β rule) on the
 prototype's fingers A, B and the Allegro right hand's index, middle and ring fingers. For
 each step the NLP optimum (position + fixed β) is compared with the closed-form branch
@@ -24,9 +24,9 @@ import sys
 import time
 from pathlib import Path
 
-from graspopt.crossval import AGREEMENT_GOAL, CrossValidation, CrossValSummary, cross_validate
-from graspopt.hand import load_hand
-from graspopt.nlp import SOLVERS
+from graspopt.model.hand import load_hand
+from graspopt.solvers.crossval import AGREEMENT_GOAL, CrossValidation, CrossValSummary, cross_validate
+from graspopt.solvers.nlp import SOLVERS
 
 HANDS = {"prototype": ("A", "B"), "allegro-right": ("index", "middle", "ring")}
 

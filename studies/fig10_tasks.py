@@ -18,11 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from graspopt.hand import load_hand
-from graspopt.materials import materials
-from graspopt.progress import progress_bar
-from graspopt.report import task_rows, task_table
-from graspopt.tasks import TASKS, run_task
+from graspopt.contact.materials import materials
+from graspopt.interface.progress import progress_bar
+from graspopt.interface.report import task_rows, task_table
+from graspopt.model.hand import load_hand
+from graspopt.planning.tasks import TASKS, run_task
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -47,7 +47,7 @@ def main(argv: list[str] | None = None) -> int:
         tick()
     rows = task_rows(results)
     if not args.no_plots:
-        from graspopt.plots import plot_task
+        from graspopt.interface.plots import plot_task
 
         for r in results:
             plot_task(r, out)

@@ -44,13 +44,13 @@ from pathlib import Path
 
 import numpy as np
 
+from graspopt.contact.equilibrium import equilibrium
+from graspopt.contact.fingertips import contact_frames
+from graspopt.contact.materials import Material, get_material, resolve_contact
 from graspopt.errors import InvalidInput
-from graspopt.fingertips import contact_frames
-from graspopt.grasp import initial_grasp
-from graspopt.grasp_equilibrium import equilibrium
-from graspopt.hand import Hand, load_hand
-from graspopt.materials import Material, get_material, resolve_contact
-from graspopt.objects import Sphere
+from graspopt.model.hand import Hand, load_hand
+from graspopt.model.objects import Sphere
+from graspopt.planning.start import initial_grasp
 
 #: The paper's φ range [deg] (Fig. 7: "range from 0 to 140").
 PHI_MAX_DEG = 140.0

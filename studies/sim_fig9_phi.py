@@ -23,10 +23,10 @@ import sys
 import time
 from pathlib import Path
 
-from graspopt.hand import load_hand
-from graspopt.materials import get_material, materials
-from graspopt.report import table
+from graspopt.contact.materials import get_material, materials
+from graspopt.model.hand import load_hand
 from graspopt.sim.experiments import phi_drop
+from graspopt.units import table
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -102,7 +102,7 @@ def _coulomb_phi(mu: float, force: float) -> float:
     Rigid Coulomb statics of the tilted pads (each normal tilted ψ = φ/2 below horizontal):
     ``2 N (μ cos ψ − sin ψ) = m g``; solved for ψ by bisection.
     """
-    from graspopt.materials import DEFAULT_OBJECT_MASS, STANDARD_GRAVITY
+    from graspopt.contact.materials import DEFAULT_OBJECT_MASS, STANDARD_GRAVITY
 
     need = DEFAULT_OBJECT_MASS * STANDARD_GRAVITY / (2.0 * force)
     lo, hi = 0.0, math.atan(mu)

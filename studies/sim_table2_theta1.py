@@ -8,8 +8,8 @@ which the sphere has fallen 10 mm is the limit. 5 trials per direction and mater
 with a seeded perturbation of the start (object σ 0.5 mm per axis, every joint σ 0.25°).
 
 Printed beside the paper's Table I (its model) and Table II (its experiment) and our
-analytic and continuation domains (graspopt.domain.analytic_domain,
-graspopt.continuation.continuation_domain: main = some equilibrium remains, sub = the
+analytic and continuation domains (graspopt.planning.domain.analytic_domain,
+graspopt.planning.continuation.continuation_domain: main = some equilibrium remains, sub = the
 initial one is kept). Writes ``sim_table2_theta1.csv`` (every trial) and ``sim_table2_theta1.png``.
 
     python studies/sim_table2_theta1.py [--out DIR] [--trials 5]
@@ -26,14 +26,14 @@ from pathlib import Path
 
 import numpy as np
 
-from graspopt.continuation import continuation_domain
-from graspopt.domain import analytic_domain
-from graspopt.grasp import initial_grasp
-from graspopt.hand import load_hand
-from graspopt.materials import TABLE_I_THETA1_DOMAIN_DEG, TABLE_II_THETA1_DOMAIN_DEG, materials
-from graspopt.objects import Sphere
-from graspopt.report import table
+from graspopt.contact.materials import TABLE_I_THETA1_DOMAIN_DEG, TABLE_II_THETA1_DOMAIN_DEG, materials
+from graspopt.model.hand import load_hand
+from graspopt.model.objects import Sphere
+from graspopt.planning.continuation import continuation_domain
+from graspopt.planning.domain import analytic_domain
+from graspopt.planning.start import initial_grasp
 from graspopt.sim.experiments import theta1_drop
+from graspopt.units import table
 
 
 def main(argv: list[str] | None = None) -> int:

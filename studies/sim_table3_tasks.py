@@ -1,7 +1,7 @@
 """Table III in MuJoCo: the four planned tasks of Fig. 10 executed on the simulated hand.
 
 Each task (a: +20 mm along x, b: +15 mm along z, c: 15° about y, d: 15° about y and +10 mm
-along z) is planned from the paper's start (graspopt.tasks.run_task), then executed in
+along z) is planned from the paper's start (graspopt.planning.tasks.run_task), then executed in
 MuJoCo (graspopt.sim.run: squeeze, settle, follow the joint waypoints, hold) with the 70 mm
 sphere and the 70 mm cube and each fingertip material. The achieved motion is the MuJoCo
 object body's pose change from the settled grasp to the end, never our kinematics.
@@ -25,12 +25,12 @@ from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless offscreen rendering; before mujoco
 
-from graspopt.hand import load_hand
-from graspopt.materials import materials
+from graspopt.contact.materials import materials
+from graspopt.model.hand import load_hand
+from graspopt.planning.tasks import PAPER_TABLE_III
 from graspopt.sim.run import simulate_task, text_table
-from graspopt.tasks import PAPER_TABLE_III
 
-SOFTEST = "ecoflex-00-30"  # the lowest modulus of the three (graspopt.materials)
+SOFTEST = "ecoflex-00-30"  # the lowest modulus of the three (graspopt.contact.materials)
 GOAL_PERCENT = 95.0  # the issue's goal for the softest material
 
 

@@ -4,11 +4,11 @@ For each material, at the paper's start on the prototype (70 mm sphere, distal p
 parallel, COM between the fingertips), finger A's θ1 domain:
 
 - the paper's Table I (numerical) and Table II (experimental, mean of 5 trials), in degrees;
-- ours, analytic (the paper's formula, :func:`graspopt.domain.analytic_domain`): main and sub;
-- ours, by continuation (:func:`graspopt.continuation.continuation_domain`): main and sub;
+- ours, analytic (the paper's formula, :func:`graspopt.planning.domain.analytic_domain`): main and sub;
+- ours, by continuation (:func:`graspopt.planning.continuation.continuation_domain`): main and sub;
 - the continuation on a hand variant whose finger bases stand under the contacts (yaw axis
   through the contact: no sideways travel), where the formula's assumption holds;
-- μ calibrated to Table II by continuation (:func:`graspopt.calibration.calibrate_friction`)
+- μ calibrated to Table II by continuation (:func:`graspopt.planning.calibration.calibrate_friction`)
   and the domain it then predicts, beside the μ fitted to Table I by the formula.
 
 Semantics: Table I/II and "main" are the range keeping *some* equilibrium (the object has
@@ -27,17 +27,17 @@ import math
 import sys
 from pathlib import Path
 
-from graspopt.calibration import calibrate_friction, half_width
-from graspopt.continuation import continuation_domain
-from graspopt.domain import analytic_domain
+from graspopt.contact.materials import TABLE_I_THETA1_DOMAIN_DEG, TABLE_II_THETA1_DOMAIN_DEG, materials, resolve_contact
 from graspopt.errors import InvalidInput
-from graspopt.grasp import initial_grasp
-from graspopt.hand import load_hand
-from graspopt.hands import PROTOTYPE
-from graspopt.materials import TABLE_I_THETA1_DOMAIN_DEG, TABLE_II_THETA1_DOMAIN_DEG, materials, resolve_contact
-from graspopt.objects import Sphere
-from graspopt.progress import progress_bar
-from graspopt.report import table
+from graspopt.interface.progress import progress_bar
+from graspopt.model.generator import PROTOTYPE
+from graspopt.model.hand import load_hand
+from graspopt.model.objects import Sphere
+from graspopt.planning.calibration import calibrate_friction, half_width
+from graspopt.planning.continuation import continuation_domain
+from graspopt.planning.domain import analytic_domain
+from graspopt.planning.start import initial_grasp
+from graspopt.units import table
 
 
 def _deg(r: tuple[float, float] | None) -> list[float]:
@@ -152,7 +152,7 @@ def main(argv: list[str] | None = None) -> int:
                     _fmt(r["paper_table1_deg"]),
                 ]
             )
-        text += "\n\nmu calibrated to Table II with the formula (graspopt.calibration.calibrate_friction)\n\n" + table(
+        text += "\n\nmu calibrated to Table II with the formula (graspopt.calibrate_friction)\n\n" + table(
             [
                 "material",
                 "mu (Table I, formula)",

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from graspopt.grasp import initial_grasp
-from graspopt.hand import Hand, load_hand
-from graspopt.objects import Cube, Sphere
+from graspopt.model.hand import Hand, load_hand
+from graspopt.model.objects import Cube, Sphere
+from graspopt.planning.start import initial_grasp
 
 
 @pytest.fixture(scope="module")

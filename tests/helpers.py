@@ -15,7 +15,7 @@ import pinocchio as pin
 
 REPO = Path(__file__).resolve().parents[1]
 #: The prototype URDF as the package ships it.
-PROTOTYPE_URDF = REPO / "src" / "graspopt" / "urdf" / "two_finger_hand.urdf"
+PROTOTYPE_URDF = REPO / "src" / "graspopt" / "model" / "urdf" / "two_finger_hand.urdf"
 #: The built-in materials, hardest first (materials.py).
 MATERIALS = ("dragon-skin-30", "ecoflex-00-50", "ecoflex-00-30")
 

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from graspopt import InvalidInput, Material, resolve_contact
-from graspopt.materials import get_material
+from graspopt.contact.materials import get_material
 
 from helpers import MATERIALS
 

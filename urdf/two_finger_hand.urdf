@@ -1,1 +1,1 @@
-../src/graspopt/urdf/two_finger_hand.urdf
+../src/graspopt/model/urdf/two_finger_hand.urdf

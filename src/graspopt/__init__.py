@@ -1,20 +1,24 @@
 """graspopt: in-hand manipulation planning for redundant fingers with soft fingertips.
 
-The data flows one way, one module per concept::
+One subpackage per stage; data flows one way, each stage imports only from those to its left::
 
-    hands (URDF generation) -> hand (Pinocchio model, fingers) -> structure (paper finger)
-    chain -> kinematics (numpy FK) / symbolic (CasADi FK)
-    materials -> contact, affine -> cones (16-line test) -> fingertips -> grasp_equilibrium
-    positioning (the closed form), nlp -> grasp -> planner -> domain, continuation -> tasks -> report, plots, cli
+    model  ->  contact  ->  solvers  ->  planning  ->  interface      (sim beside interface)
 
-SI units everywhere (m, rad, N); millimetres and degrees only at the command line and in
-study tables (:mod:`graspopt.units`).
+    model      hand (URDF, Pinocchio), generator, structure, chain -> kinematics / symbolic,
+               objects, grasp
+    contact    materials -> frames, affine -> cones (16-line test) -> fingertips -> equilibrium
+    solvers    closed_form (eqs. 1-10), nlp (CasADi), crossval
+    planning   start (initial grasp) -> planner -> domain, continuation -> calibration, tasks
+    interface  cli, report, plots, progress
+    sim        MuJoCo re-runs of the plans (the ``sim`` extra); uses planning, not interface
+
+:mod:`graspopt.errors` and :mod:`graspopt.units` serve every stage. The public API is
+re-exported here. SI units everywhere (m, rad, N); millimetres and degrees only at the
+command line and in study tables (:mod:`graspopt.units`).
 """
 
-from .calibration import Calibration, calibrate_friction
-from .continuation import ContinuationDomain, continuation_domain
-from .crossval import cross_validate
-from .domain import Theta1Domain, analytic_domain
+from .contact.equilibrium import GraspEquilibrium, equilibrium
+from .contact.materials import Material, SoftContact, get_material, register_material, resolve_contact
 from .errors import (
     FrameNotFound,
     GraspoptError,
@@ -26,14 +30,17 @@ from .errors import (
     UnreachableTarget,
     UnsupportedFingerStructure,
 )
-from .grasp import Grasp, beta, initial_grasp
-from .grasp_equilibrium import GraspEquilibrium, equilibrium
-from .hand import Finger, Hand, load_hand
-from .hands import PROTOTYPE, HandParameters, hand_urdf, write_hand_urdf
-from .materials import Material, SoftContact, get_material, register_material, resolve_contact
-from .objects import Cube, Displacement, Sphere
-from .planner import Plan, PlanStep, plan
-from .positioning import ClosedFormBatch, ClosedFormResult, FingerSolution, closed_form, closed_form_batch
+from .model.generator import PROTOTYPE, HandParameters, hand_urdf, write_hand_urdf
+from .model.grasp import Grasp, beta
+from .model.hand import Finger, Hand, load_hand
+from .model.objects import Cube, Displacement, Sphere
+from .planning.calibration import Calibration, calibrate_friction
+from .planning.continuation import ContinuationDomain, continuation_domain
+from .planning.domain import Theta1Domain, analytic_domain
+from .planning.planner import Plan, PlanStep, plan
+from .planning.start import initial_grasp
+from .solvers.closed_form import ClosedFormBatch, ClosedFormResult, FingerSolution, closed_form, closed_form_batch
+from .solvers.crossval import cross_validate
 
 __version__ = "0.1.0"
 

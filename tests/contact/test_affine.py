@@ -1,4 +1,4 @@
-"""Interval and affine arithmetic (graspopt.affine), checked against sampling and closed forms."""
+"""Interval and affine arithmetic (graspopt.contact.affine), checked against sampling and closed forms."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from graspopt.affine import AffineForm, Interval, sign_patterns
+from graspopt.contact.affine import AffineForm, Interval, sign_patterns
 from graspopt.errors import InvalidInput
 
 from helpers import random_rotation

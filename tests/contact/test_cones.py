@@ -1,4 +1,4 @@
-"""The array-level two-finger equilibrium test (graspopt.cones), against independent paths."""
+"""The array-level two-finger equilibrium test (graspopt.contact.cones), against independent paths."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from graspopt.cones import (
+from graspopt.contact.cones import (
     LINE_CORNERS,
     MIN_LINE_LENGTH,
     PairEquilibrium,
@@ -17,7 +17,7 @@ from graspopt.cones import (
     pair_equilibrium,
     pairwise_equilibrium,
 )
-from graspopt.contact import ContactFrame
+from graspopt.contact.frames import ContactFrame
 from graspopt.errors import InvalidInput
 
 from helpers import random_rotation
@@ -275,7 +275,7 @@ def test_larger_radius_never_breaks_a_mirror_symmetric_grasp(seed, mu, r):
 
 
 def test_larger_radius_can_break_a_grasp_in_general():
-    """Pinned counterexample to monotonicity in r (documented in graspopt.cones).
+    """Pinned counterexample to monotonicity in r (documented in graspopt.contact.cones).
 
     Antipodal pads (n_A = +x, n_B = −x, 70 mm apart) whose tangent squares are turned by 45°
     about x against each other: no corner of B faces a corner of A, the closest pair is
@@ -430,7 +430,7 @@ def test_bad_input_is_rejected():
         pair_equilibrium(fa, fb, 0.5, -0.001)
     with pytest.raises(InvalidInput, match=r"expected a finite clearance radius >= 0 \[m\], got nan"):
         pair_equilibrium(fa, fb, 0.5, np.nan)
-    with pytest.raises(InvalidInput, match=r"expected frame_b as a graspopt.contact.ContactFrame, got ndarray"):
+    with pytest.raises(InvalidInput, match=r"expected frame_b as a graspopt.contact.frames.ContactFrame, got ndarray"):
         pair_equilibrium(fa, np.zeros((3, 3)), 0.5, 0.001)
     with pytest.raises(
         InvalidInput,
@@ -453,7 +453,9 @@ def test_bad_input_is_rejected():
         pair_equilibrium(same, same, 0.5, 0.0)
     with pytest.raises(InvalidInput, match=r"expected at least two fingertip frames, got 1"):
         pairwise_equilibrium({"a": fa}, 0.5, 0.001)
-    with pytest.raises(InvalidInput, match=r"expected frames\['b'\] as a graspopt.contact.ContactFrame, got str"):
+    with pytest.raises(
+        InvalidInput, match=r"expected frames\['b'\] as a graspopt.contact.frames.ContactFrame, got str"
+    ):
         pairwise_equilibrium({"a": fa, "b": "tip"}, 0.5, 0.001)
     with pytest.raises(InvalidInput, match=r"expected a mapping or sequence of ContactFrames, got str"):
         pairwise_equilibrium("ab", 0.5, 0.001)

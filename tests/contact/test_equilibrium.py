@@ -33,7 +33,7 @@ from graspopt import (
     load_hand,
     resolve_contact,
 )
-from graspopt.hand import Hand
+from graspopt.model.hand import Hand
 
 from helpers import MATERIALS
 

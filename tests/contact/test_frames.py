@@ -1,4 +1,4 @@
-"""The soft contact's clearance box and interval points (graspopt.contact)."""
+"""The soft contact's clearance box and interval points (graspopt.contact.frames)."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from graspopt.affine import AffineForm
-from graspopt.contact import CORNER_SIGNS, ContactFrame, clearance_box, interval_points
+from graspopt.contact.affine import AffineForm
+from graspopt.contact.frames import CORNER_SIGNS, ContactFrame, clearance_box, interval_points
 from graspopt.errors import InvalidInput
 
 SETTINGS = settings(derandomize=True, max_examples=40, deadline=None)

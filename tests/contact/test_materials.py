@@ -1,4 +1,4 @@
-"""Tests of graspopt.materials: Hertz radius, datasheet moduli, the Table I fit, the registry."""
+"""Tests of graspopt.contact.materials: Hertz radius, datasheet moduli, the Table I fit, the registry."""
 
 from __future__ import annotations
 
@@ -9,10 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from graspopt import materials as mod
-from graspopt.errors import GraspoptError, InvalidInput, UnknownMaterial
-from graspopt.hands import PROTOTYPE
-from graspopt.materials import (
+from graspopt.contact import materials as mod
+from graspopt.contact.materials import (
     Material,
     SoftContact,
     clearance_radius,
@@ -25,6 +23,8 @@ from graspopt.materials import (
     resolve_contact,
     unregister_material,
 )
+from graspopt.errors import GraspoptError, InvalidInput, UnknownMaterial
+from graspopt.model.generator import PROTOTYPE
 
 from helpers import MATERIALS as BUILTIN
 

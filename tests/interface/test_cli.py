@@ -12,12 +12,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from graspopt.cli import main
-from graspopt.domain import analytic_domain
-from graspopt.grasp import initial_grasp
-from graspopt.hand import load_hand
-from graspopt.materials import materials, resolve_contact
-from graspopt.objects import Sphere
+from graspopt.contact.materials import materials, resolve_contact
+from graspopt.interface.cli import main
+from graspopt.model.hand import load_hand
+from graspopt.model.objects import Sphere
+from graspopt.planning.domain import analytic_domain
+from graspopt.planning.start import initial_grasp
 
 KNOWN = "dragon-skin-30, ecoflex-00-30, ecoflex-00-50"
 

@@ -1,4 +1,4 @@
-"""graspopt.hand: loading, finger discovery, kinematics against Pinocchio, malformed URDFs.
+"""graspopt.model.hand: loading, finger discovery, kinematics against Pinocchio, malformed URDFs.
 
 Every kinematic quantity is checked against an independent path: contact points against
 ``pinocchio.framesForwardKinematics`` on a fresh ``Data``, the contact Jacobian against central
@@ -23,13 +23,13 @@ from graspopt.errors import (
     InvalidInput,
     UnsupportedFingerStructure,
 )
-from graspopt.hand import Hand, load_hand
-from graspopt.hands import PROTOTYPE, HandParameters, hand_urdf
-from graspopt.positioning import closed_form
+from graspopt.model.generator import PROTOTYPE, HandParameters, hand_urdf
+from graspopt.model.hand import Hand, load_hand
+from graspopt.solvers.closed_form import closed_form
 
 from helpers import allegro_urdf
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 PROTOTYPE_FILE = REPO / "urdf" / "two_finger_hand.urdf"
 SETTINGS = settings(derandomize=True, max_examples=40, deadline=None)
 
@@ -122,7 +122,7 @@ def test_explicit_tips_name_the_fingers() -> None:
 
 
 def test_generated_urdf_is_the_committed_file() -> None:
-    """``urdf/two_finger_hand.urdf`` is exactly what ``graspopt.hands`` generates (issue 2 §2)."""
+    """``urdf/two_finger_hand.urdf`` is exactly what ``graspopt.model.generator`` generates (issue 2 §2)."""
     assert PROTOTYPE_FILE.read_text() == hand_urdf(PROTOTYPE)
 
 

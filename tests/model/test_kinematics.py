@@ -1,4 +1,4 @@
-"""graspopt.chain and graspopt.kinematics against Pinocchio and finite differences.
+"""graspopt.model.chain and graspopt.model.kinematics against Pinocchio and finite differences.
 
 Run ``python tests/test_kinematics.py`` for a timing print (batched numpy FK against a Python
 loop over ``pinocchio.framesForwardKinematics``); it is not a test.
@@ -12,9 +12,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from graspopt.chain import FixedStep, FrameChain, JointStep, frame_chain
 from graspopt.errors import FrameNotFound, HandModelError, InvalidInput
-from graspopt.kinematics import FramePoses, forward, frame_jacobian
+from graspopt.model.chain import FixedStep, FrameChain, JointStep, frame_chain
+from graspopt.model.kinematics import FramePoses, forward, frame_jacobian
 
 from helpers import PROTOTYPE_URDF, allegro_urdf, random_configurations
 
@@ -132,7 +132,7 @@ def test_jacobian_matches_central_differences(case):
 
 def test_blocks_of_a_large_batch_are_stitched_correctly(monkeypatch):
     """Blocks of 7 configurations (1000 = 142·7 + 6): same answer as Pinocchio."""
-    import graspopt.kinematics as kin
+    import graspopt.model.kinematics as kin
 
     model = MODELS["allegro_right"]
     qs = random_configurations(model, N_SAMPLES, seed=20240604)

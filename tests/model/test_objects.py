@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from graspopt.errors import InvalidInput
-from graspopt.objects import Cube, Displacement, Sphere, parse_object
+from graspopt.model.objects import Cube, Displacement, Sphere, parse_object
 
 from helpers import rodrigues
 

@@ -1,4 +1,4 @@
-"""graspopt.symbolic (CasADi SX forward kinematics) against Pinocchio, numpy and differences.
+"""graspopt.model.symbolic (CasADi SX forward kinematics) against Pinocchio, numpy and differences.
 
 Every check builds its casadi.Function once and evaluates it with ``.map(N)``.
 """
@@ -10,10 +10,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from graspopt.chain import frame_chain
 from graspopt.errors import FrameNotFound, HandModelError, InvalidInput
-from graspopt.kinematics import forward, frame_jacobian
-from graspopt.symbolic import (
+from graspopt.model.chain import frame_chain
+from graspopt.model.kinematics import forward, frame_jacobian
+from graspopt.model.symbolic import (
     SymbolicPlacement,
     fk_function,
     frame_jacobian_sx,
@@ -97,7 +97,7 @@ def test_fk_function_matches_pinocchio_for_every_frame(model_name):
 
 def test_casadi_jacobian_matches_central_differences_and_numpy():
     """The AD Jacobian of the thumb tip against differences of the CasADi positions and
-    against the analytic numpy Jacobian (graspopt.kinematics)."""
+    against the analytic numpy Jacobian (graspopt.model.kinematics)."""
     model = MODELS["allegro_right"]
     chain = frame_chain(model, "link_15.0_tip")
     q = ca.SX.sym("q", model.nq)

@@ -8,15 +8,15 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from graspopt.calibration import calibrate_friction, half_width
-from graspopt.continuation import continuation_domain
-from graspopt.domain import analytic_domain
+from graspopt.contact.materials import Material, resolve_contact
 from graspopt.errors import InvalidInput
-from graspopt.grasp import initial_grasp
-from graspopt.hand import load_hand
-from graspopt.hands import PROTOTYPE
-from graspopt.materials import Material, resolve_contact
-from graspopt.objects import Sphere
+from graspopt.model.generator import PROTOTYPE
+from graspopt.model.hand import load_hand
+from graspopt.model.objects import Sphere
+from graspopt.planning.calibration import calibrate_friction, half_width
+from graspopt.planning.continuation import continuation_domain
+from graspopt.planning.domain import analytic_domain
+from graspopt.planning.start import initial_grasp
 
 from helpers import MATERIALS
 
@@ -76,8 +76,8 @@ def test_prototype_domains_widen_with_softness_and_stay_inside_the_formula(proto
 
 
 def test_the_contact_stays_on_the_sphere_with_beta_fixed_along_the_sweep(prototype) -> None:
-    from graspopt.grasp import beta
-    from graspopt.nlp import FingerProblem
+    from graspopt.model.grasp import beta
+    from graspopt.solvers.nlp import FingerProblem
 
     hand, grasp = prototype
     problem = FingerProblem(hand, grasp, "A")

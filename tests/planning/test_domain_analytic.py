@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from graspopt.domain import analytic_domain, paper_half_widths
+from graspopt.contact.materials import TABLE_I_THETA1_DOMAIN_DEG, Material, get_material, resolve_contact
 from graspopt.errors import InvalidInput, UnknownMaterial, UnsupportedFingerStructure
-from graspopt.grasp import initial_grasp
-from graspopt.hand import load_hand
-from graspopt.materials import TABLE_I_THETA1_DOMAIN_DEG, Material, get_material, resolve_contact
-from graspopt.objects import Sphere
+from graspopt.model.hand import load_hand
+from graspopt.model.objects import Sphere
+from graspopt.planning.domain import analytic_domain, paper_half_widths
+from graspopt.planning.start import initial_grasp
 
 from helpers import MATERIALS
 

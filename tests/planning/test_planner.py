@@ -12,12 +12,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from graspopt.errors import InvalidInput, UnknownMaterial, UnsupportedFingerStructure
-from graspopt.grasp import initial_grasp
-from graspopt.hand import load_hand
-from graspopt.hands import PROTOTYPE
-from graspopt.objects import Displacement, Sphere
-from graspopt.planner import DEFAULT_STEP_ANGLE, DEFAULT_STEP_LENGTH, default_steps, plan
-from graspopt.report import achieved_motion
+from graspopt.interface.report import achieved_motion
+from graspopt.model.generator import PROTOTYPE
+from graspopt.model.hand import load_hand
+from graspopt.model.objects import Displacement, Sphere
+from graspopt.planning.planner import DEFAULT_STEP_ANGLE, DEFAULT_STEP_LENGTH, default_steps, plan
+from graspopt.planning.start import initial_grasp
 
 from helpers import MATERIALS, beta_by_fk, fk, rodrigues
 

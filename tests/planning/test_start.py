@@ -10,9 +10,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from graspopt.errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
-from graspopt.grasp import beta, distal_angle_keeping_beta, initial_grasp
-from graspopt.objects import Cube, Sphere
-from graspopt.positioning import closed_form
+from graspopt.model.grasp import beta, distal_angle_keeping_beta
+from graspopt.model.objects import Cube, Sphere
+from graspopt.planning.start import initial_grasp
+from graspopt.solvers.closed_form import closed_form
 
 from helpers import beta_by_fk, fk, rodrigues
 

@@ -8,10 +8,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from graspopt.materials import materials
-from graspopt.objects import Cube, Displacement, Sphere
-from graspopt.report import achieved_motion, task_rows
-from graspopt.tasks import PAPER_TABLE_III, TASKS, run_task, run_tasks
+from graspopt.contact.materials import materials
+from graspopt.interface.report import achieved_motion, task_rows
+from graspopt.model.objects import Cube, Displacement, Sphere
+from graspopt.planning.tasks import PAPER_TABLE_III, TASKS, run_task, run_tasks
 
 from helpers import MATERIALS, rodrigues
 

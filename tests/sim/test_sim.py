@@ -15,8 +15,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from graspopt.contact.materials import Material, get_material
 from graspopt.errors import InvalidInput, MissingDependency
-from graspopt.materials import Material, get_material
 from graspopt.sim.contact import contact_parameters
 
 from helpers import MATERIALS as BUILTIN
@@ -101,15 +101,15 @@ def mujoco():
 
 @pytest.fixture(scope="module")
 def hand():
-    from graspopt.hand import load_hand
+    from graspopt.model.hand import load_hand
 
     return load_hand()
 
 
 @pytest.fixture(scope="module")
 def grasp(hand):
-    from graspopt.grasp import initial_grasp
-    from graspopt.objects import Sphere
+    from graspopt.model.objects import Sphere
+    from graspopt.planning.start import initial_grasp
 
     return initial_grasp(hand, Sphere())
 
@@ -176,8 +176,8 @@ def test_rotation_task_turns_the_cube(mujoco, hand):
 
 
 def test_an_impossible_motion_drops_the_object_and_says_so(mujoco, hand, grasp):
-    from graspopt.objects import Displacement
-    from graspopt.planner import plan
+    from graspopt.model.objects import Displacement
+    from graspopt.planning.planner import plan
     from graspopt.sim.run import simulate_plan
 
     p = plan(hand, grasp, Displacement(translation=(0.0, 0.0, 0.005)), "ecoflex-00-30")
@@ -225,7 +225,7 @@ def test_rotation_vector_against_pinocchio(mujoco):
 
 
 def test_sim_refuses_bad_input(mujoco, hand, grasp):
-    from graspopt.objects import GraspedObject
+    from graspopt.model.objects import GraspedObject
     from graspopt.sim.experiments import theta1_drop
     from graspopt.sim.model import SimSettings, build_model
     from graspopt.sim.run import Simulation, simulate_task

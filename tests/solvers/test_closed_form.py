@@ -1,4 +1,4 @@
-"""graspopt.positioning (the closed form) against Pinocchio forward kinematics (issue 2 §4–§5).
+"""graspopt.solvers.closed_form (the closed form) against Pinocchio forward kinematics (issue 2 §4–§5).
 
 The independent path is Pinocchio: joint values → ``framesForwardKinematics`` → (c, ω) →
 closed form → joint values and FK again. Workspace distances are checked against the annulus
@@ -23,9 +23,9 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from graspopt.errors import InvalidInput, OutsideJointLimits, UnreachableTarget
-from graspopt.hand import Finger, Hand, load_hand
-from graspopt.hands import PROTOTYPE
-from graspopt.positioning import (
+from graspopt.model.generator import PROTOTYPE
+from graspopt.model.hand import Finger, Hand, load_hand
+from graspopt.solvers.closed_form import (
     ACOS_TOLERANCE,
     BRANCHES,
     ClosedFormBatch,
@@ -35,7 +35,7 @@ from graspopt.positioning import (
     closed_form_batch,
 )
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 CASES = [
     ("prototype", "A"),
     ("prototype", "B"),
@@ -238,7 +238,7 @@ def test_large_batch_uses_several_chunks_and_agrees_with_small_ones(
     workers: int, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """More targets than one chunk, serial or on threads: the answers of small pieces."""
-    monkeypatch.setattr(importlib.import_module("graspopt.positioning"), "_WORKERS", workers)
+    monkeypatch.setattr(importlib.import_module("graspopt.solvers.closed_form"), "_WORKERS", workers)
     hand = hand_of("allegro-right")
     rng = np.random.default_rng(7)
     qs, C, W, _ = target_rows(hand, hand.finger("ring"), 300, rng)
@@ -586,7 +586,7 @@ def test_bad_targets() -> None:
 @pytest.mark.parametrize("workers", [1, 2])
 def test_nan_deep_in_a_large_batch(workers: int, monkeypatch: pytest.MonkeyPatch) -> None:
     """The NaN checks run chunk by chunk; a bad value in a late chunk still raises, naming it."""
-    monkeypatch.setattr(importlib.import_module("graspopt.positioning"), "_WORKERS", workers)
+    monkeypatch.setattr(importlib.import_module("graspopt.solvers.closed_form"), "_WORKERS", workers)
     hand = hand_of("prototype")
     n = 50_000
     C = np.tile([0.0, 0.0, 0.1], (n, 1))

@@ -1,8 +1,8 @@
-"""graspopt.nlp (the step NLP), graspopt.crossval and their studies.
+"""graspopt.solvers.nlp (the step NLP), graspopt.solvers.crossval and their studies.
 
 Independent paths: the closed form (nearest branch), Pinocchio forward kinematics
-(``Hand.contact_points``, ``distal_direction``, ``pad_normal``), ``graspopt.grasp.beta`` and
-the 16-line test of ``graspopt.cones``.
+(``Hand.contact_points``, ``distal_direction``, ``pad_normal``), ``graspopt.model.grasp.beta`` and
+the 16-line test of ``graspopt.contact.cones``.
 """
 
 from __future__ import annotations
@@ -19,19 +19,20 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from graspopt.cones import pair_equilibrium
-from graspopt.contact import ContactFrame
-from graspopt.crossval import AGREEMENT_GOAL, cross_validate
+from graspopt.contact.cones import pair_equilibrium
+from graspopt.contact.frames import ContactFrame
+from graspopt.contact.materials import resolve_contact
 from graspopt.errors import FrameNotFound, InvalidInput, SolverFailed, UnsupportedFingerStructure
-from graspopt.grasp import beta, distal_angle_keeping_beta, initial_grasp
-from graspopt.materials import resolve_contact
-from graspopt.nlp import FingerProblem, StepProblem
-from graspopt.objects import Cube, Displacement, GraspedObject, Sphere
-from graspopt.planner import default_steps
-from graspopt.positioning import closed_form
-from graspopt.tasks import TASKS
+from graspopt.model.grasp import beta, distal_angle_keeping_beta
+from graspopt.model.objects import Cube, Displacement, GraspedObject, Sphere
+from graspopt.planning.planner import default_steps
+from graspopt.planning.start import initial_grasp
+from graspopt.planning.tasks import TASKS
+from graspopt.solvers.closed_form import closed_form
+from graspopt.solvers.crossval import AGREEMENT_GOAL, cross_validate
+from graspopt.solvers.nlp import FingerProblem, StepProblem
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 SOLVERS = ("ipopt", "sqp")
 TOL = 1e-9  # [m] and [rad]: what a successful step must meet, checked by Pinocchio
 

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .errors import InvalidInput
+from ..errors import InvalidInput
 
 __all__ = ["MAX_CORNER_SYMBOLS", "AffineForm", "Interval", "sign_patterns"]
 

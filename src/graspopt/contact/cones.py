@@ -1,6 +1,6 @@
 """Friction cones and the 16 lines: equilibrium of two soft fingertips from their contact frames (sec. II).
 
-Array level: the inputs are :class:`~graspopt.contact.ContactFrame` s (points, pad normals,
+Array level: the inputs are :class:`~graspopt.contact.frames.ContactFrame` s (points, pad normals,
 tangents in the world frame W, any batch shape), a friction coefficient μ and a clearance
 radius r, as numbers or arrays broadcastable to the batch. Nothing here knows about hands or
 materials; the hand-level ``graspopt.equilibrium(hand, q, material)`` is built on top.
@@ -8,7 +8,7 @@ materials; the hand-level ``graspopt.equilibrium(hand, q, material)`` is built o
 The test, per model.md:
 
 - each fingertip has four interval points ``p_X,i = c_X ± r t1_X ± r t2_X``
-  (:func:`graspopt.contact.interval_points`, corner order ``i = 0..3`` documented there);
+  (:func:`graspopt.contact.frames.interval_points`, corner order ``i = 0..3`` documented there);
 - the 16 lines join ``p_A,i`` to ``p_B,j``; line ``k = 4 i + j`` (:data:`LINE_CORNERS`),
   direction ``u = unit(p_B,j − p_A,i)``;
 - the double-sided friction cone at X has half-angle ``λ = atan μ``; the line lies in it when
@@ -54,8 +54,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .contact import ContactFrame, as_batch_scalar
-from .errors import InvalidInput
+from ..errors import InvalidInput
+from .frames import ContactFrame, as_batch_scalar
 
 __all__ = [
     "LINE_CORNERS",
@@ -314,7 +314,7 @@ def _evaluate(
 
 def _check_frame(name: str, frame: object) -> ContactFrame:
     if not isinstance(frame, ContactFrame):
-        raise InvalidInput(f"expected {name} as a graspopt.contact.ContactFrame, got {type(frame).__name__}")
+        raise InvalidInput(f"expected {name} as a graspopt.contact.frames.ContactFrame, got {type(frame).__name__}")
     return frame
 
 
@@ -348,7 +348,7 @@ def pair_equilibrium(
         A :class:`PairEquilibrium` (see the module docstring for the edge convention).
 
     Raises:
-        InvalidInput: If a frame is not a :class:`~graspopt.contact.ContactFrame`, μ <= 0,
+        InvalidInput: If a frame is not a :class:`~graspopt.contact.frames.ContactFrame`, μ <= 0,
             r < 0, μ or r not finite, shapes do not broadcast, or a line is shorter than
             :data:`MIN_LINE_LENGTH` (coincident interval points).
     """

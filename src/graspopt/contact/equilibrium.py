@@ -1,8 +1,8 @@
 """Grasp equilibrium of a hand at a configuration: ``graspopt.equilibrium(hand, q, material)``.
 
-The hand-level wrapper of :mod:`graspopt.cones`: contact frames by forward kinematics
-(:mod:`graspopt.fingertips`), the clearance radius r and friction coefficient μ from the
-material (:mod:`graspopt.materials`), then the 16-line test of section II for every pair of
+The hand-level wrapper of :mod:`graspopt.contact.cones`: contact frames by forward kinematics
+(:mod:`graspopt.contact.fingertips`), the clearance radius r and friction coefficient μ from the
+material (:mod:`graspopt.contact.materials`), then the 16-line test of section II for every pair of
 grasping fingers. Vectorised over a batch of configurations.
 """
 
@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InvalidInput
+from ..model.hand import Hand
 from .cones import PairEquilibrium, PairwiseEquilibrium, pair_equilibrium, pairwise_equilibrium
-from .errors import InvalidInput
 from .fingertips import contact_frames
-from .hand import Hand
 from .materials import Material, SoftContact, resolve_contact
 
 __all__ = ["GraspEquilibrium", "equilibrium"]
@@ -26,10 +26,10 @@ __all__ = ["GraspEquilibrium", "equilibrium"]
 class GraspEquilibrium:
     """The equilibrium of a grasp at one configuration or a batch.
 
-    For two fingers, ``pair`` is their :class:`~graspopt.cones.PairEquilibrium`
+    For two fingers, ``pair`` is their :class:`~graspopt.contact.cones.PairEquilibrium`
     (A = ``fingers[0]``, B = ``fingers[1]``): its 16 lines, which lie in both cones, the margin.
     For more fingers, ``pairwise`` holds every pair and the grasp holds when some pair does
-    (what that does and does not guarantee: :func:`graspopt.cones.pairwise_equilibrium`);
+    (what that does and does not guarantee: :func:`graspopt.contact.cones.pairwise_equilibrium`);
     ``pair`` is then the best pair's result.
 
     Attributes:

@@ -5,7 +5,7 @@ For each finger, at a configuration q (or a batch of them), in the world frame:
 - c: the contact point, origin of the finger's contact frame [m];
 - d: the distal direction, unit vector from the last finger joint to c (= tangent t1);
 - n: the pad normal ``a × d`` normalised, ``a`` the last joint's axis (see
-  :meth:`graspopt.hand.Hand.pad_normal`), perpendicular to d, facing the object;
+  :meth:`graspopt.model.hand.Hand.pad_normal`), perpendicular to d, facing the object;
 - t2 = n × t1.
 
 One chain walk per finger: the contact frame is rigidly attached to the finger's last joint
@@ -13,11 +13,11 @@ One chain walk per finger: the contact frame is rigidly attached to the finger's
 joint's placement ``(R, p)`` in W and the contact frame's constant placement ``t`` in the
 joint's frame, ``c = p + R t``, and ``d, n, t2`` are ``R`` times constant unit vectors
 ``t/|t|``, ``unit(a × t)``, ``n × d`` of the joint's frame, computed once per hand. The walk
-is the batched numpy forward kinematics of :mod:`graspopt.kinematics` (checked against
+is the batched numpy forward kinematics of :mod:`graspopt.model.kinematics` (checked against
 Pinocchio there; these frames against Pinocchio's placements in
 ``tests/test_grasp_equilibrium.py``) — no Python loop over configurations. The frames are
 built without re-validation (their vectors are unit and orthogonal by construction) and laid
-out components-first, the layout the 16-line kernel of :mod:`graspopt.cones` reads.
+out components-first, the layout the 16-line kernel of :mod:`graspopt.contact.cones` reads.
 
 A single configuration ``(nq,)`` takes one Pinocchio forward-kinematics pass instead (the
 batch walker's per-call set-up costs far more than Pinocchio for one q), with the same
@@ -33,12 +33,12 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .chain import FrameChain, frame_chain
-from .contact import ContactFrame
-from .errors import UnsupportedFingerStructure
-from .hand import Hand
-from .kinematics import walk
-from .structure import joint_axis
+from ..errors import UnsupportedFingerStructure
+from ..model.chain import FrameChain, frame_chain
+from ..model.hand import Hand
+from ..model.kinematics import walk
+from ..model.structure import joint_axis
+from .frames import ContactFrame
 
 __all__ = ["contact_frames"]
 
@@ -46,7 +46,7 @@ __all__ = ["contact_frames"]
 _MIN_DISTAL_LENGTH = 1e-9
 
 #: Configurations per block of the chain walk (the walk's temporaries stay in the CPU cache);
-#: as :data:`graspopt.kinematics._BLOCK`, for the same reason.
+#: as :data:`graspopt.model.kinematics._BLOCK`, for the same reason.
 _BLOCK = 8192
 
 
@@ -137,7 +137,7 @@ def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None
         fingers: Which fingers (default: all).
 
     Returns:
-        Finger -> :class:`~graspopt.contact.ContactFrame` with batch shape ``()`` or ``(N,)``,
+        Finger -> :class:`~graspopt.contact.frames.ContactFrame` with batch shape ``()`` or ``(N,)``,
         world frame.
 
     Raises:

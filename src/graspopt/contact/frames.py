@@ -28,7 +28,7 @@ t1 sign most significant)::
     j = 2: c + r t1 − r t2
     j = 3: c + r t1 + r t2
 
-which is the order of :meth:`graspopt.affine.AffineForm.corners` for the face's form
+which is the order of :meth:`graspopt.contact.affine.AffineForm.corners` for the face's form
 ``c + r (ε2 t1 + ε3 t2)``.
 """
 
@@ -39,8 +39,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..errors import InvalidInput
 from .affine import AffineForm
-from .errors import InvalidInput
 
 __all__ = [
     "CORNER_SIGNS",
@@ -236,7 +236,7 @@ class ContactFrame:
                 :attr:`batch_shape`.
 
         Returns:
-            A vector-valued :class:`~graspopt.affine.AffineForm` with 3 noise symbols, in this
+            A vector-valued :class:`~graspopt.contact.affine.AffineForm` with 3 noise symbols, in this
             order: ε1 along n, ε2 along t1, ε3 along t2; batch shape = broadcast batch shape.
         """
         r = as_batch_scalar("clearance radius", radius, positive=False, unit="m")

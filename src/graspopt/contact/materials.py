@@ -34,8 +34,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from .errors import InvalidInput, UnknownMaterial
-from .hands import PROTOTYPE
+from ..errors import InvalidInput, UnknownMaterial
+from ..model.generator import PROTOTYPE
 
 __all__ = [
     "DEFAULT_CONTACT_DISTANCE",

@@ -14,10 +14,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import __version__
-from .errors import GraspoptError, InvalidInput
+from .. import __version__
+from ..errors import GraspoptError, InvalidInput
+from ..units import deg, from_deg, from_mm, mm
 from .progress import progress_bar
-from .units import deg, from_deg, from_mm, mm
 
 __all__ = ["main"]
 
@@ -36,8 +36,8 @@ def _json_arg(p: argparse.ArgumentParser) -> None:
 
 # ---------------------------------------------------------------------------------- commands
 def _cmd_hand(args: argparse.Namespace) -> int:
-    from .hand import load_hand
-    from .hands import PROTOTYPE, write_hand_urdf
+    from ..model.generator import PROTOTYPE, write_hand_urdf
+    from ..model.hand import load_hand
 
     if args.generate:
         changes = {
@@ -79,7 +79,7 @@ def _cmd_hand(args: argparse.Namespace) -> int:
             )
         )
         return 0
-    from .report import table
+    from ..units import table
 
     print(f"{hand.urdf}  ({hand.nq} joints)")
     print(
@@ -95,7 +95,7 @@ def _cmd_hand(args: argparse.Namespace) -> int:
 
 
 def _cmd_materials(args: argparse.Namespace) -> int:
-    from .materials import clearance_radius, materials
+    from ..contact.materials import clearance_radius, materials
 
     rows = []
     for m in materials():
@@ -114,7 +114,7 @@ def _cmd_materials(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"materials": rows}))
         return 0
-    from .report import table
+    from ..units import table
 
     print(
         table(
@@ -140,7 +140,7 @@ def _cmd_materials(args: argparse.Namespace) -> int:
 
 
 def _displacement(args: argparse.Namespace):  # noqa: ANN202
-    from .objects import Displacement
+    from ..model.objects import Displacement
 
     t = from_mm(np.asarray(args.translate, dtype=float))
     rot = np.zeros(3)
@@ -153,7 +153,7 @@ def _displacement(args: argparse.Namespace):  # noqa: ANN202
 
 def _grasp(args: argparse.Namespace, hand, obj):  # noqa: ANN001, ANN202
     """The paper's start, or the user's configuration (``--q`` [deg], ``--com`` [mm])."""
-    from .grasp import initial_grasp
+    from ..planning.start import initial_grasp
 
     if args.q is None:
         return initial_grasp(hand, obj, fingers=args.fingers)
@@ -164,10 +164,11 @@ def _grasp(args: argparse.Namespace, hand, obj):  # noqa: ANN001, ANN202
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
-    from .hand import load_hand
-    from .objects import parse_object
-    from .planner import plan
-    from .report import plan_json, table
+    from ..model.hand import load_hand
+    from ..model.objects import parse_object
+    from ..planning.planner import plan
+    from ..units import table
+    from .report import plan_json
 
     hand = load_hand(args.hand)
     grasp = _grasp(args, hand, parse_object(args.object))
@@ -213,10 +214,10 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_equilibrium(args: argparse.Namespace) -> int:
-    from .grasp import initial_grasp
-    from .grasp_equilibrium import equilibrium
-    from .hand import load_hand
-    from .objects import parse_object
+    from ..contact.equilibrium import equilibrium
+    from ..model.hand import load_hand
+    from ..model.objects import parse_object
+    from ..planning.start import initial_grasp
 
     hand = load_hand(args.hand)
     if args.q is not None:
@@ -236,10 +237,10 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
 
 
 def _cmd_domain(args: argparse.Namespace) -> int:
-    from .domain import analytic_domain
-    from .grasp import initial_grasp
-    from .hand import load_hand
-    from .objects import parse_object
+    from ..model.hand import load_hand
+    from ..model.objects import parse_object
+    from ..planning.domain import analytic_domain
+    from ..planning.start import initial_grasp
 
     hand = load_hand(args.hand)
     grasp = initial_grasp(hand, parse_object(args.object))
@@ -247,7 +248,7 @@ def _cmd_domain(args: argparse.Namespace) -> int:
     a = analytic_domain(hand, grasp, args.material, finger)
     cont = None
     if args.method in ("continuation", "both"):
-        from .continuation import continuation_domain
+        from ..planning.continuation import continuation_domain
 
         cont = continuation_domain(
             hand, grasp, args.material, finger, progress=progress_bar(4, "continuation", enabled=not args.json)
@@ -269,15 +270,15 @@ def _cmd_domain(args: argparse.Namespace) -> int:
     print(f"finger {finger}, {args.material}: analytic sub {fmt(a.sub)}, main {fmt(a.main)}")
     if cont is not None:
         print(f"finger {finger}, {args.material}: continuation sub {fmt(cont.sub)}, main {fmt(cont.main)}")
-        print("(sub keeps the initial grasp equilibrium, main keeps some equilibrium; see graspopt.domain)")
+        print("(sub keeps the initial grasp equilibrium, main keeps some equilibrium; see graspopt.planning.domain)")
     return 0
 
 
 def _cmd_tasks(args: argparse.Namespace) -> int:
-    from .grasp import initial_grasp
-    from .hand import load_hand
+    from ..model.hand import load_hand
+    from ..planning.start import initial_grasp
+    from ..planning.tasks import PAPER_OBJECTS, run_task
     from .report import task_rows, task_table
-    from .tasks import PAPER_OBJECTS, run_task
 
     hand = load_hand(args.hand)
     grasps = {o: initial_grasp(hand, PAPER_OBJECTS[o]) for o in args.object}
@@ -308,8 +309,8 @@ def _cmd_tasks(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .sim import simulate_tasks
-    from .sim.run import text_table
+    from ..sim import simulate_tasks
+    from ..sim.run import text_table
 
     tasks = ("a", "b", "c", "d") if "all" in args.task else tuple(args.task)
     rows = simulate_tasks(tasks, tuple(args.object), tuple(args.material))
@@ -328,7 +329,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 # ---------------------------------------------------------------------------------- parser
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``graspopt``."""
-    from .materials import materials
+    from ..contact.materials import materials
 
     names = [m.name for m in materials()]
     parser = argparse.ArgumentParser(prog="graspopt", description="In-hand manipulation planning with soft fingertips.")

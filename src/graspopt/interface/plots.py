@@ -15,13 +15,13 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .errors import GraspoptError, InvalidInput
-from .grasp import distal_angle_keeping_beta
-from .hand import Hand
-from .objects import Cube, Sphere
-from .planner import Plan
-from .positioning import closed_form
-from .tasks import TaskResult
+from ..errors import GraspoptError, InvalidInput
+from ..model.grasp import distal_angle_keeping_beta
+from ..model.hand import Hand
+from ..model.objects import Cube, Sphere
+from ..planning.planner import Plan
+from ..planning.tasks import TaskResult
+from ..solvers.closed_form import closed_form
 
 __all__ = ["finger_polyline", "plot_plan", "plot_task"]
 

@@ -10,10 +10,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .objects import Cube, GraspedObject, Sphere
-from .planner import Plan
-from .tasks import PAPER_TABLE_III, TaskResult
-from .units import deg, mm
+from ..model.objects import Cube, GraspedObject, Sphere
+from ..planning.planner import Plan
+from ..planning.tasks import PAPER_TABLE_III, TaskResult
+from ..units import deg, mm, table
 
 __all__ = ["achieved_motion", "object_json", "plan_json", "table", "task_rows"]
 
@@ -139,21 +139,6 @@ def task_rows(results: Sequence[TaskResult]) -> list[dict]:
             }
         )
     return rows
-
-
-def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
-    """A plain-text table with aligned columns (markdown-compatible)."""
-    cells = [[str(h) for h in headers]] + [[_fmt(c) for c in row] for row in rows]
-    widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
-    line = lambda r: "| " + " | ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) + " |"  # noqa: E731
-    sep = "|" + "|".join("-" * (w + 2) for w in widths) + "|"
-    return "\n".join([line(cells[0]), sep] + [line(r) for r in cells[1:]])
-
-
-def _fmt(c: object) -> str:
-    if isinstance(c, float):
-        return f"{c:.4g}" if abs(c) < 1e4 else f"{c:.3e}"
-    return str(c)
 
 
 def task_table(rows: Sequence[dict]) -> str:

@@ -3,7 +3,7 @@
 One walk of a :class:`pinocchio.Model` turns a frame into a :class:`FrameChain`: an
 alternating sequence of constant placements (:class:`FixedStep`) and one-degree-of-freedom
 joint motions (:class:`JointStep`). The chain knows nothing of Pinocchio afterwards; it is the
-single source that :mod:`graspopt.kinematics` (numpy, batched) and :mod:`graspopt.symbolic`
+single source that :mod:`graspopt.model.kinematics` (numpy, batched) and :mod:`graspopt.model.symbolic`
 (CasADi SX) both evaluate, so the two cannot drift apart.
 
 Convention (Pinocchio's): the placement of the frame in the world frame W is ::
@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .errors import FrameNotFound, HandModelError, InvalidInput
+from ..errors import FrameNotFound, HandModelError, InvalidInput
 
 __all__ = ["FixedStep", "FrameChain", "JointStep", "frame_chain"]
 

@@ -32,7 +32,7 @@ import numpy as np
 import yourdfpy
 from lxml import etree  # yourdfpy's own XML backend
 
-from .errors import InvalidInput
+from ..errors import InvalidInput
 
 __all__ = ["PROTOTYPE", "PROTOTYPE_URDF", "HandParameters", "finger_names", "hand_urdf", "write_hand_urdf"]
 

@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .errors import FrameNotFound, HandModelError, InvalidInput, UnsupportedFingerStructure
-from .hands import PROTOTYPE_URDF, HandParameters, hand_urdf
+from ..errors import FrameNotFound, HandModelError, InvalidInput, UnsupportedFingerStructure
+from .generator import PROTOTYPE_URDF, HandParameters, hand_urdf
 from .structure import PaperFinger, analyse_paper_finger, joint_axis
 
 __all__ = ["BUILTIN_HANDS", "Finger", "Hand", "load_hand"]
@@ -225,7 +225,7 @@ class Hand:
         """The finger plane's axes ``(e_x, e_y, e_z)`` in the world frame at ``q``.
 
         ``e_z`` is the yaw axis, ``e_y`` the flexion axis, ``e_x`` the front of the finger
-        (see :mod:`graspopt.structure`). Paper-structured fingers only.
+        (see :mod:`graspopt.model.structure`). Paper-structured fingers only.
         """
         pf = self.paper_finger(finger)
         f = self.finger(finger)
@@ -378,7 +378,7 @@ def load_hand(
         source: ``"prototype"`` (the paper's two-finger hand shipped with graspopt),
             ``"allegro-right"`` / ``"allegro-left"`` (from example-robot-data), a path to a
             URDF file, URDF text (a string starting with ``<``), or the
-            :class:`~graspopt.hands.HandParameters` of a generated hand.
+            :class:`~graspopt.model.generator.HandParameters` of a generated hand.
         tips: The fingertip (contact) frames: a list of frame names, or finger name -> frame
             name. By default every leaf link carried by a joint is a fingertip, named after its
             link (built-in hands come with finger names).

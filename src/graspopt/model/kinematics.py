@@ -1,6 +1,6 @@
 """Batched numpy forward kinematics and positional Jacobians along a :class:`FrameChain`.
 
-Evaluates the steps of a :class:`~graspopt.chain.FrameChain` (see :mod:`graspopt.chain`
+Evaluates the steps of a :class:`~graspopt.model.chain.FrameChain` (see :mod:`graspopt.model.chain`
 for the convention) for a whole batch of configurations at once, with no Python loop over
 configurations: the rotation and the position are held entry by entry, each entry a constant
 shared by the batch or a (B,) array, and each chain step is a handful of vectorised
@@ -26,8 +26,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..errors import InvalidInput
 from .chain import FixedStep, FrameChain, JointStep
-from .errors import InvalidInput
 
 __all__ = ["FramePoses", "forward", "frame_jacobian", "walk"]
 
@@ -152,7 +152,7 @@ def walk(
     """Compose the chain's steps for a batch q (N, nq), entry by entry (the kernel of :func:`forward`).
 
     For callers that combine entries themselves without building (N, 3, 3) arrays (e.g.
-    :mod:`graspopt.fingertips`). Each entry is a float shared by the batch or an (N,) array.
+    :mod:`graspopt.contact.fingertips`). Each entry is a float shared by the batch or an (N,) array.
 
     Returns:
         The frame's rotation (3 × 3 entries) and position (3 entries) [m] in W, and, if
@@ -201,7 +201,7 @@ def forward(chain: FrameChain, q: object) -> FramePoses:
     """Placement of the chain's frame in the world frame W for one or many configurations.
 
     Args:
-        chain: The frame's chain (:func:`graspopt.chain.frame_chain`).
+        chain: The frame's chain (:func:`graspopt.model.chain.frame_chain`).
         q: Configuration(s), shape (nq,) or (N, nq), in the model's q layout [rad, m].
 
     Returns:
@@ -235,7 +235,7 @@ def frame_jacobian(chain: FrameChain, q: object) -> np.ndarray:
     LOCAL_WORLD_ALIGNED)``: ``d p_frame / dt = J v``. Columns of joints not on the chain are 0.
 
     Args:
-        chain: The frame's chain (:func:`graspopt.chain.frame_chain`).
+        chain: The frame's chain (:func:`graspopt.model.chain.frame_chain`).
         q: Configuration(s), shape (nq,) or (N, nq) [rad, m].
 
     Returns:

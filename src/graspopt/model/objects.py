@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from .errors import InvalidInput
+from ..errors import InvalidInput
 
 __all__ = ["Cube", "Displacement", "GraspedObject", "Sphere", "parse_object"]
 

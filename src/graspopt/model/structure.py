@@ -19,7 +19,7 @@ Conventions (all in the *finger frame* F, which is joint 1's frame, yawed by θ1
 - ω, the distal angle of eqs. (1)–(3), is the in-plane angle of L4 (joint 4 → contact).
   With this convention eq. (8) ``θ4 = −ω − θ2 − θ3`` of the paper holds for links that stand
   along +z at zero angles only up to the constant ``ψ4 = π/2``: the general form is
-  ``θ4 = s4 (ψ4 − ω − θ2 − s3 θ3)`` (see :mod:`graspopt.positioning`).
+  ``θ4 = s4 (ψ4 − ω − θ2 − s3 θ3)`` (see :mod:`graspopt.solvers.closed_form`).
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .errors import UnsupportedFingerStructure
+from ..errors import UnsupportedFingerStructure
 
 __all__ = ["PaperFinger", "analyse_paper_finger", "joint_axis"]
 

@@ -1,8 +1,8 @@
 """CasADi expressions of frame placements, evaluated along a :class:`FrameChain`.
 
 PyPI's ``pin`` wheels ship no ``pinocchio.casadi``, so the symbolic forward kinematics is
-built here from the same :class:`~graspopt.chain.FrameChain` that :mod:`graspopt.kinematics`
-evaluates numerically (see :mod:`graspopt.chain` for the convention). Every result is in the
+built here from the same :class:`~graspopt.model.chain.FrameChain` that :mod:`graspopt.model.kinematics`
+evaluates numerically (see :mod:`graspopt.model.chain` for the convention). Every result is in the
 world frame W: rotations map frame axes to W axes, positions are in metres, position
 Jacobians are world-aligned with columns indexed by the model's tangent index ``idx_v``
 (Pinocchio's ``LOCAL_WORLD_ALIGNED`` translational rows).
@@ -20,8 +20,8 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 
+from ..errors import InvalidInput
 from .chain import FixedStep, FrameChain, frame_chain
-from .errors import InvalidInput
 
 __all__ = ["SymbolicPlacement", "fk_function", "frame_jacobian_sx", "frame_placement_sx"]
 
@@ -73,7 +73,7 @@ def frame_placement_sx(chain: FrameChain, q: ca.SX | ca.MX) -> SymbolicPlacement
     """Symbolic placement of the chain's frame in the world frame W.
 
     Args:
-        chain: The frame's chain (:func:`graspopt.chain.frame_chain`).
+        chain: The frame's chain (:func:`graspopt.model.chain.frame_chain`).
         q: The configuration, a casadi SX (or MX) column of size ``chain.nq`` [rad, m].
 
     Returns:
@@ -116,7 +116,7 @@ def frame_jacobian_sx(chain: FrameChain, q: ca.SX | ca.MX) -> ca.SX | ca.MX:
     d p / d q[idx_q] is the column idx_v).
 
     Args:
-        chain: The frame's chain (:func:`graspopt.chain.frame_chain`).
+        chain: The frame's chain (:func:`graspopt.model.chain.frame_chain`).
         q: A casadi SX (or MX) *symbol* of shape (nq, 1) [rad, m].
 
     Returns:

@@ -11,12 +11,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+from ..contact.materials import Material, SoftContact, resolve_contact
+from ..errors import InvalidInput
+from ..model.grasp import Grasp
+from ..model.hand import Hand
 from .continuation import continuation_domain
 from .domain import analytic_domain
-from .errors import InvalidInput
-from .grasp import Grasp
-from .hand import Hand
-from .materials import Material, SoftContact, resolve_contact
 
 __all__ = ["Calibration", "calibrate_friction", "half_width"]
 

@@ -1,13 +1,13 @@
 """The θ1 domain by continuation (model.md, "The θ1 domain"; problem 2 without the shortcut).
 
 Turn θ1 of one finger away from its value at the initial grasp in steps of ``step``; at each
-step the CasADi problem :class:`graspopt.nlp.FingerProblem` re-solves that finger's other
+step the CasADi problem :class:`graspopt.solvers.nlp.FingerProblem` re-solves that finger's other
 joints, warm-started from the last step, so that its contact stays on the object's surface
 with β fixed (the fingertip slides over the object, as the experiment's cylindrical pad
 does); the 16 lines are re-tested with the new contact point and pad normal against the
 other (unmoved) finger. The first failing step is bisected to ``tolerance``.
 
-Two predicates give the two semantics of :class:`graspopt.domain.Theta1Domain`:
+Two predicates give the two semantics of :class:`graspopt.planning.domain.Theta1Domain`:
 
 - ``main``: some line still lies in both friction cones (some equilibrium remains);
 - ``sub``: every line that held at the initial grasp still does (the initial grasp
@@ -25,13 +25,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .cones import pair_equilibrium
+from ..contact.cones import pair_equilibrium
+from ..contact.fingertips import contact_frames
+from ..contact.materials import Material, SoftContact, resolve_contact
+from ..errors import InvalidInput
+from ..model.grasp import Grasp
+from ..model.hand import Hand
 from .domain import Theta1Domain
-from .errors import InvalidInput
-from .fingertips import contact_frames
-from .grasp import Grasp
-from .hand import Hand
-from .materials import Material, SoftContact, resolve_contact
 
 __all__ = ["ContinuationDomain", "continuation_boundary", "continuation_domain"]
 
@@ -90,7 +90,7 @@ class _Tracker:
     """Re-solves one finger at a θ1 and tests the lines; remembers the last good point."""
 
     def __init__(self, hand: Hand, grasp: Grasp, contact: SoftContact, finger: str, other: str, solver: str) -> None:
-        from .nlp import FingerProblem  # the optimiser; built once for the whole sweep
+        from ..solvers.nlp import FingerProblem  # the optimiser; built once for the whole sweep
 
         if solver not in SOLVERS:
             raise InvalidInput(f"solver: expected one of {', '.join(SOLVERS)}, got {solver!r}")

@@ -13,7 +13,7 @@ Two methods, two semantics (model.md, "The θ1 domain"):
   that the contact does not move while θ1 turns and that only the finger's cone matters.
 - **Continuation** (:func:`continuation_domain`): turns θ1 in small steps, re-solves the
   finger's other joints so that its contact stays on the object's surface with β fixed
-  (:class:`graspopt.nlp.FingerProblem`), re-tests the 16 lines with the new contact points
+  (:class:`graspopt.solvers.nlp.FingerProblem`), re-tests the 16 lines with the new contact points
   and normals, and bisects the boundary. It accounts for what the formula neglects: the
   contact's sideways travel over the object and the other finger's cone.
 
@@ -27,12 +27,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .cones import pair_equilibrium
-from .errors import InvalidInput
-from .fingertips import contact_frames
-from .grasp import Grasp
-from .hand import Hand
-from .materials import Material, SoftContact, resolve_contact
+from ..contact.cones import pair_equilibrium
+from ..contact.fingertips import contact_frames
+from ..contact.materials import Material, SoftContact, resolve_contact
+from ..errors import InvalidInput
+from ..model.grasp import Grasp
+from ..model.hand import Hand
 
 __all__ = ["Theta1Domain", "analytic_domain", "line_gammas"]
 

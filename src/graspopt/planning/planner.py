@@ -5,7 +5,7 @@ the object rigidly from the *initial* grasp (``c = m1 + R(s)(c1 − m1) + s t``)
 not accumulate; each step is solved from the previous step's configuration, which picks the
 branch (closed form) or warm-starts the optimiser (CasADi). Every step is checked by forward
 kinematics of its joints: the contacts FK gives, the β error per finger, and the grasp
-equilibrium of :func:`graspopt.grasp_equilibrium.equilibrium`.
+equilibrium of :func:`graspopt.contact.equilibrium.equilibrium`.
 
 A step that cannot be solved ends the plan: the :class:`Plan` then says which step, why, and
 keeps every step solved before it. Nothing raises from inside the planner except bad input.
@@ -22,14 +22,14 @@ from types import MappingProxyType
 
 import numpy as np
 
+from ..contact.equilibrium import GraspEquilibrium, equilibrium
+from ..contact.materials import Material, SoftContact, resolve_contact
+from ..errors import GraspoptError, InvalidInput
+from ..model.grasp import Grasp, beta, distal_angle_keeping_beta
+from ..model.hand import Hand
+from ..model.objects import Displacement
+from ..solvers.closed_form import closed_form
 from .domain import Theta1Domain, analytic_domain
-from .errors import GraspoptError, InvalidInput
-from .grasp import Grasp, beta, distal_angle_keeping_beta
-from .grasp_equilibrium import GraspEquilibrium, equilibrium
-from .hand import Hand
-from .materials import Material, SoftContact, resolve_contact
-from .objects import Displacement
-from .positioning import closed_form
 
 __all__ = ["DEFAULT_STEP_ANGLE", "DEFAULT_STEP_LENGTH", "Plan", "PlanStep", "default_steps", "plan"]
 
@@ -204,7 +204,7 @@ def plan(
 
     Args:
         hand: The hand.
-        grasp: The initial grasp (:func:`graspopt.grasp.initial_grasp`).
+        grasp: The initial grasp (:func:`graspopt.planning.start.initial_grasp`).
         displacement: The object's displacement, in its frame O (world-parallel axes, about
             the centre of mass).
         material: Fingertip material (name or :class:`Material`) or resolved contact.
@@ -234,7 +234,7 @@ def plan(
     domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers if hand.is_paper_structured(f)}
     nlp = None
     if chosen == "casadi":
-        from .nlp import StepProblem  # the optimiser is built once per hand and grasp
+        from ..solvers.nlp import StepProblem  # the optimiser is built once per hand and grasp
 
         nlp = StepProblem(hand, grasp, contact)
     q = grasp.q.copy()

@@ -1,98 +1,24 @@
-"""The initial grasp and the fixed-β constraint (model.md, "Keeping the initial grasp").
+"""The grasp the manipulation starts from: the user's configuration or the paper's start.
 
-β is the angle between the distal link L4 and the vector from the contact c to the centre of
-mass m, measured in the distal link's motion plane (spanned by the distal direction d and the
-pad normal n) in the in-plane angle sense of :mod:`graspopt.structure`:
-``β = atan2(−n·u, d·u)`` with ``u = m − c``. On a paper-structured finger that plane is the
-finger plane, so the in-plane angle of ``u`` is ``ω + β``; keeping β while the object moves
-gives the distal angle of position 2 as ``ω2 = ang2(m2 − c2) − β1`` (the general form of
-eq. (1), ``ω = β1 + α1``), with ``ang2`` taken in the finger plane at position 2's θ1. On a
-finger of another structure (the Allegro thumb) the same definition keeps the distal link's
-angle to the contact-to-COM vector in the plane the last joint moves the link in.
+The paper's start (sec. IV-A) places the object between two opposed paper-structured fingers
+with the distal phalanges parallel, at the height farthest from the workspace's edges; the
+grasp type and β are in :mod:`graspopt.model.grasp`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
-from types import MappingProxyType
+from collections.abc import Sequence
 
 import numpy as np
 
-from .errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
-from .hand import Finger, Hand
-from .objects import GraspedObject, Sphere
-from .positioning import closed_form
+from ..errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
+from ..model.grasp import Grasp, assemble_grasp, distinct_fingers, grasp_from_configuration
+from ..model.hand import Hand
+from ..model.objects import GraspedObject, Sphere
+from ..solvers.closed_form import closed_form
 
-__all__ = ["Grasp", "beta", "distal_angle_keeping_beta", "initial_grasp"]
-
-
-def beta(hand: Hand, finger: str | Finger, q: object, com: object) -> float:
-    """β of a finger at ``q`` for a centre of mass ``com`` (world frame, [m]) [rad]."""
-    f = hand.finger(finger)
-    c = hand.contact_points(q)[f.name]
-    u = np.asarray(com, dtype=float) - c
-    d = hand.distal_direction(f, q)
-    n = hand.pad_normal(f, q)
-    return math.atan2(-float(n @ u), float(d @ u))
-
-
-def distal_angle_keeping_beta(
-    hand: Hand, finger: str | Finger, contact: object, com: object, beta1: float, reach: int = 1
-) -> float:
-    """ω of position 2 that keeps β = ``beta1``, for a contact target and COM [rad].
-
-    Uses the finger plane at the θ1 that eq. (10) gives for ``contact`` on the ``reach``
-    branch (+1: contact in front of the yaw axis). Paper-structured fingers only.
-    """
-    pf = hand.paper_finger(finger)
-    c = np.asarray(contact, dtype=float)
-    R = pf.base_rotation
-    ex0, ey0, ez = R @ pf.e_x, R @ pf.e_y, R @ pf.e_z
-    rel = c - pf.base_translation
-    theta1 = math.atan2(float(rel @ ey0), float(rel @ ex0))
-    ex = reach * (math.cos(theta1) * ex0 + math.sin(theta1) * ey0)
-    u = np.asarray(com, dtype=float) - c
-    return math.atan2(float(u @ ez), float(u @ ex)) - beta1
-
-
-@dataclass(frozen=True, eq=False)
-class Grasp:
-    """A grasp: a hand configuration holding an object.
-
-    Attributes:
-        hand: The hand.
-        obj: The object, with its centre of mass at the start.
-        q: Hand configuration [rad] (all joints, Pinocchio order).
-        fingers: Names of the fingers in contact.
-        contacts: Finger -> contact point, world frame [m] (FK of ``q``).
-        betas: Finger -> β at ``q`` [rad].
-    """
-
-    hand: Hand
-    obj: GraspedObject
-    q: np.ndarray
-    fingers: tuple[str, ...]
-    contacts: Mapping[str, np.ndarray]
-    betas: Mapping[str, float]
-
-    @property
-    def com(self) -> np.ndarray:
-        """The object's centre of mass at the start, world frame [m]."""
-        return self.obj.com
-
-
-def _make(hand: Hand, obj: GraspedObject, q: np.ndarray, fingers: Sequence[str]) -> Grasp:
-    contacts = hand.contact_points(q)
-    return Grasp(
-        hand=hand,
-        obj=obj,
-        q=q,
-        fingers=tuple(fingers),
-        contacts=MappingProxyType({f: contacts[f] for f in fingers}),
-        betas=MappingProxyType({f: beta(hand, f, q, obj.com) for f in fingers}),
-    )
+__all__ = ["initial_grasp"]
 
 
 def initial_grasp(
@@ -135,23 +61,9 @@ def initial_grasp(
         UnreachableTarget / OutsideJointLimits: the paper's start is out of reach.
     """
     obj = Sphere() if obj is None else obj
-    names = tuple(hand.finger(f).name for f in (fingers if fingers is not None else [f.name for f in hand.fingers]))
-    twice = sorted({f for f in names if names.count(f) > 1})
-    if twice:
-        raise InvalidInput(
-            f"fingers: expected distinct fingers, got {', '.join(map(repr, twice))} more than once in {list(names)}"
-        )
+    names = distinct_fingers(hand, fingers)
     if q is not None:
-        qq = hand.check_q(q)
-        contacts = hand.contact_points(qq)
-        for f in names:
-            gap = float(obj.surface_distance(contacts[f]))
-            if abs(gap) > contact_tolerance:
-                raise InvalidInput(
-                    f"finger {f!r}: contact is {1e3 * gap:+.3f} mm from the {obj.label}'s surface; expected "
-                    f"within {1e3 * contact_tolerance:g} mm (move the object's com or the configuration)"
-                )
-        return _make(hand, obj, qq, names)
+        return grasp_from_configuration(hand, obj, q, names, contact_tolerance=contact_tolerance)
     if len(names) != 2:
         raise InvalidInput(f"the paper's start needs two fingers, got {len(names)} ({', '.join(names)}); give q")
     pa, pb = (hand.paper_finger(f) for f in names)
@@ -186,7 +98,7 @@ def initial_grasp(
     if height is None:
         height = _best_height(hand, names, start)
     qq = start(float(height))
-    return _make(hand, obj.moved_to(middle + float(height) * up), qq, names)
+    return assemble_grasp(hand, obj.moved_to(middle + float(height) * up), qq, names)
 
 
 def _wrist_margin(hand: Hand, finger: str, q: np.ndarray) -> float:

@@ -16,11 +16,12 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
 
-from .grasp import Grasp, initial_grasp
-from .hand import Hand
-from .materials import Material, SoftContact
-from .objects import Cube, Displacement, GraspedObject, Sphere
+from ..contact.materials import Material, SoftContact
+from ..model.grasp import Grasp
+from ..model.hand import Hand
+from ..model.objects import Cube, Displacement, GraspedObject, Sphere
 from .planner import Plan, plan
+from .start import initial_grasp
 
 __all__ = ["PAPER_TABLE_III", "TASKS", "Task", "TaskResult", "run_task", "run_tasks"]
 
@@ -98,7 +99,7 @@ def run_task(
     steps: int | None = None,
     grasp: Grasp | None = None,
 ) -> TaskResult:
-    """Plan one task from the paper's start (:func:`graspopt.grasp.initial_grasp`).
+    """Plan one task from the paper's start (:func:`graspopt.planning.start.initial_grasp`).
 
     ``grasp`` reuses an initial grasp already computed for this hand and object.
     """

@@ -4,7 +4,7 @@ The paper validated its plans on a real hand (sec. IV-B); MuJoCo plays that role
 independent physics: its object body's pose is the measurement, never our kinematics.
 
     contact      fingertip material (E, ν, μ) -> MuJoCo solref / solimp / friction, condim 6
-    model        the hand's URDF (graspopt.hands) -> MjSpec: servos, capsule pads, object
+    model        the hand's URDF (graspopt.model.generator) -> MjSpec: servos, capsule pads, object
     run          execute a plan (squeeze, settle, follow, hold) and measure the object
     experiments  the paper's drop experiments: θ1 (Table II) and φ (Fig. 9)
     render       pictures: MuJoCo's offscreen renderer, or a matplotlib drawing

@@ -19,7 +19,7 @@ along a line and gets 2), they share K, ``K / points`` each, so that the pad as 
 the same stiffness on a face as on the sphere.
 
 K comes from the material through Hertz theory, the same model that gives the planner its
-clearance radius (:func:`graspopt.materials.hertz_contact_radius`): a fingertip of radius R
+clearance radius (:func:`graspopt.contact.materials.hertz_contact_radius`): a fingertip of radius R
 pressed with the grip force F0 has the contact radius ``a = (3 F0 R / (4 E*))^(1/3)`` and the
 penetration ``δ0 = a² / R``. MuJoCo's spring is linear, Hertz's is ``F ∝ δ^(3/2)``; we take
 the secant through the operating point, ``K = F0 / δ0``, so that at the design grip force
@@ -49,8 +49,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..contact.materials import Material, SoftContact, resolve_contact
 from ..errors import InvalidInput
-from ..materials import Material, SoftContact, resolve_contact
 
 __all__ = [
     "DEFAULT_DAMPING_RATIO",
@@ -131,8 +131,8 @@ def contact_parameters(
     """Map a fingertip material to MuJoCo contact parameters (module docstring).
 
     Args:
-        material: Material name, :class:`~graspopt.materials.Material`, or a resolved
-            :class:`~graspopt.materials.SoftContact` whose Hertz model gives R and F0.
+        material: Material name, :class:`~graspopt.contact.materials.Material`, or a resolved
+            :class:`~graspopt.contact.materials.SoftContact` whose Hertz model gives R and F0.
         inverse_mass: Â, the sum of the two bodies' translational ``body_invweight0``
             (``model.body_invweight0[body, 0]``) [1/kg] (> 0).
         fingertip_radius: Hertz fingertip radius R [m]; None: the material module's default

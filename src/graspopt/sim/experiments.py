@@ -1,6 +1,6 @@
 """The paper's two drop experiments (sec. IV-B), run in MuJoCo.
 
-Both start from the paper's start (:func:`graspopt.grasp.initial_grasp`: the 70 mm sphere
+Both start from the paper's start (:func:`graspopt.planning.start.initial_grasp`: the 70 mm sphere
 between parallel, vertical distal phalanges), squeezed and settled as in
 :mod:`graspopt.sim.run`, and report the angle at which the object **dropped** — its centre
 fell ``drop_distance`` (10 mm) below where it settled (or, without gravity, left its place
@@ -40,10 +40,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import GraspoptError, InvalidInput
-from ..grasp import initial_grasp
-from ..hand import Hand, load_hand
-from ..objects import Sphere
-from ..positioning import closed_form
+from ..model.hand import Hand, load_hand
+from ..model.objects import Sphere
+from ..planning.start import initial_grasp
+from ..solvers.closed_form import closed_form
 from .model import SimSettings, build_model
 from .run import DEFAULT_DROP_DISTANCE, Simulation, squeeze_depths, squeezed
 

@@ -1,7 +1,7 @@
 """The MuJoCo model of a generated hand holding an object, from the hand's own URDF.
 
-One source of truth: the hand is :func:`graspopt.hands.hand_urdf` of its
-:class:`~graspopt.hands.HandParameters`, compiled by MuJoCo's URDF importer (links, joint
+One source of truth: the hand is :func:`graspopt.model.generator.hand_urdf` of its
+:class:`~graspopt.model.generator.HandParameters`, compiled by MuJoCo's URDF importer (links, joint
 axes, limits, inertias and efforts as the planner's Pinocchio model sees them), then edited
 with ``MjSpec``:
 
@@ -20,7 +20,7 @@ with ``MjSpec``:
   Each pair gets the material's parameters from :func:`graspopt.sim.contact.contact_parameters`
   (soft contact, elliptic cone, condim 6).
 - **Object**: a free body (sphere or box) at the grasp's centre of mass, with a mass
-  (default :data:`graspopt.materials.DEFAULT_OBJECT_MASS`, the solid PLA 70 mm sphere; the
+  (default :data:`graspopt.contact.materials.DEFAULT_OBJECT_MASS`, the solid PLA 70 mm sphere; the
   cube gets the same mass, i.e. a printed cube at ≈ 52 % infill, so that both are held by
   the same grip force).
 - Gravity −9.81 m/s² along world z (MuJoCo's default), implicit-fast integrator.
@@ -38,10 +38,10 @@ from typing import Any
 
 import numpy as np
 
+from ..contact.materials import DEFAULT_OBJECT_MASS, Material, SoftContact, resolve_contact
 from ..errors import InvalidInput
-from ..hands import PROTOTYPE, HandParameters, finger_names, hand_urdf
-from ..materials import DEFAULT_OBJECT_MASS, Material, SoftContact, resolve_contact
-from ..objects import Cube, GraspedObject, Sphere
+from ..model.generator import PROTOTYPE, HandParameters, finger_names, hand_urdf
+from ..model.objects import Cube, GraspedObject, Sphere
 from ._mujoco import require_mujoco
 from .contact import DEFAULT_IMPRATIO, DEFAULT_TIMESTEP, MujocoContact, contact_parameters
 
@@ -66,7 +66,7 @@ class SimSettings:
             contact rolls up the pad, lengthens it).
         object_mass: Mass of the object [kg].
         grip_force: Design grip force per fingertip [N] for the Hertz stiffness and the
-            squeeze; None: :data:`graspopt.materials.DEFAULT_GRIP_FORCE`.
+            squeeze; None: :data:`graspopt.contact.materials.DEFAULT_GRIP_FORCE`.
     """
 
     timestep: float = DEFAULT_TIMESTEP
@@ -154,7 +154,7 @@ def build_model(
     """Build the MuJoCo model of the hand ``params`` holding ``obj`` (module docstring).
 
     Args:
-        obj: A :class:`~graspopt.objects.Sphere` or :class:`~graspopt.objects.Cube`, its
+        obj: A :class:`~graspopt.model.objects.Sphere` or :class:`~graspopt.model.objects.Cube`, its
             ``com`` the start position of the free body, world frame [m].
         material: The fingertip material (name, Material or a Hertz SoftContact).
         params: The hand's parameters (default: the prototype).

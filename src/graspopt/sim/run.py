@@ -37,11 +37,11 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidInput
-from ..hand import Hand, load_hand
-from ..objects import GraspedObject, parse_object
-from ..planner import Plan
-from ..positioning import closed_form
-from ..tasks import PAPER_OBJECTS, TASKS, Task, run_task
+from ..model.hand import Hand, load_hand
+from ..model.objects import GraspedObject, parse_object
+from ..planning.planner import Plan
+from ..planning.tasks import PAPER_OBJECTS, TASKS, Task, run_task
+from ..solvers.closed_form import closed_form
 from ._mujoco import require_mujoco
 from .model import SimModel, SimSettings, build_model
 
@@ -509,10 +509,10 @@ def simulate_task(
     settings: SimSettings | None = None,
     step_time: float = DEFAULT_STEP_TIME,
 ) -> SimResult:
-    """Plan one of the paper's tasks (:func:`graspopt.tasks.run_task`) and execute it.
+    """Plan one of the paper's tasks (:func:`graspopt.planning.tasks.run_task`) and execute it.
 
     Args:
-        task: ``"a"`` … ``"d"`` or a :class:`~graspopt.tasks.Task`.
+        task: ``"a"`` … ``"d"`` or a :class:`~graspopt.planning.tasks.Task`.
         obj: ``"sphere"``, ``"cube"``, ``"sphere:70"``, ``"cube:70"`` or an object.
         material: Fingertip material name.
         hand: The planner's hand (default: the prototype, ``load_hand()``).
@@ -563,8 +563,8 @@ def text_table(rows: Sequence[Mapping]) -> str:
     One line per commanded quantity (a translation along its axis, a rotation about its
     axis), beside the paper's experimental row of Table III for the same task.
     """
-    from ..report import table
-    from ..tasks import PAPER_TABLE_III
+    from ..planning.tasks import PAPER_TABLE_III
+    from ..units import table
 
     out = []
     for r in rows:

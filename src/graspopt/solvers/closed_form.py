@@ -2,7 +2,7 @@
 
 Given a contact point ``c`` in the world frame and the distal angle ω, the four joint values
 of a finger follow in closed form. Every length, offset, zero angle and axis sign is read from
-the finger's Pinocchio model (:mod:`graspopt.structure`), so the same code serves the
+the finger's Pinocchio model (:mod:`graspopt.model.structure`), so the same code serves the
 prototype and the Allegro index, middle and ring fingers.
 
 What the printed equations get wrong, settled here by FK round trips
@@ -39,8 +39,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from .errors import InvalidInput, OutsideJointLimits, UnreachableTarget
-from .hand import Finger, Hand
+from ..errors import InvalidInput, OutsideJointLimits, UnreachableTarget
+from ..model.hand import Finger, Hand
 
 __all__ = [
     "ACOS_TOLERANCE",

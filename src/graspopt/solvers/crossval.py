@@ -2,9 +2,9 @@
 
 For a paper-structured finger both methods solve the same step: the closed form fixes the
 contact point and the distal angle ω (4 equations, 4 joints, up to 4 branches) and picks the
-branch nearest the previous configuration; the NLP (:class:`graspopt.nlp.StepProblem`) fixes
+branch nearest the previous configuration; the NLP (:class:`graspopt.solvers.nlp.StepProblem`) fixes
 the contact point and β. With ω given by the fixed-β rule
-(:func:`graspopt.grasp.distal_angle_keeping_beta`) the two constraint sets have the same
+(:func:`graspopt.model.grasp.distal_angle_keeping_beta`) the two constraint sets have the same
 solutions, so the NLP's feasible set is the same finite set of branches and its objective
 (squared distance to the previous configuration) ranks them as the closed form does. The NLP
 is a local solver started at the previous configuration: for a small step it converges to
@@ -28,7 +28,7 @@ A step is *reachable* when some closed-form branch reaches c2 with ω2, limits a
 (otherwise it is redrawn and counted in ``rejected``); joint limits are then part of the
 comparison: a method succeeds when it returns a configuration within them.
 
-What remains after the NLP's restarts (:mod:`graspopt.nlp.program`, "Restarts"), measured by
+What remains after the NLP's restarts (:mod:`graspopt.solvers.nlp.program`, "Restarts"), measured by
 ``studies/crossval.py`` (1000 steps per finger, seeds 0–2, both solvers): where both succeed
 they agree to <= 1e-10 rad; the disagreements are all ``closed_form_only`` (2 to 8 of 5000
 steps a run): the previous configuration's branch leaves a joint limit within the step (an
@@ -46,13 +46,13 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .errors import GraspoptError, InvalidInput, OutsideJointLimits, UnreachableTarget
-from .grasp import beta, distal_angle_keeping_beta, initial_grasp
-from .hand import Hand
-from .materials import SoftContact, resolve_contact
+from ..contact.materials import SoftContact, resolve_contact
+from ..errors import GraspoptError, InvalidInput, OutsideJointLimits, UnreachableTarget
+from ..model.grasp import beta, distal_angle_keeping_beta, grasp_from_configuration
+from ..model.hand import Hand
+from ..model.objects import Sphere
+from .closed_form import BRANCHES, closed_form
 from .nlp import SOLVERS, StepProblem
-from .objects import Sphere
-from .positioning import BRANCHES, closed_form
 
 __all__ = [
     "AGREEMENT_GOAL",
@@ -80,12 +80,12 @@ class CrossValSample:
         omega: ω2 from the fixed-β rule [rad].
         closed_form_ok: The closed form returned a branch within the limits.
         closed_form_q: Its joint values [rad] (``q_prev`` when it failed).
-        closed_form_branch: Index of its branch into :data:`graspopt.positioning.BRANCHES`
+        closed_form_branch: Index of its branch into :data:`graspopt.solvers.closed_form.BRANCHES`
             (-1 when it failed).
         closed_form_error: Why it failed ("" when it did not).
         closed_form_position_residual: |FK(closed_form_q) − c2| [m] (Pinocchio), 0 on failure.
         closed_form_beta_residual: |β(closed_form_q) − β| [rad] (Pinocchio), 0 on failure.
-        nlp_ok: The NLP succeeded (:attr:`graspopt.nlp.StepResult.success`).
+        nlp_ok: The NLP succeeded (:attr:`graspopt.solvers.nlp.StepResult.success`).
         nlp_q: Its joint values [rad].
         nlp_status: The solver's status.
         nlp_iterations: Solver iterations.
@@ -282,7 +282,7 @@ def _finger_problem(hand: Hand, finger: str, contact: SoftContact, solver: str, 
     c = hand.contact_points(q_ref)[finger]
     radius = 0.035  # [m]: the paper's 70 mm sphere; irrelevant to the one-finger problem
     obj = Sphere(diameter=2 * radius, com=c + radius * hand.pad_normal(finger, q_ref))
-    grasp = initial_grasp(hand, obj, q=q_ref, fingers=[finger])
+    grasp = grasp_from_configuration(hand, obj, q_ref, [finger])
     return StepProblem(hand, grasp, contact, solver=solver)
 
 
@@ -319,7 +319,7 @@ def cross_validate(
         seed: Seed of ``numpy.random.default_rng``; the same seed gives the same samples.
         solver: The NLP solver, ``"ipopt"`` or ``"sqp"``.
         contact: Soft contact for the problem (irrelevant with one finger: no cones);
-            default the Dragon Skin 30 of :func:`graspopt.materials.resolve_contact`.
+            default the Dragon Skin 30 of :func:`graspopt.contact.materials.resolve_contact`.
         limit_margin: Fraction of each joint range kept clear at both ends when drawing
             ``q_prev`` (0 <= margin < 0.5).
         com_distance: Range of the COM's distance from the contact [m].

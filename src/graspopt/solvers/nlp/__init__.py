@@ -1,7 +1,7 @@
 """Redundancy resolution as a CasADi NLP: one displacement step of the grasped object.
 
 Problem (issue 4 §2; model.md, "Keeping the initial grasp"). For the grasping fingers F of a
-:class:`~graspopt.grasp.Grasp`, with x the joint values of those fingers (every other joint
+:class:`~graspopt.model.grasp.Grasp`, with x the joint values of those fingers (every other joint
 of the hand stays at its previous value), solve ::
 
     min_x   Σ_j w_j (x_j − q_prev,j)²                          [rad²]
@@ -10,24 +10,24 @@ of the hand stays at its previous value), solve ::
             line ℓ inside both friction cones  ℓ holding at the initial grasp
             lower ≤ x ≤ upper (joint limits, optionally narrowed by θ1 bounds)
 
-Geometry, all in the world frame W (the lead's definitions, :mod:`graspopt.hand` and
-:mod:`graspopt.grasp`): ``c`` the contact point (the contact frame's origin), ``a`` the last
+Geometry, all in the world frame W (the lead's definitions, :mod:`graspopt.model.hand` and
+:mod:`graspopt.model.grasp`): ``c`` the contact point (the contact frame's origin), ``a`` the last
 joint's world axis, ``d`` the unit distal direction last joint → contact, the pad normal
 ``n = unit(a × d)``, tangents ``t1 = d`` and ``t2 = n × t1``; ``u = com − c`` and
 ``β = atan2(−n·u, d·u)``.
 
 The parts, each next to its code (data flows down the list):
 
-- :mod:`~graspopt.nlp.results`: :class:`StepResult` and :class:`ConstraintValue`.
-- :mod:`~graspopt.nlp.expressions`: the per-finger CasADi expressions (contact point, distal
+- :mod:`~graspopt.solvers.nlp.results`: :class:`StepResult` and :class:`ConstraintValue`.
+- :mod:`~graspopt.solvers.nlp.expressions`: the per-finger CasADi expressions (contact point, distal
   direction, pad normal) and **the fixed-β constraint**.
-- :mod:`~graspopt.nlp.checks`: the input checks of a solve.
-- :mod:`~graspopt.nlp.builder`: the problem built once (variables, constraints, the report
+- :mod:`~graspopt.solvers.nlp.checks`: the input checks of a solve.
+- :mod:`~graspopt.solvers.nlp.builder`: the problem built once (variables, constraints, the report
   function, the fold ratio) and **the solvers** (IPOPT, SQP, their options).
-- :mod:`~graspopt.nlp.program`: the solve (warm start, **restarts: finding the nearest
+- :mod:`~graspopt.solvers.nlp.program`: the solve (warm start, **restarts: finding the nearest
   branch**, the result).
-- :mod:`~graspopt.nlp.step`: :class:`StepProblem` and **the friction cones**.
-- :mod:`~graspopt.nlp.finger`: :class:`FingerProblem`.
+- :mod:`~graspopt.solvers.nlp.step`: :class:`StepProblem` and **the friction cones**.
+- :mod:`~graspopt.solvers.nlp.finger`: :class:`FingerProblem`.
 
 **Results.** A failed step is a :class:`StepResult`, not an exception: the solver's status,
 the value and violation of every named constraint at the returned point, which ones are

@@ -23,8 +23,8 @@ from types import MappingProxyType
 import casadi as ca
 import numpy as np
 
-from ..errors import InvalidInput
-from ..hand import Hand
+from ...errors import InvalidInput
+from ...model.hand import Hand
 from .checks import _finite
 from .results import _Table
 
@@ -110,7 +110,7 @@ class _Builder:
 
     Subclasses add constraints with :meth:`_add` (solver rows, scaled, and one unscaled
     report scalar per named constraint), then call :meth:`_finish` with the parameters;
-    :class:`~graspopt.nlp.program._Program` adds the solving.
+    :class:`~graspopt.solvers.nlp.program._Program` adds the solving.
     """
 
     def __init__(

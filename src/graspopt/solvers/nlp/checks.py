@@ -10,7 +10,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from ..errors import InvalidInput
+from ...errors import InvalidInput
 
 
 def _finite(name: str, value: object, unit: str) -> float:

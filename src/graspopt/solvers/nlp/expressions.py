@@ -1,7 +1,7 @@
-"""The per-finger CasADi expressions of the NLP, from :mod:`graspopt.symbolic` (world frame W).
+"""The per-finger CasADi expressions of the NLP, from :mod:`graspopt.model.symbolic` (world frame W).
 
 The contact point ``c``, the unit distal direction ``d`` and the pad normal ``n`` as functions
-of the hand configuration (:mod:`graspopt.nlp` gives the definitions), the β error, and the
+of the hand configuration (:mod:`graspopt.solvers.nlp` gives the definitions), the β error, and the
 numeric contact frame the cone lines are selected with.
 
 **The fixed-β constraint** is written as ::
@@ -18,7 +18,7 @@ in-plane length ``ρ = |u projected on (d, n)|`` in both arguments. Why this for
   ±π), so no extra half-plane inequality is needed;
 - it is analytic everywhere except on the half line ``cos(β − β1) < 0, sin(β − β1) = 0``,
   which lies π away from the feasible set; ``tests/test_nlp.py`` checks it against the
-  bare-equality-plus-half-plane form and against :func:`graspopt.grasp.beta`.
+  bare-equality-plus-half-plane form and against :func:`graspopt.model.grasp.beta`.
 
 The definition needs no finger structure: for a paper-structured finger (d, n) span the
 finger plane and β is the paper's angle between L4 and the contact-to-COM vector; for any
@@ -35,12 +35,12 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 
-from ..chain import frame_chain
-from ..contact import ContactFrame
-from ..errors import InvalidInput
-from ..hand import Finger, Hand
-from ..structure import joint_axis
-from ..symbolic import frame_placement_sx
+from ...contact.frames import ContactFrame
+from ...errors import InvalidInput
+from ...model.chain import frame_chain
+from ...model.hand import Finger, Hand
+from ...model.structure import joint_axis
+from ...model.symbolic import frame_placement_sx
 
 
 def _joint_frame_id(model: pin.Model, joint_id: int) -> int:

@@ -13,10 +13,10 @@ from collections.abc import Mapping
 import casadi as ca
 import numpy as np
 
-from ..errors import InvalidInput
-from ..grasp import Grasp
-from ..hand import Hand
-from ..objects import Cube, Sphere
+from ...errors import InvalidInput
+from ...model.grasp import Grasp
+from ...model.hand import Hand
+from ...model.objects import Cube, Sphere
 from .builder import DEFAULT_TOLERANCE
 from .checks import _finite, _vector3
 from .expressions import _beta_error_sx, _finger_sx
@@ -55,7 +55,7 @@ class FingerProblem(_Program):
 
     Raises:
         InvalidInput: The finger is not in the grasp, the object is neither a
-            :class:`~graspopt.objects.Sphere` nor a :class:`~graspopt.objects.Cube`, bad
+            :class:`~graspopt.model.objects.Sphere` nor a :class:`~graspopt.model.objects.Cube`, bad
             solver, weights or tolerance.
         FrameNotFound: A finger the hand does not have.
     """
@@ -73,7 +73,7 @@ class FingerProblem(_Program):
         qpsol: str = "daqp",
     ) -> None:
         if not isinstance(grasp, Grasp):
-            raise InvalidInput(f"grasp: expected a graspopt.grasp.Grasp, got {type(grasp).__name__}")
+            raise InvalidInput(f"grasp: expected a graspopt.model.grasp.Grasp, got {type(grasp).__name__}")
         name = hand.finger(finger).name
         if name not in grasp.fingers:
             raise InvalidInput(f"finger: {name!r} is not grasping; the grasp's fingers are {', '.join(grasp.fingers)}")

@@ -44,7 +44,7 @@ RESTART_MOVE = 0.08
 #: is 0.13), above the one single-start disagreement with a small move (0.004).
 RESTART_FOLD = 0.01
 
-#: Sub-steps of the continuation start of a restart (see :meth:`graspopt.nlp.StepProblem.solve`).
+#: Sub-steps of the continuation start of a restart (see :meth:`graspopt.solvers.nlp.StepProblem.solve`).
 #: Chosen: a 1 mm step split in 4 keeps each sub-step's joint move well inside the basin of
 #: the branch being followed on both hands (studies/crossval.py).
 CONTINUATION_STEPS = 4
@@ -66,7 +66,7 @@ _NO_ITERATE = frozenset({"casadi_error", "non_finite_iterate", "empty_bounds", "
 
 
 class _Program(_Builder):
-    """An NLP built once (:class:`~graspopt.nlp.builder._Builder`) and solved per call.
+    """An NLP built once (:class:`~graspopt.solvers.nlp.builder._Builder`) and solved per call.
 
     Subclasses give the parameters of a fraction of the step (:meth:`_homotopy`) for the
     continuation start of a restart.

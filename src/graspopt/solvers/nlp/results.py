@@ -1,6 +1,6 @@
 """The outcome of one solve: :class:`StepResult`, its :class:`ConstraintValue` rows.
 
-A failed step is a result too (see :mod:`graspopt.nlp`, "Results"); the constraint table
+A failed step is a result too (see :mod:`graspopt.solvers.nlp`, "Results"); the constraint table
 names every row in report order.
 """
 
@@ -13,7 +13,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ..errors import SolverFailed
+from ...errors import SolverFailed
 
 #: A bound-type row added per call: (name, "equality" | "inequality", variable index).
 _Extra = tuple[str, str, int]
@@ -91,7 +91,7 @@ class StepResult:
             from the robust SQP instance, :data:`ROBUST_QPSOL`).
         tolerance: The violation threshold used [m or rad].
         starts: Solver calls: 1, more when the answer was re-sought from more starts
-            (:mod:`graspopt.nlp.program`); ``iterations`` and ``solve_time`` count them all.
+            (:mod:`graspopt.solvers.nlp.program`); ``iterations`` and ``solve_time`` count them all.
         fold_measure: How far ``q`` is from a fold of the equality constraints, where two
             solution branches meet: the smallest over fingers of ``|det J| / Π |J_i|`` of
             the finger's equality Jacobian J (rows as the solver scales them; the Hadamard

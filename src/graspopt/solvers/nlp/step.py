@@ -1,12 +1,12 @@
 """The redundancy-resolution NLP of one displacement step (:class:`StepProblem`).
 
-**Friction cones.** At construction the 16-line test of :mod:`graspopt.cones` is run at
+**Friction cones.** At construction the 16-line test of :mod:`graspopt.contact.cones` is run at
 ``grasp.q`` for every pair of grasping fingers; each line that holds there becomes two
 inequalities, one per end X ∈ {A, B}::
 
     σ_X (w · n_X) / |w|  −  cos λ  ≥  0,       w = p_B,j − p_A,i
 
-with the interval points ``p = c ± r t1 ± r t2`` in :data:`graspopt.contact.CORNER_SIGNS`
+with the interval points ``p = c ± r t1 ± r t2`` in :data:`graspopt.contact.frames.CORNER_SIGNS`
 order, and ``σ_X = sign(w · n_X)`` at the initial grasp. This is the smooth (square-free)
 form of the double-sided test ``|w · n_X| ≥ cos λ |w|``: a line that stays inside a
 double-sided cone along a continuous motion cannot change nappe (that would take it through
@@ -29,12 +29,12 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 
-from ..cones import LINE_CORNERS, pair_equilibrium
-from ..contact import CORNER_SIGNS
-from ..errors import InvalidInput
-from ..grasp import Grasp
-from ..hand import Hand
-from ..materials import SoftContact
+from ...contact.cones import LINE_CORNERS, pair_equilibrium
+from ...contact.frames import CORNER_SIGNS
+from ...contact.materials import SoftContact
+from ...errors import InvalidInput
+from ...model.grasp import Grasp
+from ...model.hand import Hand
 from .builder import DEFAULT_TOLERANCE
 from .checks import _bounds_pair, _finite, _per_finger, _vector3
 from .expressions import _beta_error_sx, _finger_numeric, _finger_sx
@@ -49,7 +49,7 @@ class ConeLine:
     Attributes:
         finger_a: Fingertip A of the pair.
         finger_b: Fingertip B of the pair.
-        line: Line index k = 4 i + j (:data:`graspopt.cones.LINE_CORNERS`).
+        line: Line index k = 4 i + j (:data:`graspopt.contact.cones.LINE_CORNERS`).
         sign_a: Nappe σ_A = sign(w · n_A) at the initial grasp (w from A's point to B's).
         sign_b: Nappe σ_B = sign(w · n_B) at the initial grasp.
     """
@@ -87,7 +87,7 @@ class StepProblem(_Program):
         qpsol: The QP solver of ``"sqp"``: ``"daqp"`` (default), ``"qpoases"`` or ``"qrqp"``
             (:data:`QP_SOLVERS`; all ship in the casadi wheel).
         restart: Re-seek a failed, far or near-fold answer from more starts
-            (:mod:`graspopt.nlp.program`; :data:`RESTART_MOVE`, :data:`RESTART_FOLD`).
+            (:mod:`graspopt.solvers.nlp.program`; :data:`RESTART_MOVE`, :data:`RESTART_FOLD`).
 
     Raises:
         InvalidInput: An unknown solver or QP solver, bad weights or tolerance, a grasp or
@@ -119,10 +119,10 @@ class StepProblem(_Program):
         restart: bool = True,
     ) -> None:
         if not isinstance(grasp, Grasp):
-            raise InvalidInput(f"grasp: expected a graspopt.grasp.Grasp, got {type(grasp).__name__}")
+            raise InvalidInput(f"grasp: expected a graspopt.model.grasp.Grasp, got {type(grasp).__name__}")
         if not isinstance(contact, SoftContact):
             raise InvalidInput(
-                f"contact: expected a graspopt.materials.SoftContact (see resolve_contact), got "
+                f"contact: expected a graspopt.contact.materials.SoftContact (see resolve_contact), got "
                 f"{type(contact).__name__}"
             )
         super().__init__(hand, grasp.fingers, solver, weights, tolerance, jit, qpsol, restart)
@@ -231,7 +231,7 @@ class StepProblem(_Program):
                 [rad], absolute joint values, intersected with its joint limits.
             x0: Initial guess, a whole-hand configuration (nq,) [rad] (default ``q_prev``).
             warm_start: Start SQP from the multipliers of the last successful solve (IPOPT
-                is warm-started from ``x0`` only; see :mod:`graspopt.nlp.builder`).
+                is warm-started from ``x0`` only; see :mod:`graspopt.solvers.nlp.builder`).
             strict: Raise :class:`~graspopt.errors.SolverFailed` instead of returning a
                 failure.
 

@@ -1,0 +1,141 @@
+"""A grasp, and the fixed-β constraint (model.md, "Keeping the initial grasp").
+
+β is the angle between the distal link L4 and the vector from the contact c to the centre of
+mass m, measured in the distal link's motion plane (spanned by the distal direction d and the
+pad normal n) in the in-plane angle sense of :mod:`graspopt.model.structure`:
+``β = atan2(−n·u, d·u)`` with ``u = m − c``. On a paper-structured finger that plane is the
+finger plane, so the in-plane angle of ``u`` is ``ω + β``; keeping β while the object moves
+gives the distal angle of position 2 as ``ω2 = ang2(m2 − c2) − β1`` (the general form of
+eq. (1), ``ω = β1 + α1``), with ``ang2`` taken in the finger plane at position 2's θ1. On a
+finger of another structure (the Allegro thumb) the same definition keeps the distal link's
+angle to the contact-to-COM vector in the plane the last joint moves the link in.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import numpy as np
+
+from ..errors import InvalidInput
+from .hand import Finger, Hand
+from .objects import GraspedObject
+
+__all__ = [
+    "Grasp",
+    "assemble_grasp",
+    "beta",
+    "distal_angle_keeping_beta",
+    "distinct_fingers",
+    "grasp_from_configuration",
+]
+
+
+def beta(hand: Hand, finger: str | Finger, q: object, com: object) -> float:
+    """β of a finger at ``q`` for a centre of mass ``com`` (world frame, [m]) [rad]."""
+    f = hand.finger(finger)
+    c = hand.contact_points(q)[f.name]
+    u = np.asarray(com, dtype=float) - c
+    d = hand.distal_direction(f, q)
+    n = hand.pad_normal(f, q)
+    return math.atan2(-float(n @ u), float(d @ u))
+
+
+def distal_angle_keeping_beta(
+    hand: Hand, finger: str | Finger, contact: object, com: object, beta1: float, reach: int = 1
+) -> float:
+    """ω of position 2 that keeps β = ``beta1``, for a contact target and COM [rad].
+
+    Uses the finger plane at the θ1 that eq. (10) gives for ``contact`` on the ``reach``
+    branch (+1: contact in front of the yaw axis). Paper-structured fingers only.
+    """
+    pf = hand.paper_finger(finger)
+    c = np.asarray(contact, dtype=float)
+    R = pf.base_rotation
+    ex0, ey0, ez = R @ pf.e_x, R @ pf.e_y, R @ pf.e_z
+    rel = c - pf.base_translation
+    theta1 = math.atan2(float(rel @ ey0), float(rel @ ex0))
+    ex = reach * (math.cos(theta1) * ex0 + math.sin(theta1) * ey0)
+    u = np.asarray(com, dtype=float) - c
+    return math.atan2(float(u @ ez), float(u @ ex)) - beta1
+
+
+@dataclass(frozen=True, eq=False)
+class Grasp:
+    """A grasp: a hand configuration holding an object.
+
+    Attributes:
+        hand: The hand.
+        obj: The object, with its centre of mass at the start.
+        q: Hand configuration [rad] (all joints, Pinocchio order).
+        fingers: Names of the fingers in contact.
+        contacts: Finger -> contact point, world frame [m] (FK of ``q``).
+        betas: Finger -> β at ``q`` [rad].
+    """
+
+    hand: Hand
+    obj: GraspedObject
+    q: np.ndarray
+    fingers: tuple[str, ...]
+    contacts: Mapping[str, np.ndarray]
+    betas: Mapping[str, float]
+
+    @property
+    def com(self) -> np.ndarray:
+        """The object's centre of mass at the start, world frame [m]."""
+        return self.obj.com
+
+
+def assemble_grasp(hand: Hand, obj: GraspedObject, q: np.ndarray, fingers: Sequence[str]) -> Grasp:
+    """The :class:`Grasp` of ``q`` [rad]: contacts and β from FK, no checks (callers check)."""
+    contacts = hand.contact_points(q)
+    return Grasp(
+        hand=hand,
+        obj=obj,
+        q=q,
+        fingers=tuple(fingers),
+        contacts=MappingProxyType({f: contacts[f] for f in fingers}),
+        betas=MappingProxyType({f: beta(hand, f, q, obj.com) for f in fingers}),
+    )
+
+
+def distinct_fingers(hand: Hand, fingers: Sequence[str] | None) -> tuple[str, ...]:
+    """The names of ``fingers`` (default: all of the hand's), each checked to appear once."""
+    names = tuple(hand.finger(f).name for f in (fingers if fingers is not None else [f.name for f in hand.fingers]))
+    twice = sorted({f for f in names if names.count(f) > 1})
+    if twice:
+        raise InvalidInput(
+            f"fingers: expected distinct fingers, got {', '.join(map(repr, twice))} more than once in {list(names)}"
+        )
+    return names
+
+
+def grasp_from_configuration(
+    hand: Hand,
+    obj: GraspedObject,
+    q: object,
+    fingers: Sequence[str] | None = None,
+    *,
+    contact_tolerance: float = 1e-6,
+) -> Grasp:
+    """The grasp of a user-given configuration ``q`` [rad] holding ``obj`` where ``obj.com`` is.
+
+    Each contact must lie on the object's surface to ``contact_tolerance`` [m].
+
+    Raises:
+        InvalidInput: a contact off the object's surface, a finger named twice, bad shapes.
+    """
+    names = distinct_fingers(hand, fingers)
+    qq = hand.check_q(q)
+    contacts = hand.contact_points(qq)
+    for f in names:
+        gap = float(obj.surface_distance(contacts[f]))
+        if abs(gap) > contact_tolerance:
+            raise InvalidInput(
+                f"finger {f!r}: contact is {1e3 * gap:+.3f} mm from the {obj.label}'s surface; expected "
+                f"within {1e3 * contact_tolerance:g} mm (move the object's com or the configuration)"
+            )
+    return assemble_grasp(hand, obj, qq, names)
