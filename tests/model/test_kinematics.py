@@ -305,12 +305,32 @@ def test_unsupported_joint_raises_naming_joint_and_type(jtype, axis, match):
     assert frame_chain(model, "base").steps == ()
 
 
-def test_mimic_joint_raises():
-    xml = _one_joint_urdf("revolute", extra='<mimic joint="bad_joint" multiplier="2" offset="0"/>')
+@pytest.mark.parametrize(
+    ("jtype", "axis", "multiplier", "offset"),
+    [("revolute", "1 0 0", 2.0, 0.0), ("revolute", "0.6 0 0.8", -0.7, 0.25), ("prismatic", "0 0 1", 1.5, -0.01)],
+)
+def test_mimic_joint_follows_its_leader_as_pinocchio_does(jtype, axis, multiplier, offset):
+    """A mimic joint reads its leader's coordinate: FK and Jacobian agree with Pinocchio's mimic model."""
+    xml = _one_joint_urdf(jtype, axis, extra=f'<mimic joint="bad_joint" multiplier="{multiplier}" offset="{offset}"/>')
+    xml = xml.replace('<joint name="ok_joint" type="revolute">', f'<joint name="ok_joint" type="{jtype}">')
+    xml = xml.replace('<axis xyz="0 1 0"/>', f'<axis xyz="{axis}"/>')
     model = pin.buildModelFromXML(xml, mimic=True)
-    match = r"joint 'ok_joint' .* type JointModelMimic: a mimic joint"
-    with pytest.raises(HandModelError, match=match):
-        frame_chain(model, "l2")
+    assert model.nq == 1
+    chain = frame_chain(model, "l2")
+    mimic = chain.joints[-1]
+    assert (mimic.joint_type, mimic.scaling, mimic.offset) == ("JointModelMimic", multiplier, offset)
+    assert chain.q_indices == (0,) and chain.v_indices == (0,)
+    qs = np.random.default_rng(3).uniform(-1, 1, size=(20, 1))
+    rot, pos = forward(chain, qs)
+    jac = frame_jacobian(chain, qs)
+    data = model.createData()
+    fid = model.getFrameId("l2")
+    for i, q in enumerate(qs):
+        pin.framesForwardKinematics(model, data, q)
+        assert np.allclose(rot[i], data.oMf[fid].rotation, atol=1e-14)
+        assert np.allclose(pos[i], data.oMf[fid].translation, atol=1e-14)
+        expected = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+        assert np.allclose(jac[i], np.reshape(expected, (3, -1)), atol=1e-13)
 
 
 def test_root_free_flyer_raises():

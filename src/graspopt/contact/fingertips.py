@@ -4,7 +4,8 @@ For each finger, at a configuration q (or a batch of them), in the world frame:
 
 - c: the contact point, origin of the finger's contact frame [m];
 - d: the distal direction, unit vector from the last finger joint to c (= tangent t1);
-- n: the pad normal ``a × d`` normalised, ``a`` the last joint's axis (see
+- n: the pad normal ``s a × d`` normalised, ``a`` the last joint's axis, ``s`` the finger's
+  ``closing_sign`` (see
   :meth:`graspopt.model.hand.Hand.pad_normal`), perpendicular to d, facing the object;
 - t2 = n × t1.
 
@@ -81,24 +82,23 @@ def _tip(hand: Hand, name: str) -> _FingerTip:
     if name not in cache:
         model = hand.model
         f = hand.finger(name)
-        j = f.joint_ids[-1]
+        j = f.distal_joint
+        jname = model.names[j]
         contact = model.frames[f.contact_frame_id]
         if contact.parentJoint != j:  # cannot happen for a discovered finger: the tip's joint is its last
-            raise UnsupportedFingerStructure(
-                f.name, f.joint_names[-1], f"does not carry the contact frame {f.contact_frame!r}"
-            )
+            raise UnsupportedFingerStructure(f.name, jname, f"does not carry the contact frame {f.contact_frame!r}")
         joint_frame = next(i for i, fr in enumerate(model.frames) if fr.parentJoint == j and fr.name == model.names[j])
         t = np.array(contact.placement.translation, dtype=float)
         length = float(np.linalg.norm(t))
         if length < _MIN_DISTAL_LENGTH:
-            raise UnsupportedFingerStructure(f.name, f.joint_names[-1], "coincides with the contact frame")
+            raise UnsupportedFingerStructure(f.name, jname, "coincides with the contact frame")
         d = t / length
-        n = np.cross(joint_axis(model, j), d)
+        n = f.closing_sign * np.cross(joint_axis(model, j), d)
         sin = float(np.linalg.norm(n))
         if sin < 1e-9:
             raise UnsupportedFingerStructure(
                 f.name,
-                f.joint_names[-1],
+                jname,
                 "turns about the distal link itself (its axis is parallel to joint -> contact), "
                 "so the pad normal a x d is undefined",
             )

@@ -20,11 +20,14 @@ fixed URDF joints into that placement. Consecutive fixed steps are composed into
 exact identities are dropped.
 
 Supported joints: revolute ``JointModelRX/RY/RZ`` and ``JointModelRevoluteUnaligned``,
-prismatic ``JointModelPX/PY/PZ`` and ``JointModelPrismaticUnaligned`` (all nq = nv = 1).
-Anything else on the chain (free-flyer, planar, spherical, translation, continuous
-``RUBX``/``RevoluteUnboundedUnaligned`` with its (cos, sin) coordinates, helical, universal,
-mimic, composite) raises :class:`~graspopt.errors.HandModelError` naming the joint and its
-type. Joints of the model that are not on the chain are not inspected.
+prismatic ``JointModelPX/PY/PZ`` and ``JointModelPrismaticUnaligned`` (all nq = nv = 1), and
+``JointModelMimic`` of one of them (a URDF ``<mimic>`` parsed with ``mimic=True``): its
+coordinate is ``scaling · q[idx_q] + offset``, ``idx_q`` (and ``idx_v``) being its leader's,
+so a chain can hold two steps on one coordinate. Anything else on the chain (free-flyer,
+planar, spherical, translation, continuous ``RUBX``/``RevoluteUnboundedUnaligned`` with its
+(cos, sin) coordinates, helical, universal, composite) raises
+:class:`~graspopt.errors.HandModelError` naming the joint and its type. Joints of the model
+that are not on the chain are not inspected.
 """
 
 from __future__ import annotations
@@ -36,7 +39,7 @@ import pinocchio as pin
 
 from ..errors import FrameNotFound, HandModelError, InvalidInput
 
-__all__ = ["FixedStep", "FrameChain", "JointStep", "frame_chain"]
+__all__ = ["FixedStep", "FrameChain", "JointStep", "frame_chain", "mimic_secondary"]
 
 #: Pinocchio joint types read by :func:`frame_chain`: shortname -> (kind, axis index or None).
 #: An axis index k means the axis is +e_k of the joint frame; None means "read it from the
@@ -64,7 +67,6 @@ _UNSUPPORTED_HINT: dict[str, str] = {
     "JointModelRUBZ": "a continuous joint (unbounded, nq = 2); use a 'revolute' joint with limits",
     "JointModelRevoluteUnboundedUnaligned": "a continuous joint (unbounded, nq = 2); use a "
     "'revolute' joint with limits",
-    "JointModelMimic": "a mimic joint; load the URDF with mimic=False or model the coupling outside the chain",
     "JointModelHX": "a helical joint; use a revolute and a prismatic joint",
     "JointModelHY": "a helical joint; use a revolute and a prismatic joint",
     "JointModelHZ": "a helical joint; use a revolute and a prismatic joint",
@@ -112,8 +114,12 @@ class JointStep:
         kind: ``"revolute"`` or ``"prismatic"``.
         axis: (3,) unit axis in the joint frame (read-only).
         axis_index: k if ``axis`` is exactly +e_k (the RX/RY/RZ, PX/PY/PZ types), else None.
-        idx_q: Index of the joint's coordinate in the configuration vector q.
+        idx_q: Index of the joint's coordinate in the configuration vector q (a mimic
+            joint: its leader's).
         idx_v: Index of the joint's velocity in the tangent vector v (columns of Jacobians).
+        scaling: The joint's value is ``scaling · q[idx_q] + offset`` (1 and 0 but for a
+            mimic joint) [-], [rad or m].
+        offset: See ``scaling``.
     """
 
     name: str
@@ -124,6 +130,8 @@ class JointStep:
     axis_index: int | None
     idx_q: int
     idx_v: int
+    scaling: float = 1.0
+    offset: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -152,13 +160,16 @@ class FrameChain:
 
     @property
     def q_indices(self) -> tuple[int, ...]:
-        """Indices into q of the chain's joints, world side first."""
-        return tuple(s.idx_q for s in self.joints)
+        """Indices into q of the chain's joints, world side first, each once.
+
+        A mimic joint reads its leader's index.
+        """
+        return tuple(dict.fromkeys(s.idx_q for s in self.joints))
 
     @property
     def v_indices(self) -> tuple[int, ...]:
-        """Indices into v (Jacobian columns) of the chain's joints, world side first."""
-        return tuple(s.idx_v for s in self.joints)
+        """Indices into v (Jacobian columns) of the chain's joints, world side first (each once)."""
+        return tuple(dict.fromkeys(s.idx_v for s in self.joints))
 
 
 def _frame_id(model: pin.Model, frame: str | int) -> int:
@@ -176,33 +187,75 @@ def _frame_id(model: pin.Model, frame: str | int) -> int:
     return fid
 
 
+def mimic_secondary(model: pin.Model, j: int) -> tuple[str, np.ndarray, float, float]:
+    """What a ``JointModelMimic`` moves: ``(kind, unit axis, scaling, offset)``.
+
+    Pinocchio's Python bindings do not expose the mimicking joint's own model, so its axis is
+    read from the motion subspace: ``S = scaling · S_secondary`` (angular part for a revolute
+    joint, linear part for a prismatic one).
+
+    Raises:
+        HandModelError: a zero multiplier (the joint is then fixed: lock it or make it fixed),
+            or a mimicked motion that is neither a pure rotation nor a pure translation.
+    """
+    jm = model.joints[j]
+    ext = jm.extract()
+    scaling, offset = float(ext.scaling), float(ext.offset)
+    name = model.names[j]
+    if not (np.isfinite(scaling) and np.isfinite(offset)) or scaling == 0.0:
+        raise HandModelError(
+            f"mimic joint {name!r} has multiplier {scaling} and offset {offset}; expected a finite, "
+            "non-zero multiplier (a zero multiplier fixes the joint: make it a 'fixed' joint)"
+        )
+    data = model.createData()
+    pin.forwardKinematics(model, data, pin.neutral(model))
+    motion = np.array(data.joints[j].S, dtype=float).reshape(6) / scaling
+    lin, ang = motion[:3], motion[3:]
+    if np.linalg.norm(lin) == 0.0 and np.linalg.norm(ang) > 0.0:
+        kind, axis = "revolute", ang
+    elif np.linalg.norm(ang) == 0.0 and np.linalg.norm(lin) > 0.0:
+        kind, axis = "prismatic", lin
+    else:
+        raise HandModelError(
+            f"mimic joint {name!r} moves by twist {motion.tolist()}; graspopt supports mimic "
+            "joints that are one revolute or one prismatic joint"
+        )
+    return kind, axis / np.linalg.norm(axis), scaling, offset
+
+
 def _joint_step(model: pin.Model, j: int, frame_name: str) -> JointStep:
     jm = model.joints[j]
     name = model.names[j]
     short = jm.shortname()
-    if short not in _SUPPORTED:
+    scaling, offset = 1.0, 0.0
+    if short == "JointModelMimic":
+        kind, axis, scaling, offset = mimic_secondary(model, j)
+        basis = np.flatnonzero(axis)
+        axis_index = int(basis[0]) if basis.size == 1 and axis[basis[0]] == 1.0 else None
+    elif short not in _SUPPORTED:
         hint = _UNSUPPORTED_HINT.get(short, "a joint type graspopt does not support")
         raise HandModelError(
             f"joint {name!r} on the chain to frame {frame_name!r} has type {short}: {hint}. "
             f"Supported: revolute (RX, RY, RZ, RevoluteUnaligned) and prismatic "
             f"(PX, PY, PZ, PrismaticUnaligned) joints"
         )
-    kind, axis_index = _SUPPORTED[short]
-    if axis_index is not None:
-        axis = np.zeros(3)
-        axis[axis_index] = 1.0
     else:
-        axis = np.array(jm.extract().axis, dtype=float).reshape(3)
-        norm = float(np.linalg.norm(axis))
-        if not np.isfinite(norm) or norm == 0.0:
-            raise HandModelError(
-                f"joint {name!r} ({short}) on the chain to frame {frame_name!r} has axis "
-                f"{axis.tolist()}, which has no direction; give it a non-zero <axis xyz>"
-            )
-        if abs(norm - 1.0) > _AXIS_NORM_TOL:
-            axis = axis / norm
-    if jm.nq != 1 or jm.nv != 1:  # cannot happen for the supported types; guards new versions
-        raise HandModelError(f"joint {name!r} ({short}) has nq={jm.nq}, nv={jm.nv}; expected 1, 1")
+        kind, axis_index = _SUPPORTED[short]
+        if axis_index is not None:
+            axis = np.zeros(3)
+            axis[axis_index] = 1.0
+        else:
+            axis = np.array(jm.extract().axis, dtype=float).reshape(3)
+            norm = float(np.linalg.norm(axis))
+            if not np.isfinite(norm) or norm == 0.0:
+                raise HandModelError(
+                    f"joint {name!r} ({short}) on the chain to frame {frame_name!r} has axis "
+                    f"{axis.tolist()}, which has no direction; give it a non-zero <axis xyz>"
+                )
+            if abs(norm - 1.0) > _AXIS_NORM_TOL:
+                axis = axis / norm
+        if jm.nq != 1 or jm.nv != 1:  # cannot happen for the supported types; guards new versions
+            raise HandModelError(f"joint {name!r} ({short}) has nq={jm.nq}, nv={jm.nv}; expected 1, 1")
     return JointStep(
         name=name,
         joint_id=j,
@@ -212,6 +265,8 @@ def _joint_step(model: pin.Model, j: int, frame_name: str) -> JointStep:
         axis_index=axis_index,
         idx_q=int(jm.idx_q),
         idx_v=int(jm.idx_v),
+        scaling=scaling,
+        offset=offset,
     )
 
 

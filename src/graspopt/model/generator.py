@@ -61,6 +61,26 @@ class HandParameters:
         limits: ``(lower, upper)`` of joints 1..4 [rad].
         effort: Joint effort limit written to the URDF [N m].
         velocity: Joint velocity limit written to the URDF [rad/s].
+
+    Variants for testing the loading of real hands (the defaults write the prototype's
+    URDF byte for byte):
+
+    Attributes:
+        wrist: Put the palm on a revolute ``wrist`` joint (about x, ±90°) under a root link
+            ``base``: every finger then sits on a moving base (load with ``lock=["wrist"]``).
+        mimic_distal: If set, joint 4 of every finger mimics joint 3 with this multiplier
+            (``<mimic>``, offset 0): the fingers have 3 independent joints.
+        finger_joints: 4 (the paper's), or 3: joint 1 (the yaw) is written as a fixed joint.
+        thumb: Finger A faces the other fingers, which stand side by side along y, spaced by
+            ``finger_spacing``, on the opposite side of the palm (a thumb opposing them).
+        finger_spacing: Distance between neighbouring opposed fingers with ``thumb`` [m].
+        tip_on_joint: Write no ``<finger>_contact`` link: the fingertip pad belongs to link 4,
+            whose frame sits on joint 4 (load with ``tips={f: (f"{f}_link4", (0, 0, l4))}``).
+        angle_decimals: If set, joints 2–4 are written in frames turned by ±π/2 about z,
+            cut to this many decimals (``1.5707`` for π/2), their axes alternating x and
+            y: the flexion axes are then parallel only to within the rounding (~1e-4 rad).
+        mirrored: Write the flexion axes (joints 2–4) as ``0 -1 0`` and negate their limits:
+            the same hand in the opposite sign convention.
     """
 
     name: str = "two_finger_hand"
@@ -83,6 +103,14 @@ class HandParameters:
     )
     effort: float = 1.5
     velocity: float = 6.0
+    wrist: bool = False
+    mimic_distal: float | None = None
+    finger_joints: int = 4
+    thumb: bool = False
+    finger_spacing: float = 0.035
+    tip_on_joint: bool = False
+    angle_decimals: int | None = None
+    mirrored: bool = False
 
     def __post_init__(self) -> None:
         if not (isinstance(self.n_fingers, int) and self.n_fingers >= 2):
@@ -98,6 +126,16 @@ class HandParameters:
         for i, (lo, hi) in enumerate(self.limits, start=1):
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
                 raise InvalidInput(f"limits of joint {i}: expected finite lower < upper, got ({lo}, {hi})")
+        if self.finger_joints not in (3, 4):
+            raise InvalidInput(f"finger_joints: expected 3 or 4, got {self.finger_joints!r}")
+        if self.mimic_distal is not None and not (math.isfinite(self.mimic_distal) and self.mimic_distal != 0):
+            raise InvalidInput(
+                f"mimic_distal: expected a finite non-zero multiplier or None, got {self.mimic_distal!r}"
+            )
+        if self.angle_decimals is not None and not (isinstance(self.angle_decimals, int) and self.angle_decimals >= 1):
+            raise InvalidInput(f"angle_decimals: expected an integer >= 1 or None, got {self.angle_decimals!r}")
+        if not (math.isfinite(self.finger_spacing) and self.finger_spacing > 0):
+            raise InvalidInput(f"finger_spacing: expected a finite value > 0, got {self.finger_spacing!r}")
 
     def with_(self, **changes: object) -> HandParameters:
         """Return a copy with some parameters changed (validated again)."""
@@ -133,11 +171,11 @@ def finger_names(n_fingers: int) -> list[str]:
     return list(string.ascii_uppercase[:n_fingers])
 
 
-def _origin(xyz: tuple[float, float, float], yaw: float = 0.0) -> np.ndarray:
+def _origin(xyz: tuple[float, float, float], yaw: float = 0.0, exact: bool = False) -> np.ndarray:
     c, s = math.cos(yaw), math.sin(yaw)
-    # Rounded so the file does not carry 1e-17 noise from cos(pi).
     T = np.array([[c, -s, 0, xyz[0]], [s, c, 0, xyz[1]], [0, 0, 1, xyz[2]], [0, 0, 0, 1]])
-    return np.round(T, 12) + 0.0
+    # Rounded so the file does not carry 1e-17 noise from cos(pi); ``exact`` keeps the yaw as given.
+    return T + 0.0 if exact else np.round(T, 12) + 0.0
 
 
 def _cylinder_link(name: str, length: float, p: HandParameters, rgba: tuple[float, ...]) -> yourdfpy.Link:
@@ -157,13 +195,16 @@ def _cylinder_link(name: str, length: float, p: HandParameters, rgba: tuple[floa
     )
 
 
-def _fingertip_link(name: str, p: HandParameters) -> yourdfpy.Link:
-    """The soft fingertip pad: a sphere of ``fingertip_radius`` behind the contact point."""
+def _fingertip_link(name: str, p: HandParameters, at: float = 0.0) -> yourdfpy.Link:
+    """The soft fingertip pad: a sphere of ``fingertip_radius`` behind the contact point.
+
+    ``at``: height of the contact point along the link's z [m] (0: the link's origin).
+    """
     r = p.fingertip_radius
     mass = p.density * 4.0 / 3.0 * math.pi * r**3
     i = 2.0 / 5.0 * mass * r * r
     # The pad surface passes through the contact point; its centre lies r behind it.
-    centre = _origin((-r, 0.0, 0.0))
+    centre = _origin((-r, 0.0, at))
     geometry = yourdfpy.Geometry(sphere=yourdfpy.Sphere(radius=r))
     material = yourdfpy.Material(name=f"{name}_color", color=yourdfpy.Color(rgba=np.array((0.2, 0.6, 0.9, 1.0))))
     return yourdfpy.Link(
@@ -207,44 +248,113 @@ def _robot(p: HandParameters) -> yourdfpy.Robot:
     )
     links = [palm]
     joints = []
+    if p.wrist:
+        links.insert(0, yourdfpy.Link(name="base"))
+        joints.append(
+            yourdfpy.Joint(
+                name="wrist",
+                type="revolute",
+                parent="base",
+                child="palm",
+                origin=_origin((0.0, 0.0, 0.0)),
+                axis=np.array([1.0, 0.0, 0.0]),
+                limit=yourdfpy.Limit(effort=p.effort, velocity=p.velocity, lower=-math.pi / 2, upper=math.pi / 2),
+            )
+        )
     grey = (0.8, 0.8, 0.8, 1.0)
     lengths = (p.l1, p.l2, p.l3, p.l4)
-    for k, f in enumerate(finger_names(p.n_fingers)):
+    names = finger_names(p.n_fingers)
+    for k, f in enumerate(names):
         a = math.pi + 2.0 * math.pi * k / p.n_fingers
         base_xyz = (p.base_radius * math.cos(a), p.base_radius * math.sin(a), 0.0)
         yaw = math.remainder(a + math.pi, 2.0 * math.pi)
+        if p.thumb:  # A at -x facing +x; the others side by side at +x facing -x
+            a = math.pi if k == 0 else 0.0
+            side = 0.0 if k == 0 else (k - 1 - (len(names) - 2) / 2.0) * p.finger_spacing
+            base_xyz = (p.base_radius * math.cos(a), side, 0.0)
+            yaw = 0.0 if k == 0 else math.pi
         parent = "palm"
         origins = [_origin(base_xyz, yaw)] + [_origin((0.0, 0.0, length)) for length in lengths[:3]]
+        axes = [np.array([0.0, 0.0, 1.0])] + [np.array([0.0, 1.0, 0.0])] * 3
+        if p.angle_decimals is not None:  # frames turned by ±round(π/2), axes x, y, x
+            turn = math.floor(math.pi / 2.0 * 10**p.angle_decimals) / 10**p.angle_decimals  # 1.5707
+            for j in (1, 2, 3):
+                origins[j] = _origin((0.0, 0.0, lengths[j - 1]), turn if j % 2 else -turn, exact=True)
+                axes[j] = np.array([1.0, 0.0, 0.0]) if j % 2 else np.array([0.0, 1.0, 0.0])
         for j in range(4):
             link = f"{f}_link{j + 1}"
+            last = j == 3 and p.tip_on_joint
             links.append(_cylinder_link(link, max(lengths[j], 1e-3), p, grey))
+            if last:  # the pad on link 4 itself: its frame sits on joint 4
+                pad = _fingertip_link(link, p, at=p.l4)
+                links[-1] = yourdfpy.Link(
+                    name=link,
+                    inertial=links[-1].inertial,
+                    visuals=links[-1].visuals + pad.visuals,
+                    collisions=links[-1].collisions + pad.collisions,
+                )
             lo, hi = p.limits[j]
+            axis = axes[j]
+            if p.mirrored and j > 0:
+                axis, lo, hi = -axis, -hi, -lo
+            mimic = None
+            if j == 3 and p.mimic_distal is not None:
+                mimic = yourdfpy.Mimic(joint=f"{f}_joint3", multiplier=p.mimic_distal, offset=0.0)
+            fixed = j == 0 and p.finger_joints == 3
             joints.append(
                 yourdfpy.Joint(
                     name=f"{f}_joint{j + 1}",
-                    type="revolute",
+                    type="fixed" if fixed else "revolute",
                     parent=parent,
                     child=link,
                     origin=origins[j],
-                    axis=np.array([0.0, 0.0, 1.0]) if j == 0 else np.array([0.0, 1.0, 0.0]),
-                    limit=yourdfpy.Limit(effort=p.effort, velocity=p.velocity, lower=lo, upper=hi),
+                    axis=None if fixed else axis,
+                    limit=None if fixed else yourdfpy.Limit(effort=p.effort, velocity=p.velocity, lower=lo, upper=hi),
+                    mimic=mimic,
                 )
             )
             parent = link
+        if p.tip_on_joint:
+            continue
         contact = f"{f}_contact"
         links.append(_fingertip_link(contact, p))
+        back = 0.0
+        if p.angle_decimals is not None:
+            back = -math.floor(math.pi / 2.0 * 10**p.angle_decimals) / 10**p.angle_decimals
         joints.append(
             yourdfpy.Joint(
-                name=f"{f}_contact_joint", type="fixed", parent=parent, child=contact, origin=_origin((0.0, 0.0, p.l4))
+                name=f"{f}_contact_joint",
+                type="fixed",
+                parent=parent,
+                child=contact,
+                origin=_origin((0.0, 0.0, p.l4), back, exact=p.angle_decimals is not None),
             )
         )
     return yourdfpy.Robot(name=p.name, links=links, joints=joints)
 
 
+def _mimic_joints(robot: yourdfpy.Robot) -> list[yourdfpy.Joint]:
+    """The joints of ``robot`` that carry a ``<mimic>``."""
+    return [joint for joint in robot.joints if joint.mimic is not None]
+
+
 def hand_urdf(params: HandParameters = PROTOTYPE) -> str:
     """The URDF text of the hand described by ``params``."""
     urdf = yourdfpy.URDF(robot=_robot(params), build_scene_graph=False, load_meshes=False)
-    text = etree.tostring(urdf.write_xml(), pretty_print=True, xml_declaration=True, encoding="utf-8")
+    root = urdf.write_xml()
+    if params.mimic_distal is not None:  # yourdfpy 0.0.5x parses <mimic> but does not write it
+        for joint in _mimic_joints(urdf.robot):
+            element = root.find(f"joint[@name='{joint.name}']")
+            etree.SubElement(
+                element,
+                "mimic",
+                attrib={
+                    "joint": joint.mimic.joint,
+                    "multiplier": repr(float(joint.mimic.multiplier)),
+                    "offset": repr(float(joint.mimic.offset)),
+                },
+            )
+    text = etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="utf-8")
     return text.decode("utf-8")
 
 

@@ -8,13 +8,18 @@ Fingers are found from the kinematic tree: each leaf link (a link with no child)
 least one actuated joint is a fingertip, its frame is the finger's contact frame, and the
 finger's joints are the joints that support it and no other fingertip. Third-party hands can
 name their tip links explicitly; the Allegro hands from example-robot-data come with names.
+
+A URDF is loaded as it is written (:func:`load_hand`): checked and bounded in size first
+(:mod:`graspopt.model.urdf_checks`), ``<mimic>`` joints following their leader (``q`` holds the
+independent joints only), joints named in ``lock`` fixed (:mod:`graspopt.model.locking`), tips
+given as a link plus an offset, and the fingertip radius read from the tip's collision
+geometry (:mod:`graspopt.model.tips`).
 """
 
 from __future__ import annotations
 
 import math
 import os
-import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -26,7 +31,10 @@ import pinocchio as pin
 
 from ..errors import FrameNotFound, HandModelError, InvalidInput, UnsupportedFingerStructure
 from .generator import PROTOTYPE_URDF, HandParameters, hand_urdf
+from .locking import LockSpec, lock_values, narrow_mimic_limits, reduce_model
 from .structure import PaperFinger, analyse_paper_finger, joint_axis
+from .tips import DEFAULT_TIP_RADIUS, TipSpec, frame_by_name, resolve_tips, tip_radius
+from .urdf_checks import UrdfFacts, check_urdf_size, read_urdf
 
 __all__ = ["BUILTIN_HANDS", "Finger", "Hand", "load_hand"]
 
@@ -62,6 +70,14 @@ class Finger:
         q_indices: Their indices into the hand configuration ``q``.
         contact_frame: Name of the contact frame (the clearance-sphere centre).
         contact_frame_id: Its Pinocchio frame id.
+        tip_radius: Fingertip radius R [m] (for the Hertz clearance radius): the tip link's
+            collision sphere, capsule or cylinder, else :data:`~graspopt.model.tips.DEFAULT_TIP_RADIUS`.
+        tip_radius_source: Where ``tip_radius`` comes from, in words.
+        mimic_joint_names: The finger's mimic joints (no coordinate of their own), palm outwards.
+        distal_joint_id: The joint that carries the contact frame (the last moving joint,
+            mimic or not); ``-1`` means ``joint_ids[-1]``.
+        closing_sign: +1 if the finger closes (flexes towards its pad) by turning positively
+            about the distal joint's axis as written, −1 if negatively (a mirrored URDF).
     """
 
     name: str
@@ -70,6 +86,16 @@ class Finger:
     q_indices: tuple[int, ...]
     contact_frame: str
     contact_frame_id: int
+    tip_radius: float = DEFAULT_TIP_RADIUS
+    tip_radius_source: str = "default"
+    mimic_joint_names: tuple[str, ...] = ()
+    distal_joint_id: int = -1
+    closing_sign: int = 1
+
+    @property
+    def distal_joint(self) -> int:
+        """Pinocchio id of the joint that carries the contact frame."""
+        return self.joint_ids[-1] if self.distal_joint_id < 0 else self.distal_joint_id
 
 
 class Hand:
@@ -84,9 +110,17 @@ class Hand:
         fingers: The fingers, in the order of their contact frames in the model.
     """
 
-    def __init__(self, model: pin.Model, fingers: Sequence[Finger], urdf: Path | None = None) -> None:
+    def __init__(
+        self,
+        model: pin.Model,
+        fingers: Sequence[Finger],
+        urdf: Path | None = None,
+        locked: Mapping[str, float] | None = None,
+    ) -> None:
         self.model = model
         self.urdf = urdf
+        #: Joints fixed at load (``lock``), name -> value [rad or m]; they are not in ``q``.
+        self.locked: dict[str, float] = dict(locked or {})
         self.fingers: tuple[Finger, ...] = tuple(fingers)
         self._data = model.createData()
         self._by_name = {f.name: f for f in self.fingers}
@@ -109,7 +143,11 @@ class Hand:
 
     @property
     def lower(self) -> np.ndarray:
-        """Lower joint limits, in the order of ``q`` [rad]."""
+        """Lower joint limits, in the order of ``q`` [rad].
+
+        A leader of mimic joints has its URDF range narrowed to where its followers stay
+        inside theirs (:mod:`graspopt.model.locking`).
+        """
         return np.array(self.model.lowerPositionLimit)
 
     @property
@@ -191,10 +229,9 @@ class Hand:
 
     def frame_placement(self, frame: str, q: object) -> pin.SE3:
         """Placement of a frame in the world frame at ``q`` (a copy)."""
-        if not self.model.existFrame(frame):
-            raise FrameNotFound("frame", frame, [f.name for f in self.model.frames])
+        fid = frame_by_name(self.model, frame)
         data = self._fk(self.check_q(q))
-        return pin.SE3(data.oMf[self.model.getFrameId(frame)])
+        return pin.SE3(data.oMf[fid])
 
     def contact_points(self, q: object) -> dict[str, np.ndarray]:
         """Contact points (clearance-sphere centres) of every finger in the world frame [m].
@@ -237,11 +274,11 @@ class Hand:
         """Unit direction of the distal link (last joint -> contact point), world frame."""
         f = self.finger(finger)
         data = self._fk(self.check_q(q))
-        d = data.oMf[f.contact_frame_id].translation - data.oMi[f.joint_ids[-1]].translation
+        d = data.oMf[f.contact_frame_id].translation - data.oMi[f.distal_joint].translation
         n = float(np.linalg.norm(d))
         if n < 1e-9:
             raise UnsupportedFingerStructure(
-                f.name, f.joint_names[-1], "coincides with the contact frame (zero-length distal link)"
+                f.name, self.model.names[f.distal_joint], "coincides with the contact frame (zero-length distal link)"
             )
         return d / n
 
@@ -259,14 +296,16 @@ class Hand:
         """Unit pad normal of the fingertip in the world frame.
 
         Perpendicular to the distal link, in the plane the last joint moves it in, on the side
-        the last joint flexes towards: ``n = a × d`` with ``a`` the last joint's axis and ``d``
-        the distal direction. On a paper-structured finger this is ``sin ω e_x − cos ω e_z``,
-        the finger's front, which faces the grasped object.
+        the finger closes towards: ``n = s a × d`` with ``a`` the axis of the joint carrying the
+        contact frame, ``d`` the distal direction and ``s`` the finger's ``closing_sign`` (read
+        from its flexion joints' limits, so a mirrored URDF gives the same pad). On a
+        paper-structured finger with ``s = +1`` this is ``sin ω e_x − cos ω e_z``, the
+        finger's front, which faces the grasped object.
         """
         f = self.finger(finger)
         data = self._fk(self.check_q(q))
-        j = f.joint_ids[-1]
-        a = data.oMi[j].rotation @ joint_axis(self.model, j)
+        j = f.distal_joint
+        a = f.closing_sign * (data.oMi[j].rotation @ joint_axis(self.model, j))
         n = np.cross(a, self.distal_direction(f, q))
         return n / np.linalg.norm(n)
 
@@ -275,117 +314,201 @@ class Hand:
         return f"Hand({src!r}, fingers={[f.name for f in self.fingers]}, nq={self.nq})"
 
 
-def _discover_fingers(model: pin.Model, tips: Mapping[str, str] | Sequence[str] | None) -> list[Finger]:
+#: Largest angle between two joint axes still counted as one flexion direction when the
+#: closing side is read from the limits [rad] (3 deg: a finger's flexion axes are parallel up
+#: to the URDF's rounding; its yaw and abduction axes stand at tens of degrees).
+_FLEXION_ANGLE = math.radians(3.0)
+
+
+def _closing_sign(model: pin.Model, joints: Sequence[int], distal: int) -> int:
+    """+1 if the finger flexes by positive turns about the distal joint's axis, −1 if negative.
+
+    Sums, over the finger's revolute joints parallel to the distal joint's axis, the middle
+    of each joint's range times the sign of its axis along the distal one: a finger's range
+    reaches further towards closing than opening. Ranges symmetric about 0 say nothing, and
+    give +1 (the URDF's own sign).
+    """
+    data = model.createData()
+    pin.forwardKinematics(model, data, pin.neutral(model))
+    if model.joints[distal].shortname().startswith("JointModelP"):
+        return 1
+    try:
+        a_last = data.oMi[distal].rotation @ joint_axis(model, distal)
+    except HandModelError:
+        return 1
+    total = 0.0
+    for j in joints:
+        jm = model.joints[j]
+        short = jm.shortname()
+        if short.startswith("JointModelP") or short.startswith("JointModelRUB"):
+            continue
+        try:
+            cos = float(a_last @ (data.oMi[j].rotation @ joint_axis(model, j)))
+        except HandModelError:
+            continue
+        if abs(cos) < math.cos(_FLEXION_ANGLE):
+            continue
+        i = jm.idx_q
+        mid = 0.5 * float(model.lowerPositionLimit[i] + model.upperPositionLimit[i])
+        if short == "JointModelMimic":
+            ext = jm.extract()
+            mid = float(ext.scaling) * mid + float(ext.offset)
+        total += mid if cos > 0 else -mid
+    return -1 if total < -1e-12 else 1
+
+
+def _leaf_tips(model: pin.Model, facts: UrdfFacts | None) -> dict[str, int]:
+    """Finger name -> frame id of each leaf link (no child joint in the URDF) carried by a joint."""
     frames = model.frames
-    if tips is None:
+    if facts is None:
         has_child = {fr.parentFrame for fr in frames}
-        leaf = [
-            i
-            for i, fr in enumerate(frames)
-            if fr.type == pin.FrameType.BODY and i not in has_child and fr.parentJoint != 0
-        ]
-        # A generated hand's tips are "<finger>_contact"; other leaf links keep their name.
-        named = {frames[i].name.removesuffix("_contact") or frames[i].name: frames[i].name for i in leaf}
-    elif isinstance(tips, Mapping):
-        named = dict(tips)
+        leaves = [fr.name for i, fr in enumerate(frames) if fr.type == pin.FrameType.BODY and i not in has_child]
     else:
-        named = {t: t for t in tips}
-    if not named:
-        raise HandModelError("the URDF has no fingertip: no leaf link is carried by a joint")
-    ids = {}
-    for fname, frame in named.items():
-        if not model.existFrame(frame):
-            raise FrameNotFound("tip frame", frame, [fr.name for fr in frames])
-        ids[fname] = model.getFrameId(frame)
-    supports = {k: [j for j in model.supports[frames[i].parentJoint] if j != 0] for k, i in ids.items()}
+        leaves = list(facts.leaf_links)
+    ids = [frame_by_name(model, name, "link") for name in leaves if model.existFrame(name)]
+    leaf = [i for i in ids if frames[i].parentJoint != 0]
+    # A generated hand's tips are "<finger>_contact"; other leaf links keep their name.
+    return {frames[i].name.removesuffix("_contact") or frames[i].name: i for i in leaf}
+
+
+def _discover_fingers(
+    model: pin.Model,
+    tips: Mapping[str, TipSpec] | Sequence[TipSpec] | None,
+    facts: UrdfFacts | None = None,
+) -> list[Finger]:
+    frames = model.frames
+    ids = _leaf_tips(model, facts) if tips is None else resolve_tips(model, tips)
+    if not ids:
+        raise HandModelError(
+            "the URDF has no fingertip: no leaf link is carried by a moving joint (are all joints locked?); "
+            "name the tips with tips=[...]"
+        )
+    chains = {k: [j for j in model.supports[frames[i].parentJoint] if j != 0] for k, i in ids.items()}
+    if tips is None:  # leaf links hanging on another tip's joints (covers, sensors) are no fingertips
+        inner = sorted(k for k in chains if any(o != k and set(chains[k]) <= set(chains[o]) for o in chains))
+        if inner:
+            outer = [frames[ids[k]].name for k in chains if k not in inner]
+            raise HandModelError(
+                f"the leaf links {', '.join(repr(frames[ids[k]].name) for k in inner)} hang on the joints of other "
+                f"fingertips, so graspopt cannot tell the fingertips from them; name the fingertips: tips={outer!r}"
+            )
     fingers = []
     for fname, fid in ids.items():
-        others = {j for k, s in supports.items() if k != fname for j in s}
-        joints = tuple(j for j in supports[fname] if j not in others)
-        if not joints:
-            raise HandModelError(f"finger {fname!r}: its tip {frames[fid].name!r} has no joint of its own")
-        for j in joints:
-            if model.joints[j].nq != 1:
-                raise HandModelError(
-                    f"finger {fname!r}: joint {model.names[j]!r} is a {model.joints[j].shortname()}; "
-                    "finger joints must have one coordinate (revolute or prismatic)"
+        tip = frames[fid].name
+        others = {j: k for k, s in chains.items() if k != fname for j in s}
+        own = [j for j in chains[fname] if j not in others]
+        multi = [j for j in chains[fname] if model.joints[j].nq > 1 or model.joints[j].nq != model.joints[j].nv]
+        if multi:
+            j = multi[0]
+            raise HandModelError(
+                f"finger {fname!r}: joint {model.names[j]!r} under its tip {tip!r} is a {model.joints[j].shortname()} "
+                f"of {model.joints[j].nq} coordinates (a floating or moving base); graspopt needs one-coordinate "
+                f"joints on a fixed palm: lock it, lock=[{model.names[j]!r}] (fixed at its neutral placement), "
+                "or remove it"
+            )
+        if not own:
+            raise HandModelError(
+                f"finger {fname!r}: its tip {tip!r} has no joint of its own (it moves only with the joints of "
+                f"{', '.join(sorted({others[j] for j in chains[fname]})) or 'no finger'}); name the fingertips "
+                "with tips=[...], or lock the shared joints with lock=[...]"
+            )
+        shared = [model.names[j] for j in chains[fname] if j in others]
+        if shared:
+            with_ = sorted({others[model.getJointId(n)] for n in shared})
+            raise HandModelError(
+                f"finger {fname!r} sits on the moving joint(s) {', '.join(map(repr, shared))}, shared with "
+                f"{', '.join(map(repr, with_))} (a wrist or an arm); graspopt needs each finger on a fixed palm: "
+                f"lock them, lock={{{', '.join(f'{n!r}: 0.0' for n in shared)}}} (CLI: "
+                f"{' '.join(f'--lock {n}=0' for n in shared)})"
+            )
+        distal = int(frames[fid].parentJoint)
+        if float(np.linalg.norm(frames[fid].placement.translation)) < 1e-9:
+            raise HandModelError(
+                f"finger {fname!r}: its tip frame {tip!r} sits on joint {model.names[distal]!r} (0 mm from its "
+                f"axis), which gives no fingertip direction; give the contact point as the link plus an offset in "
+                f"its frame [m], tips={{{fname!r}: ({tip!r}, (x, y, z))}}"
+            )
+        independent = tuple(j for j in own if model.joints[j].nq == 1)
+        mimic = tuple(j for j in own if model.joints[j].shortname() == "JointModelMimic")
+        mine = {int(model.joints[j].idx_q) for j in independent}
+        for j in mimic:
+            if int(model.joints[j].idx_q) not in mine:
+                leader = next(
+                    k
+                    for k in range(1, model.njoints)
+                    if model.joints[k].nq == 1 and model.joints[k].idx_q == model.joints[j].idx_q
                 )
+                raise HandModelError(
+                    f"finger {fname!r}: its mimic joint {model.names[j]!r} follows {model.names[leader]!r} of "
+                    f"another finger; lock {model.names[leader]!r} (lock=[{model.names[leader]!r}]) or name other tips"
+                )
+        if not independent:
+            raise HandModelError(
+                f"finger {fname!r}: its tip {tip!r} is moved by mimic joints only; name the fingertips with tips=[...]"
+            )
+        radius, source = tip_radius(model, fid, facts.primitives if facts else {})
         fingers.append(
             Finger(
                 name=fname,
-                joint_names=tuple(model.names[j] for j in joints),
-                joint_ids=joints,
-                q_indices=tuple(int(model.joints[j].idx_q) for j in joints),
-                contact_frame=frames[fid].name,
+                joint_names=tuple(model.names[j] for j in independent),
+                joint_ids=independent,
+                q_indices=tuple(int(model.joints[j].idx_q) for j in independent),
+                contact_frame=tip,
                 contact_frame_id=int(fid),
+                tip_radius=radius,
+                tip_radius_source=source,
+                mimic_joint_names=tuple(model.names[j] for j in mimic),
+                distal_joint_id=distal,
+                closing_sign=_closing_sign(model, own, distal),
             )
         )
     fingers.sort(key=lambda f: f.contact_frame_id)
     return fingers
 
 
-def _check_urdf_text(xml: str, where: str) -> None:
-    """Name what is wrong in the malformed URDFs Pinocchio only calls "not a valid URDF model"."""
+def _build_model(xml: str, where: str) -> tuple[pin.Model, UrdfFacts]:
+    facts = read_urdf(xml, where)
     try:
-        root = ET.fromstring(xml)
-    except ET.ParseError as exc:
-        raise HandModelError(f"{where}: not well-formed XML: {exc}") from None
-    if root.tag != "robot":
-        raise HandModelError(f"{where}: expected a <robot> root element, got <{root.tag}>")
-    links = {link.get("name", "") for link in root.findall("link")}
-    for joint in root.findall("joint"):
-        name = joint.get("name", "")
-        for role in ("parent", "child"):
-            element = joint.find(role)
-            link = "" if element is None else element.get("link", "")
-            if link not in links:
-                raise FrameNotFound(f"{where}: joint {name!r}: {role} link", link, links)
-        kind = joint.get("type", "")
-        if kind in ("revolute", "prismatic") and joint.find("limit") is None:
-            raise HandModelError(
-                f"{where}: joint {name!r} is {kind} but has no <limit> (lower, upper, effort, velocity)"
-            )
-    children = {child.get("link", "") for child in root.findall("joint/child")}
-    roots = sorted(links - children)
-    if len(roots) > 1:
-        raise HandModelError(
-            f"{where}: links {', '.join(map(repr, roots))} have no parent joint; "
-            "a URDF has exactly one root link (is a joint missing?)"
-        )
-
-
-def _build_model(xml: str, where: str) -> pin.Model:
-    _check_urdf_text(xml, where)
-    try:
-        model = pin.buildModelFromXML(xml)
+        model = pin.buildModelFromXML(xml, mimic=True)
     except (RuntimeError, ValueError) as exc:
         raise HandModelError(f"{where}: Pinocchio cannot parse the URDF: {exc}") from exc
     for j in range(1, model.njoints):
         lo, hi = model.lowerPositionLimit[model.joints[j].idx_q], model.upperPositionLimit[model.joints[j].idx_q]
         if model.joints[j].nq == 1 and not (np.isfinite(lo) and np.isfinite(hi) and lo <= hi):
             raise HandModelError(f"{where}: joint {model.names[j]!r} has no finite limits ({lo}, {hi})")
-    return model
+    return model, facts
 
 
 def load_hand(
     source: str | os.PathLike[str] | HandParameters = "prototype",
     *,
-    tips: Mapping[str, str] | Sequence[str] | None = None,
+    tips: Mapping[str, TipSpec] | Sequence[TipSpec] | None = None,
+    lock: LockSpec | None = None,
 ) -> Hand:
-    """Load a hand.
+    """Load a hand, as its URDF is written.
 
     Args:
         source: ``"prototype"`` (the paper's two-finger hand shipped with graspopt),
             ``"allegro-right"`` / ``"allegro-left"`` (from example-robot-data), a path to a
             URDF file, URDF text (a string starting with ``<``), or the
             :class:`~graspopt.model.generator.HandParameters` of a generated hand.
-        tips: The fingertip (contact) frames: a list of frame names, or finger name -> frame
-            name. By default every leaf link carried by a joint is a fingertip, named after its
-            link (built-in hands come with finger names).
+        tips: The fingertip (contact) frames: a list, or finger name -> tip, each tip a frame
+            name or ``(link, (x, y, z))``, a link plus an offset in its frame [m] (for a tip
+            link that sits on the last joint). By default every leaf link carried by a joint
+            is a fingertip, named after its link (built-in hands come with finger names).
+        lock: Joints to fix: names (fixed at 0) or name -> value [rad, m for prismatic], e.g.
+            a wrist; they leave ``q``. Mimic joints follow their leader, and a locked leader
+            takes them along. See :mod:`graspopt.model.locking`.
 
     Raises:
-        HandModelError: the URDF cannot be read or parsed, or has no usable finger.
-        FrameNotFound: a named tip frame, or a link a joint refers to, does not exist.
+        HandModelError: the URDF cannot be read or parsed, is over the size limits of
+            :mod:`graspopt.model.urdf_checks`, is malformed (named), or has no usable finger:
+            a finger on a moving or floating base, or with no joint of its own, or a tip on
+            a joint; the message names the fix (``tips=``, ``lock=``).
+        FrameNotFound: a named tip frame or locked joint, or a link a joint refers to, does
+            not exist.
+        InvalidInput: a malformed ``tips`` or ``lock``, or a lock value outside the joint's
+            limits.
     """
     urdf: Path | None
     if isinstance(source, HandParameters):
@@ -404,10 +527,14 @@ def load_hand(
                 raise HandModelError(
                     f"no URDF file at {urdf}; give a path to a .urdf file or one of: {', '.join(BUILTIN_HANDS)}"
                 )
+        where = str(urdf)
         try:
+            check_urdf_size(urdf.stat().st_size, where)
             xml = urdf.read_text()
         except (OSError, UnicodeDecodeError) as exc:
             raise HandModelError(f"{urdf}: cannot read the URDF: {exc}") from exc
-        where = str(urdf)
-    model = _build_model(xml, where)
-    return Hand(model, _discover_fingers(model, tips), urdf)
+    model, facts = _build_model(xml, where)
+    narrow_mimic_limits(model, facts.mimics, facts.joint_limits, where)
+    model = reduce_model(model, lock, facts.mimics)
+    locked = lock_values(lock) if lock is not None else {}
+    return Hand(model, _discover_fingers(model, tips, facts), urdf, locked)

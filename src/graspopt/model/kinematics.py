@@ -170,6 +170,8 @@ def walk(
                 rot = [[_lincomb(row, cols[k]) for k in range(3)] for row in rot]
             continue
         qi = np.ascontiguousarray(q[:, step.idx_q])
+        if step.scaling != 1.0 or step.offset != 0.0:  # a mimic joint follows its leader
+            qi = step.scaling * qi + step.offset
         signed = _signed_axis(step.axis)
         if signed is not None:
             k, sign = signed
@@ -230,7 +232,8 @@ def frame_jacobian(chain: FrameChain, q: object) -> np.ndarray:
     """Positional Jacobian of the chain's frame origin, world-aligned.
 
     Column ``idx_v`` of joint j is ``w_j × (p_frame − p_j)`` for a revolute joint and ``w_j``
-    for a prismatic one, with ``w_j`` the joint's unit axis and ``p_j`` its origin, both in W.
+    for a prismatic one (a mimic joint adds ``scaling`` times its own to its leader's
+    column), with ``w_j`` the joint's unit axis and ``p_j`` its origin, both in W.
     It equals the translational rows of Pinocchio's ``computeFrameJacobian(...,
     LOCAL_WORLD_ALIGNED)``: ``d p_frame / dt = J v``. Columns of joints not on the chain are 0.
 
@@ -259,6 +262,6 @@ def frame_jacobian(chain: FrameChain, q: object) -> np.ndarray:
                     _sub(_mul(w[2], d[0]), _mul(w[0], d[2])),
                     _sub(_mul(w[0], d[1]), _mul(w[1], d[0])),
                 ]
-            for i in range(3):
-                jac_blk[:, i, step.idx_v] = col[i]
+            for i in range(3):  # += and scaling: a mimic joint adds to its leader's column
+                jac_blk[:, i, step.idx_v] += _scale(col[i], step.scaling)
     return jac[0] if single else jac

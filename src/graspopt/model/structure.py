@@ -31,6 +31,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import UnsupportedFingerStructure
+from .chain import mimic_secondary
 
 __all__ = ["PaperFinger", "analyse_paper_finger", "joint_axis"]
 
@@ -70,9 +71,15 @@ class PaperFinger:
 
 
 def joint_axis(model: pin.Model, joint_id: int) -> np.ndarray:
-    """Unit axis of a revolute joint in its own frame, read from the model."""
+    """Unit axis of a revolute joint in its own frame, read from the model.
+
+    A mimic joint gives the axis of the joint it moves (its own ``<axis>``; the coupling's
+    multiplier is not folded in).
+    """
     joint = model.joints[joint_id]
     short = joint.shortname()
+    if short == "JointModelMimic":
+        return mimic_secondary(model, joint_id)[1]
     if short == "JointModelRevoluteUnaligned":
         axis = np.asarray(joint.extract().axis, dtype=float)
     else:

@@ -91,6 +91,8 @@ def frame_placement_sx(chain: FrameChain, q: ca.SX | ca.MX) -> SymbolicPlacement
             rot = ca.mtimes(rot, ca.DM(step.rotation))
             continue
         qi = q[step.idx_q]
+        if step.scaling != 1.0 or step.offset != 0.0:  # a mimic joint follows its leader
+            qi = step.scaling * qi + step.offset
         if step.kind == "prismatic":
             pos = pos + ca.mtimes(rot, ca.DM(step.axis.reshape(3, 1))) * qi
         else:

@@ -63,10 +63,10 @@ class _FingerSX:
 
 def _finger_sx(hand: Hand, finger: Finger, qs: ca.SX) -> _FingerSX:
     model = hand.model
-    j_last = finger.joint_ids[-1]
+    j_last = finger.distal_joint
     rot_j, p_j = frame_placement_sx(frame_chain(model, _joint_frame_id(model, j_last)), qs)
     _, c = frame_placement_sx(frame_chain(model, finger.contact_frame_id), qs)
-    a = ca.mtimes(rot_j, ca.DM(joint_axis(model, j_last)))
+    a = ca.mtimes(rot_j, ca.DM(finger.closing_sign * joint_axis(model, j_last)))
     dv = c - p_j
     d = dv / ca.norm_2(dv)
     nn = ca.cross(a, d)
