@@ -28,6 +28,59 @@ def _hand_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--hand", default="prototype", help="prototype | allegro-right | allegro-left | PATH.urdf (default: prototype)"
     )
+    p.add_argument(
+        "--lock",
+        action="append",
+        metavar="NAME[=DEG]",
+        help="fix a joint of the hand (e.g. a wrist) at DEG [deg] (default 0); repeatable",
+    )
+    p.add_argument(
+        "--tip",
+        action="append",
+        metavar="FINGER=FRAME[@X,Y,Z]",
+        help="name a fingertip: its frame, or a link plus an offset [mm] in its frame; repeatable",
+    )
+
+
+def _parse_lock(items: Sequence[str] | None) -> dict[str, float] | None:
+    """``--lock NAME[=DEG]`` -> joint name -> value [rad]."""
+    if not items:
+        return None
+    out = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            out[name.strip()] = from_deg(float(value)) if sep else 0.0
+        except ValueError:
+            raise InvalidInput(f"--lock {item}: expected NAME or NAME=DEG, e.g. --lock wrist=0") from None
+    return out
+
+
+def _parse_tips(items: Sequence[str] | None) -> dict[str, object] | None:
+    """``--tip FINGER=FRAME[@X,Y,Z]`` ([mm]) -> finger -> frame or (link, offset [m])."""
+    if not items:
+        return None
+    out: dict[str, object] = {}
+    for item in items:
+        finger, sep, frame = item.partition("=")
+        link, at, offset = frame.partition("@")
+        try:
+            xyz = tuple(from_mm(float(v)) for v in offset.split(",")) if at else ()
+        except ValueError:
+            xyz = ()
+        if not (sep and finger and link) or (at and len(xyz) != 3):
+            raise InvalidInput(
+                f"--tip {item}: expected FINGER=FRAME or FINGER=LINK@X,Y,Z [mm], e.g. --tip A=A_link4@0,0,30"
+            )
+        out[finger] = (link, xyz) if at else link
+    return out
+
+
+def _load(args: argparse.Namespace):  # noqa: ANN202
+    """The hand of ``--hand``, ``--lock`` and ``--tip``."""
+    from ..model.hand import load_hand
+
+    return load_hand(args.hand, lock=_parse_lock(args.lock), tips=_parse_tips(args.tip))  # type: ignore[arg-type]
 
 
 def _json_arg(p: argparse.ArgumentParser) -> None:
@@ -37,7 +90,6 @@ def _json_arg(p: argparse.ArgumentParser) -> None:
 # ---------------------------------------------------------------------------------- commands
 def _cmd_hand(args: argparse.Namespace) -> int:
     from ..model.generator import PROTOTYPE, write_hand_urdf
-    from ..model.hand import load_hand
 
     if args.generate:
         changes = {
@@ -56,15 +108,28 @@ def _cmd_hand(args: argparse.Namespace) -> int:
         path = write_hand_urdf(args.generate, params)
         print(f"wrote {path.resolve()} ({params.n_fingers} fingers)")
         return 0
-    hand = load_hand(args.hand)
+    hand = _load(args)
+    q = hand.neutral() if args.q is None else hand.check_q(from_deg(np.asarray(args.q, dtype=float)))
+    points = hand.contact_points(q)
     rows = []
     for f in hand.fingers:
+        structure = "closed form"
+        if not hand.is_paper_structured(f):
+            try:
+                hand.paper_finger(f)
+            except GraspoptError as exc:
+                structure = f"NLP ({str(exc).removeprefix(f'finger {f.name!r}: ')})"
         rows.append(
             {
                 "name": f.name,
                 "joints": list(f.joint_names),
+                "mimic_joints": list(f.mimic_joint_names),
                 "contact_frame": f.contact_frame,
+                "tip_radius": f.tip_radius,
+                "tip_radius_source": f.tip_radius_source,
                 "closed_form": hand.is_paper_structured(f),
+                "structure": structure,
+                "contact_point": [float(v) for v in points[f.name]],
             }
         )
     if args.json:
@@ -74,6 +139,8 @@ def _cmd_hand(args: argparse.Namespace) -> int:
                     "urdf": str(hand.urdf) if hand.urdf else None,
                     "nq": hand.nq,
                     "joint_names": list(hand.joint_names),
+                    "locked": hand.locked,
+                    "q": [float(v) for v in q],
                     "fingers": rows,
                 }
             )
@@ -81,12 +148,21 @@ def _cmd_hand(args: argparse.Namespace) -> int:
         return 0
     from ..units import table
 
-    print(f"{hand.urdf}  ({hand.nq} joints)")
+    locked = ", ".join(f"{k}={deg(v):g} deg" for k, v in hand.locked.items())
+    print(f"{hand.urdf}  ({hand.nq} joints{'; locked ' + locked if locked else ''})")
+    print(f"q [deg] = {' '.join(f'{deg(v):.2f}' for v in q)}{' (mid-range)' if args.q is None else ''}")
     print(
         table(
-            ["finger", "joints", "contact frame", "closed form"],
+            ["finger", "joints", "contact frame", "tip r [mm]", "contact point [mm]", "structure"],
             [
-                [r["name"], " ".join(r["joints"]), r["contact_frame"], "yes" if r["closed_form"] else "no (NLP only)"]
+                [
+                    r["name"],
+                    " ".join(r["joints"]) + "".join(f" ({m} mimic)" for m in r["mimic_joints"]),
+                    r["contact_frame"],
+                    mm(r["tip_radius"]),
+                    " ".join(f"{mm(v):.2f}" for v in r["contact_point"]),
+                    r["structure"],
+                ]
                 for r in rows
             ],
         )
@@ -164,13 +240,12 @@ def _grasp(args: argparse.Namespace, hand, obj):  # noqa: ANN001, ANN202
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
-    from ..model.hand import load_hand
     from ..model.objects import parse_object
     from ..planning.planner import plan
     from ..units import table
     from .report import plan_json
 
-    hand = load_hand(args.hand)
+    hand = _load(args)
     grasp = _grasp(args, hand, parse_object(args.object))
     obj = grasp.obj
     p = plan(hand, grasp, _displacement(args), args.material, solver=args.solver, steps=args.steps)
@@ -215,11 +290,10 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 def _cmd_equilibrium(args: argparse.Namespace) -> int:
     from ..contact.equilibrium import equilibrium
-    from ..model.hand import load_hand
     from ..model.objects import parse_object
     from ..planning.start import initial_grasp
 
-    hand = load_hand(args.hand)
+    hand = _load(args)
     if args.q is not None:
         q = from_deg(np.asarray(args.q, dtype=float))
     else:
@@ -237,12 +311,11 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
 
 
 def _cmd_domain(args: argparse.Namespace) -> int:
-    from ..model.hand import load_hand
     from ..model.objects import parse_object
     from ..planning.domain import analytic_domain
     from ..planning.start import initial_grasp
 
-    hand = load_hand(args.hand)
+    hand = _load(args)
     grasp = initial_grasp(hand, parse_object(args.object))
     finger = args.finger or grasp.fingers[0]
     a = analytic_domain(hand, grasp, args.material, finger)
@@ -275,12 +348,11 @@ def _cmd_domain(args: argparse.Namespace) -> int:
 
 
 def _cmd_tasks(args: argparse.Namespace) -> int:
-    from ..model.hand import load_hand
     from ..planning.start import initial_grasp
     from ..planning.tasks import PAPER_OBJECTS, run_task
     from .report import task_rows, task_table
 
-    hand = load_hand(args.hand)
+    hand = _load(args)
     grasps = {o: initial_grasp(hand, PAPER_OBJECTS[o]) for o in args.object}
     combos = [(t, o, m) for t in args.task for o in args.object for m in args.material]
     tick = progress_bar(len(combos), "tasks", enabled=not args.json)
@@ -339,6 +411,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("hand", help="list the fingers of a hand, or generate a hand URDF from parameters")
     _hand_arg(p)
     _json_arg(p)
+    p.add_argument(
+        "--q",
+        nargs="+",
+        type=float,
+        metavar="DEG",
+        help="configuration for the contact points [deg] (default: mid-range)",
+    )
     p.add_argument("--generate", metavar="FILE.urdf", help="write a generated hand's URDF instead")
     p.add_argument("--fingers", type=int, default=2, help="number of fingers of the generated hand (default 2)")
     p.add_argument("--name", default="generated_hand", help="robot name of the generated hand")

@@ -390,7 +390,8 @@ def _discover_fingers(
             outer = [frames[ids[k]].name for k in chains if k not in inner]
             raise HandModelError(
                 f"the leaf links {', '.join(repr(frames[ids[k]].name) for k in inner)} hang on the joints of other "
-                f"fingertips, so graspopt cannot tell the fingertips from them; name the fingertips: tips={outer!r}"
+                f"fingertips, so graspopt cannot tell the fingertips from them; name the fingertips: tips={outer!r} "
+                f"(CLI: {' '.join(f'--tip {name}={name}' for name in outer)})"
             )
     fingers = []
     for fname, fid in ids.items():
