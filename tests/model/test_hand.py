@@ -356,7 +356,9 @@ def test_lateral_offset_is_refused() -> None:
 
 def test_allegro_thumb_is_refused_naming_its_joint(allegro: Hand) -> None:
     with pytest.raises(
-        UnsupportedFingerStructure, match=r"finger 'thumb': joint 'joint_14\.0' has an axis at 90\.000 deg"
+        UnsupportedFingerStructure,
+        match=r"finger 'thumb': joint 'joint_14\.0' has an axis at 1\.57 rad \(90\.0000 deg\) to the flexion axis "
+        r"of 'joint_13\.0'",
     ) as info:
         closed_form(allegro, "thumb", [0.0, 0.0, 0.1], 0.0)
     assert info.value.joint == "joint_14.0"

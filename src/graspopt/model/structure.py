@@ -33,10 +33,20 @@ import pinocchio as pin
 from ..errors import UnsupportedFingerStructure
 from .chain import mimic_secondary
 
-__all__ = ["PaperFinger", "analyse_paper_finger", "joint_axis"]
+__all__ = ["AXIS_ANGLE_TOLERANCE", "EXACT_ANGLE", "PaperFinger", "analyse_paper_finger", "joint_axis", "line_angle"]
 
-#: Tolerance on unit-vector dot products and lateral offsets when recognising the structure.
+#: Tolerance on lateral offsets when recognising the structure [m].
 _TOL = 1e-9
+
+#: Largest angle [rad] by which a finger's flexion axes may differ from parallel (and joint 2's
+#: axis from perpendicular to the yaw axis) for the closed form to take it: 1e-3 rad covers a
+#: URDF's rounding (``1.5707`` for π/2 tilts an axis by 9.6e-5 rad, ``1.571`` by 2.0e-4 rad) and
+#: refuses any real misalignment (0.057°). Within it the closed form answers for the finger's
+#: nominal geometry and :mod:`graspopt.solvers.polish` finishes on the true model.
+AXIS_ANGLE_TOLERANCE = 1e-3
+
+#: Largest angle [rad] still counted as exact: round-off of the placements' rotation matrices.
+EXACT_ANGLE = 1e-12
 
 _REVOLUTE = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
 
@@ -56,6 +66,11 @@ class PaperFinger:
         lengths: ``(L2, L3, L4)`` [m].
         zero_angles: ``(ψ2, ψ3, ψ4)``, in-plane angles of L2, L3, L4 at zero joints [rad].
         signs: ``(s2, s3, s4)``, sign of joints 2–4's axes along ``e_y`` (s2 is always +1).
+        axis_deviation: The largest measured angle between the finger's axes and the paper's
+            structure (flexion axes parallel, joint 2's axis perpendicular to the yaw axis)
+            [rad]; at most :data:`AXIS_ANGLE_TOLERANCE`.
+        lateral_deviation: The largest offset of a joint or the contact point from the finger
+            plane [m].
     """
 
     name: str
@@ -68,6 +83,22 @@ class PaperFinger:
     lengths: tuple[float, float, float]
     zero_angles: tuple[float, float, float]
     signs: tuple[int, int, int]
+    axis_deviation: float = 0.0
+    lateral_deviation: float = 0.0
+
+    @property
+    def exact(self) -> bool:
+        """Whether the finger has the paper's structure to round-off (the closed form is then exact)."""
+        return self.axis_deviation <= EXACT_ANGLE and self.lateral_deviation <= _TOL
+
+
+def line_angle(u: np.ndarray, v: np.ndarray) -> float:
+    """The angle between the lines along ``u`` and ``v``, in [0, π/2] [rad].
+
+    ``atan2(|u × v|, |u · v|)``: accurate for small angles, where ``acos`` of a dot product
+    loses half the digits (a tilt of 4.5e-5 rad changes the cosine by only 1e-9).
+    """
+    return math.atan2(float(np.linalg.norm(np.cross(u, v))), abs(float(u @ v)))
 
 
 def joint_axis(model: pin.Model, joint_id: int) -> np.ndarray:
@@ -142,39 +173,49 @@ def analyse_paper_finger(model: pin.Model, name: str, joint_ids: tuple[int, ...]
     e_z = joint_axis(model, j1)
     axes = [placements[k].rotation @ joint_axis(model, joint_ids[k]) for k in range(1, 4)]
     e_y = axes[0]
-    if abs(float(e_y @ e_z)) > _TOL:
-        angle = math.degrees(math.acos(min(1.0, abs(float(e_y @ e_z)))))
+    off_perpendicular = math.pi / 2 - line_angle(e_y, e_z)
+    if off_perpendicular > AXIS_ANGLE_TOLERANCE:
         raise UnsupportedFingerStructure(
             name,
             names[1],
-            f"has an axis at {angle:.3f} deg to the yaw axis of {names[0]!r}; "
-            "the closed form needs it perpendicular (90 deg)",
+            f"has an axis at {math.degrees(math.pi / 2 - off_perpendicular):.4f} deg to the yaw axis of {names[0]!r} "
+            f"({off_perpendicular:.3g} rad from perpendicular); the closed form needs it perpendicular within "
+            f"{AXIS_ANGLE_TOLERANCE:g} rad",
         )
+    deviation = off_perpendicular
+    # The finger plane's axes, orthonormal: e_y without its (tolerated) component along e_z.
+    e_y = e_y - float(e_y @ e_z) * e_z
+    e_y = e_y / np.linalg.norm(e_y)
     signs = [1]
     for k in (1, 2):
-        d = float(axes[k] @ e_y)
-        if abs(abs(d) - 1.0) > _TOL:
-            angle = math.degrees(math.acos(min(1.0, abs(d))))
+        angle = line_angle(axes[k], axes[0])
+        if angle > AXIS_ANGLE_TOLERANCE:
             raise UnsupportedFingerStructure(
                 name,
                 names[k + 1],
-                f"has an axis at {angle:.3f} deg to the flexion axis of {names[1]!r}; "
-                "the closed form needs all flexion axes parallel (0 deg)",
+                f"has an axis at {angle:.3g} rad ({math.degrees(angle):.4f} deg) to the flexion axis of "
+                f"{names[1]!r}; the closed form needs the flexion axes parallel within {AXIS_ANGLE_TOLERANCE:g} rad",
             )
-        signs.append(1 if d > 0 else -1)
+        deviation = max(deviation, angle)
+        signs.append(1 if float(axes[k] @ e_y) > 0 else -1)
     e_x = np.cross(e_y, e_z)
 
     points = [placements[k].translation for k in range(1, 4)] + [p_contact]
     labels = names[1:] + [frame.name]
+    lateral_max = 0.0
     for point, label in zip(points, labels, strict=True):
         lateral = float(point @ e_y)
-        if abs(lateral) > _TOL:
+        # A tolerated tilt moves points off the plane by up to the tilt times their distance.
+        allowed = _TOL + (AXIS_ANGLE_TOLERANCE * float(np.linalg.norm(point)) if deviation > EXACT_ANGLE else 0.0)
+        if abs(lateral) > allowed:
             raise UnsupportedFingerStructure(
                 name,
                 label,
                 f"lies {1e3 * lateral:.6f} mm off the finger plane along the flexion axis; "
-                "the closed form needs 0 mm (the finger plane must contain the yaw axis)",
+                f"the closed form needs 0 mm (at most {1e3 * allowed:.6f} mm; the finger plane must contain the "
+                "yaw axis)",
             )
+        lateral_max = max(lateral_max, abs(lateral))
     uv = [(float(p @ e_x), float(p @ e_z)) for p in points]
     lengths, zeros = [], []
     for k in range(3):
@@ -202,4 +243,6 @@ def analyse_paper_finger(model: pin.Model, name: str, joint_ids: tuple[int, ...]
         lengths=(lengths[0], lengths[1], lengths[2]),
         zero_angles=(zeros[0], zeros[1], zeros[2]),
         signs=(signs[0], signs[1], signs[2]),
+        axis_deviation=deviation,
+        lateral_deviation=lateral_max,
     )

@@ -40,7 +40,10 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..errors import InvalidInput, OutsideJointLimits, UnreachableTarget
+from ..model.chain import frame_chain
 from ..model.hand import Finger, Hand
+from ..model.kinematics import walk
+from .polish import check, fk_residual, polish
 
 __all__ = [
     "ACOS_TOLERANCE",
@@ -101,14 +104,23 @@ class ClosedFormResult:
         point: The target contact point, world frame [m].
         omega: The target distal angle [rad].
         solution: The chosen branch: within limits (unless limits were not respected) and
-            nearest ``q_near`` (or the middle of the joint ranges when no ``q_near`` is given).
-        branches: Every branch that reaches the target, in :data:`BRANCHES` order.
+            nearest ``q_near`` (or the middle of the joint ranges when no ``q_near`` is given);
+            checked by Pinocchio FK, and for a finger whose axes are parallel only within
+            :data:`~graspopt.model.structure.AXIS_ANGLE_TOLERANCE`, polished by Newton steps
+            on the true model (:mod:`graspopt.solvers.polish`).
+        branches: Every branch that reaches the target, in :data:`BRANCHES` order (the
+            closed form's values, unpolished).
+        residual: Distance of the solution's contact point (Pinocchio FK) from ``point`` [m],
+            at most :data:`~graspopt.solvers.polish.FK_TOLERANCE`.
+        newton_steps: Newton steps taken on the true model (0 for an exact finger).
     """
 
     point: np.ndarray
     omega: float
     solution: FingerSolution
     branches: tuple[FingerSolution, ...]
+    residual: float = 0.0
+    newton_steps: int = 0
 
 
 @dataclass(frozen=True)
@@ -130,6 +142,10 @@ class ClosedFormBatch:
             unless asked for (``branches=True``).
         branch_reachable: Whether each branch reaches its target ``(N, 4)``.
         branch_valid: Reachable and within limits, per branch ``(N, 4)``.
+        residual: Distance of each chosen answer's contact point (batched FK of the finger's
+            chain) from its target ``(N,)`` [m], 0 for unreachable rows; at most
+            :data:`~graspopt.solvers.polish.FK_TOLERANCE` (rows of a finger that is not exact
+            are polished one by one, as :func:`closed_form` does).
     """
 
     finger: str
@@ -142,6 +158,7 @@ class ClosedFormBatch:
     branch_q: np.ndarray | None
     branch_reachable: np.ndarray
     branch_valid: np.ndarray
+    residual: np.ndarray | None = None
 
 
 #: How "nearest q_near" is read: each angle takes the 2π-representative nearest q_near's value
@@ -209,7 +226,10 @@ class _Solver:
 
     def __init__(self, hand: Hand, finger: Finger) -> None:
         pf = hand.paper_finger(finger)
+        self.pf = pf
+        self.exact = pf.exact
         self.finger = finger
+        self.chain = frame_chain(hand.model, finger.contact_frame_id)
         self.p_base = pf.base_translation
         # Rows: the finger axes e_x, e_y, e_z in the world frame at θ1 = 0 (the base is fixed).
         self.axes_world = np.stack([pf.base_rotation @ pf.e_x, pf.base_rotation @ pf.e_y, pf.base_rotation @ pf.e_z])
@@ -591,6 +611,8 @@ def closed_form_batch(
         _check_targets(p, w)
         if rows is not None:
             _check_q_near(hand, s, rows, n)
+    reachable = out.reach[0] | out.reach[2]
+    residual = _batch_residual(hand, s, out.chosen, p, reachable, w, out.within)
     return ClosedFormBatch(
         finger=s.finger.name,
         joint_names=s.finger.joint_names,
@@ -602,7 +624,62 @@ def closed_form_batch(
         branch_q=None if out.bq is None else out.bq.transpose(2, 1, 0),
         branch_reachable=out.reach.T,
         branch_valid=out.valid.T,
+        residual=residual,
     )
+
+
+def _batch_residual(
+    hand: Hand,
+    s: _Solver,
+    chosen: np.ndarray,
+    point: np.ndarray,
+    reachable: np.ndarray,
+    omega: np.ndarray,
+    within: np.ndarray,
+) -> np.ndarray:
+    """FK distance of every reachable row's contact from its target [m]; polishes a non-exact finger's rows.
+
+    ``chosen`` is (4, N) and is updated in place where a row is polished (``within`` too).
+    """
+    n = chosen.shape[1]
+    residual = np.zeros(n)
+    block = np.zeros((min(n, _CHUNK), s.nq))
+    for a in range(0, n, _CHUNK):
+        b = min(n, a + _CHUNK)
+        qb = block[: b - a]
+        qb[:, s.q_idx] = chosen[:, a:b].T
+        _, pos, _ = walk(s.chain, qb, False)
+        err = [np.asarray(pos[i], dtype=float) - point[a:b, i] for i in range(3)]
+        residual[a:b] = np.sqrt(err[0] * err[0] + err[1] * err[1] + err[2] * err[2])
+    residual[~reachable] = 0.0
+    if not s.exact:
+        full = np.zeros(s.nq)
+        for i in np.flatnonzero(reachable):
+            full[s.q_idx] = chosen[:, i]
+            q, residual[i], steps = polish(hand, s.finger, s.pf, full, point[i], float(omega[i]))
+            chosen[:, i] = q[s.q_idx]
+            within[i] = bool(np.all(chosen[:, i] >= s.lower_f) and np.all(chosen[:, i] <= s.upper_f))
+    worst = int(np.argmax(residual)) if n else 0
+    if n:
+        check(float(residual[worst]), s.finger, point[worst], 0)
+    return residual
+
+
+def _checked(
+    hand: Hand, s: _Solver, sol: FingerSolution, point: np.ndarray, omega: float
+) -> tuple[FingerSolution, float, int]:
+    """The solution checked by Pinocchio FK (polished first on a finger that is not exact)."""
+    full = np.zeros(s.nq)
+    full[s.q_cols] = sol.q
+    if s.exact:
+        residual, steps = fk_residual(hand, s.finger, full, point), 0
+    else:
+        full, residual, steps = polish(hand, s.finger, s.pf, full, point, omega)
+        q = full[s.q_idx]
+        inside = all(lo <= v <= hi for v, (lo, hi) in zip(q.tolist(), s.limits_f, strict=True))
+        sol = FingerSolution(sol.finger, sol.joint_names, q, sol.reach, sol.elbow, inside)
+    check(residual, s.finger, point, steps)
+    return sol, residual, steps
 
 
 def closed_form(
@@ -686,5 +763,16 @@ def closed_form(
             f"finger {s.finger.name!r}: every branch leaves the limits; nearest is reach={nearest.reach:+d} "
             f"elbow={nearest.elbow:+d}",
         )
-    chosen = solutions[min(pool, key=costs.__getitem__)]
-    return ClosedFormResult(point=p.copy(), omega=om, solution=chosen, branches=tuple(solutions))
+    chosen, residual, steps = _checked(hand, s, solutions[min(pool, key=costs.__getitem__)], p, om)
+    if respect_limits and not chosen.within_limits:  # polishing moved it past a limit
+        j = int(np.argmax(np.maximum(s.lower - chosen.q, chosen.q - s.upper)))
+        raise OutsideJointLimits(
+            s.finger.joint_names[j],
+            chosen.q[j],
+            s.lower[j],
+            s.upper[j],
+            f"finger {s.finger.name!r}: the answer polished on the true model leaves the limits",
+        )
+    return ClosedFormResult(
+        point=p.copy(), omega=om, solution=chosen, branches=tuple(solutions), residual=residual, newton_steps=steps
+    )
