@@ -408,3 +408,22 @@ def test_hands_over_the_size_limits_are_refused_before_parsing(tmp_path: Path) -
 def test_a_chain_at_the_joint_limit_still_loads() -> None:
     hand = load_hand(_chain(MAX_JOINTS), tips={"tip": (f"l{MAX_JOINTS}", (0.0, 0.0, 0.01))})
     assert hand.nq == MAX_JOINTS
+
+
+def test_a_mirrored_hand_is_solved_by_the_closed_form_at_the_mirrored_q() -> None:
+    """Same hand in the opposite sign convention: same front, and the closed form gives the mirrored q."""
+    from graspopt.solvers.closed_form import closed_form
+
+    proto, mirrored = load_hand("prototype"), load_hand(HandParameters(mirrored=True))
+    flip = np.array([1, -1, -1, -1] * 2, dtype=float)
+    for name in "AB":
+        a, b = proto.paper_finger(name), mirrored.paper_finger(name)
+        assert np.allclose(a.e_x, b.e_x) and np.allclose(a.e_y, b.e_y) and b.signs == (-1, -1, -1)
+    for q in random_q(proto, 11, 10):
+        for name in "AB":
+            assert mirrored.distal_angle(name, q * flip) == pytest.approx(proto.distal_angle(name, q), abs=1e-14)
+            c, w = proto.contact_points(q)[name], proto.distal_angle(name, q)
+            sol_p = closed_form(proto, name, c, w, q_near=q).solution
+            sol_m = closed_form(mirrored, name, c, w, q_near=q * flip).solution
+            idx = list(proto.finger(name).q_indices)
+            assert np.allclose(sol_m.q, sol_p.q * flip[idx], atol=1e-12)

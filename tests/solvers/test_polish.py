@@ -111,3 +111,20 @@ def test_an_answer_that_misses_is_not_returned(monkeypatch) -> None:
         closed_form(hand, "A", points[0], omegas[0])
     with pytest.raises(SolverFailed, match="fk-check-failed"):
         closed_form_batch(hand, "A", points, omegas)
+
+
+def test_the_papers_start_and_a_plan_on_a_hand_written_with_1_5707() -> None:
+    from graspopt.model.objects import Displacement, Sphere
+    from graspopt.planning.planner import plan
+    from graspopt.planning.start import initial_grasp
+
+    hand = load_hand(HandParameters(angle_decimals=4))
+    grasp = initial_grasp(hand, Sphere(diameter=0.070))
+    points = hand.contact_points(grasp.q)
+    for name in "AB":
+        assert np.linalg.norm(points[name] - grasp.contacts[name]) <= 1e-10
+        assert abs(np.linalg.norm(points[name] - grasp.obj.com) - 0.035) <= 1e-10
+    p = plan(hand, grasp, Displacement(translation=np.array([0.005, 0.0, 0.003])), "ecoflex-00-30")
+    assert p.ok and p.solver == "closed-form"
+    for step in p.steps:
+        assert step.max_contact_error <= 1e-9

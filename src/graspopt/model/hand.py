@@ -186,7 +186,7 @@ class Hand:
         out: dict[str, PaperFinger | UnsupportedFingerStructure] = {}
         for f in self.fingers:
             try:
-                out[f.name] = analyse_paper_finger(self.model, f.name, f.joint_ids, f.contact_frame_id)
+                out[f.name] = analyse_paper_finger(self.model, f.name, f.joint_ids, f.contact_frame_id, f.closing_sign)
             except UnsupportedFingerStructure as exc:
                 out[f.name] = exc
         return out

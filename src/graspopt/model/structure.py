@@ -10,7 +10,8 @@ lengths, offsets, zero angles, axis signs — never from constants.
 Conventions (all in the *finger frame* F, which is joint 1's frame, yawed by θ1):
 
 - ``e_z``: joint 1's axis as written in the model (so θ1 > 0 turns e_x towards e_y).
-- ``e_y``: joint 2's axis as written in the model (so ``s2 = +1``); ``e_x = e_y × e_z``.
+- ``e_y``: joint 2's axis as written in the model, times the finger's closing sign (so
+  ``s2 = +1`` but on a mirrored URDF, where ``s2 = −1``); ``e_x = e_y × e_z``.
   A positive turn about ``e_y`` moves ``e_z`` towards ``e_x``: the *front* of the finger
   (the side it flexes towards, where its pad faces) is ``+e_x``.
 - In-plane angles are measured in the (e_x, e_z) plane from ``e_x`` towards ``e_z``.
@@ -65,7 +66,8 @@ class PaperFinger:
         p2: Joint 2's position in the finger plane, ``(u, v)`` along (e_x, e_z) [m].
         lengths: ``(L2, L3, L4)`` [m].
         zero_angles: ``(ψ2, ψ3, ψ4)``, in-plane angles of L2, L3, L4 at zero joints [rad].
-        signs: ``(s2, s3, s4)``, sign of joints 2–4's axes along ``e_y`` (s2 is always +1).
+        signs: ``(s2, s3, s4)``, sign of joints 2–4's axes along ``e_y`` (s2 is the finger's
+            closing sign: +1 but on a mirrored URDF).
         axis_deviation: The largest measured angle between the finger's axes and the paper's
             structure (flexion axes parallel, joint 2's axis perpendicular to the yaw axis)
             [rad]; at most :data:`AXIS_ANGLE_TOLERANCE`.
@@ -119,7 +121,9 @@ def joint_axis(model: pin.Model, joint_id: int) -> np.ndarray:
     return axis / np.linalg.norm(axis)
 
 
-def analyse_paper_finger(model: pin.Model, name: str, joint_ids: tuple[int, ...], contact_frame_id: int) -> PaperFinger:
+def analyse_paper_finger(
+    model: pin.Model, name: str, joint_ids: tuple[int, ...], contact_frame_id: int, closing_sign: int = 1
+) -> PaperFinger:
     """Read the paper structure of one finger, or raise why it does not have it.
 
     Args:
@@ -127,6 +131,9 @@ def analyse_paper_finger(model: pin.Model, name: str, joint_ids: tuple[int, ...]
         name: Finger name (for messages).
         joint_ids: The finger's joint ids from the base outwards.
         contact_frame_id: The contact frame's id.
+        closing_sign: +1 if the finger closes by positive turns of joint 2 as written, −1 for
+            a mirrored URDF (:attr:`graspopt.model.hand.Finger.closing_sign`): ``e_y`` is joint
+            2's axis times it, so that the front ``e_x`` is the side the finger closes to.
 
     Raises:
         UnsupportedFingerStructure: naming the joint that breaks the structure.
@@ -172,7 +179,7 @@ def analyse_paper_finger(model: pin.Model, name: str, joint_ids: tuple[int, ...]
 
     e_z = joint_axis(model, j1)
     axes = [placements[k].rotation @ joint_axis(model, joint_ids[k]) for k in range(1, 4)]
-    e_y = axes[0]
+    e_y = (1.0 if closing_sign >= 0 else -1.0) * axes[0]
     off_perpendicular = math.pi / 2 - line_angle(e_y, e_z)
     if off_perpendicular > AXIS_ANGLE_TOLERANCE:
         raise UnsupportedFingerStructure(
@@ -186,7 +193,7 @@ def analyse_paper_finger(model: pin.Model, name: str, joint_ids: tuple[int, ...]
     # The finger plane's axes, orthonormal: e_y without its (tolerated) component along e_z.
     e_y = e_y - float(e_y @ e_z) * e_z
     e_y = e_y / np.linalg.norm(e_y)
-    signs = [1]
+    signs = [1 if closing_sign >= 0 else -1]
     for k in (1, 2):
         angle = line_angle(axes[k], axes[0])
         if angle > AXIS_ANGLE_TOLERANCE:

@@ -16,6 +16,7 @@ from ..errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
 from ..model.grasp import Grasp, assemble_grasp, distinct_fingers, grasp_from_configuration
 from ..model.hand import Hand
 from ..model.objects import GraspedObject, Sphere
+from ..model.structure import AXIS_ANGLE_TOLERANCE
 from ..solvers.closed_form import closed_form
 
 __all__ = ["initial_grasp"]
@@ -71,11 +72,12 @@ def initial_grasp(
     ups = [pf.base_rotation @ pf.e_z for pf in (pa, pb)]
     gap = pb.base_translation - pa.base_translation
     span = float(np.linalg.norm(gap))
+    tol = AXIS_ANGLE_TOLERANCE  # unit vectors: the angle between them, to first order
     if not (
         span > 0
-        and np.allclose(fronts[0], gap / span, atol=1e-9)
-        and np.allclose(fronts[1], -gap / span, atol=1e-9)
-        and np.allclose(ups[0], ups[1], atol=1e-9)
+        and np.allclose(fronts[0], gap / span, atol=tol)
+        and np.allclose(fronts[1], -gap / span, atol=tol)
+        and np.allclose(ups[0], ups[1], atol=tol)
     ):
         raise UnsupportedFingerStructure(
             names[1],

@@ -236,7 +236,7 @@ class _Solver:
         self.u2, self.v2 = pf.p2
         self.L2, self.L3, self.L4 = pf.lengths
         self.psi2, self.psi3, self.psi4 = pf.zero_angles
-        _, self.s3, self.s4 = pf.signs
+        self.s2, self.s3, self.s4 = pf.signs
         # Eq. (4)'s acos argument κ = (r² − (L2² + L3²)) / (2 L2 L3).
         self.k_sum = self.L2 * self.L2 + self.L3 * self.L3
         self.k_den = 2.0 * self.L2 * self.L3
@@ -325,7 +325,7 @@ class _Solver:
             for elbow in (1.0, -1.0):
                 # Flexion lowers in-plane angles: branch a (elbow +1) has δ = −acos κ < 0.
                 phi2, delta = (base + gamma, -acos_k) if elbow > 0 else (base - gamma, acos_k)
-                t2 = self.psi2 - phi2
+                t2 = _signed(self.s2, self.psi2 - phi2)
                 t3 = _signed(self.s3, (self.psi3 - self.psi2) - delta)
                 t4 = _signed(self.s4, psi43 + (phi2 + delta))  # eq. (8), corrected
                 joints.append((t1, t2, t3, t4))
