@@ -665,6 +665,14 @@ def _batch_residual(
     return residual
 
 
+def _outside(s: _Solver, sol: FingerSolution, why: str) -> OutsideJointLimits:
+    """The limit error naming the joint of ``sol`` furthest outside its range."""
+    j = int(np.argmax(np.maximum(s.lower - sol.q, sol.q - s.upper)))
+    return OutsideJointLimits(
+        s.finger.joint_names[j], sol.q[j], s.lower[j], s.upper[j], f"finger {s.finger.name!r}: {why}"
+    )
+
+
 def _checked(
     hand: Hand, s: _Solver, sol: FingerSolution, point: np.ndarray, omega: float
 ) -> tuple[FingerSolution, float, int]:
@@ -754,25 +762,12 @@ def closed_form(
     pool = [i for i, sol in enumerate(solutions) if sol.within_limits or not respect_limits]
     if not pool:
         nearest = solutions[min(range(len(solutions)), key=costs.__getitem__)]
-        j = int(np.argmax(np.maximum(s.lower - nearest.q, nearest.q - s.upper)))
-        raise OutsideJointLimits(
-            s.finger.joint_names[j],
-            nearest.q[j],
-            s.lower[j],
-            s.upper[j],
-            f"finger {s.finger.name!r}: every branch leaves the limits; nearest is reach={nearest.reach:+d} "
-            f"elbow={nearest.elbow:+d}",
+        raise _outside(
+            s, nearest, f"every branch leaves the limits; nearest is reach={nearest.reach:+d} elbow={nearest.elbow:+d}"
         )
     chosen, residual, steps = _checked(hand, s, solutions[min(pool, key=costs.__getitem__)], p, om)
     if respect_limits and not chosen.within_limits:  # polishing moved it past a limit
-        j = int(np.argmax(np.maximum(s.lower - chosen.q, chosen.q - s.upper)))
-        raise OutsideJointLimits(
-            s.finger.joint_names[j],
-            chosen.q[j],
-            s.lower[j],
-            s.upper[j],
-            f"finger {s.finger.name!r}: the answer polished on the true model leaves the limits",
-        )
+        raise _outside(s, chosen, "the answer polished on the true model leaves the limits")
     return ClosedFormResult(
         point=p.copy(), omega=om, solution=chosen, branches=tuple(solutions), residual=residual, newton_steps=steps
     )
