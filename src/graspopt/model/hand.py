@@ -30,7 +30,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import FrameNotFound, HandModelError, InvalidInput, UnsupportedFingerStructure
-from .generator import PROTOTYPE_URDF, HandParameters, hand_urdf
+from .generator import PROTOTYPE, PROTOTYPE_URDF, HandParameters, hand_urdf
 from .locking import LockSpec, lock_values, narrow_mimic_limits, reduce_model
 from .structure import PaperFinger, analyse_paper_finger, joint_axis
 from .tips import DEFAULT_TIP_RADIUS, TipSpec, frame_by_name, resolve_tips, tip_radius
@@ -108,6 +108,8 @@ class Hand:
         model: The Pinocchio model.
         urdf: Absolute path of the URDF, or ``None`` for a hand built from a string.
         fingers: The fingers, in the order of their contact frames in the model.
+        params: The :class:`~graspopt.model.generator.HandParameters` the hand was generated
+            from (the prototype, or ``load_hand(HandParameters(...))``), else ``None``.
     """
 
     def __init__(
@@ -116,11 +118,13 @@ class Hand:
         fingers: Sequence[Finger],
         urdf: Path | None = None,
         locked: Mapping[str, float] | None = None,
+        params: HandParameters | None = None,
     ) -> None:
         self.model = model
         self.urdf = urdf
         #: Joints fixed at load (``lock``), name -> value [rad or m]; they are not in ``q``.
         self.locked: dict[str, float] = dict(locked or {})
+        self.params = params
         self.fingers: tuple[Finger, ...] = tuple(fingers)
         self._data = model.createData()
         self._by_name = {f.name: f for f in self.fingers}
@@ -512,7 +516,9 @@ def load_hand(
             limits.
     """
     urdf: Path | None
+    params = None  # the generating parameters, kept only when the hand is exactly that hand
     if isinstance(source, HandParameters):
+        params = source if tips is None else None
         source = hand_urdf(source)
     text = str(source) if not isinstance(source, str) else source
     if isinstance(source, str) and source.lstrip().startswith("<"):
@@ -521,6 +527,7 @@ def load_hand(
         if isinstance(source, str) and source in BUILTIN_HANDS:
             relative, builtin_tips = BUILTIN_HANDS[source]
             urdf = PROTOTYPE_URDF if source == "prototype" else _example_robot_data_file(relative)
+            params = PROTOTYPE if source == "prototype" and tips is None else None
             tips = builtin_tips if tips is None else tips
         else:
             urdf = Path(text).expanduser().resolve()
@@ -538,4 +545,8 @@ def load_hand(
     narrow_mimic_limits(model, facts.mimics, facts.joint_limits, where)
     model = reduce_model(model, lock, facts.mimics)
     locked = lock_values(lock) if lock is not None else {}
-    return Hand(model, _discover_fingers(model, tips, facts), urdf, locked)
+    if params is None and urdf == PROTOTYPE_URDF.resolve() and tips is None:
+        params = PROTOTYPE  # the shipped file is hand_urdf(PROTOTYPE) (tests/model/test_hand.py checks)
+    if locked:
+        params = None  # a locked hand is not the generated one any more (fewer joints)
+    return Hand(model, _discover_fingers(model, tips, facts), urdf, locked, params)

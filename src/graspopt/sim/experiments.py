@@ -44,7 +44,7 @@ from ..model.hand import Hand, load_hand
 from ..model.objects import Sphere
 from ..planning.start import initial_grasp
 from ..solvers.closed_form import closed_form
-from .model import SimSettings, build_model
+from .model import SimSettings, build_model, hand_parameters
 from .run import DEFAULT_DROP_DISTANCE, Simulation, squeeze_depths, squeezed
 
 __all__ = [
@@ -146,8 +146,9 @@ def _start(
     gravity: bool = True,
     criterion: str = "fall",
 ):  # noqa: ANN202
+    params = hand_parameters(hand)  # the given hand, not the prototype (issue 13)
     grasp = initial_grasp(hand, Sphere())
-    sim = build_model(grasp.obj, material, settings=settings)
+    sim = build_model(grasp.obj, material, params, settings=settings)
     depths = squeeze_depths(sim, hand, grasp.q, grasp.fingers)
     q_start = squeezed(hand, grasp.q, depths)
     offset = np.zeros(3)

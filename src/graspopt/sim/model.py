@@ -41,11 +41,12 @@ import numpy as np
 from ..contact.materials import DEFAULT_OBJECT_MASS, Material, SoftContact, resolve_contact
 from ..errors import InvalidInput
 from ..model.generator import PROTOTYPE, HandParameters, finger_names, hand_urdf
+from ..model.hand import Hand
 from ..model.objects import Cube, GraspedObject, Sphere
 from ._mujoco import require_mujoco
 from .contact import DEFAULT_IMPRATIO, DEFAULT_TIMESTEP, MujocoContact, contact_parameters
 
-__all__ = ["SimModel", "SimSettings", "build_model"]
+__all__ = ["SimModel", "SimSettings", "build_model", "hand_parameters"]
 
 
 @dataclass(frozen=True)
@@ -138,6 +139,38 @@ class SimModel:
     def data(self) -> Any:
         """A fresh ``mujoco.MjData`` of the model."""
         return require_mujoco().MjData(self.model)
+
+
+def hand_parameters(hand: Hand) -> HandParameters:
+    """The parameters of a generated hand, the ones its MuJoCo model is built from.
+
+    Raises:
+        InvalidInput: the hand was not generated (e.g. the Allegro hand, a URDF file other
+            than the shipped prototype, a hand loaded with ``tips`` or ``lock``), or is one of
+            the generator's structural variants: the simulation builds the hand from its
+            parameters, with the paper's four-joint fingers and contact links.
+    """
+    p = hand.params
+    if p is None:
+        raise InvalidInput(
+            f"hand: the simulation needs a generated hand ('prototype' or load_hand(HandParameters(...))), got {hand!r}"
+        )
+    variants = {
+        "wrist": p.wrist,
+        "mimic_distal": p.mimic_distal is not None,
+        "finger_joints": p.finger_joints != 4,
+        "thumb": p.thumb,
+        "tip_on_joint": p.tip_on_joint,
+        "angle_decimals": p.angle_decimals is not None,
+        "mirrored": p.mirrored,
+    }
+    odd = [k for k, v in variants.items() if v]
+    if odd:
+        raise InvalidInput(
+            f"hand: the simulation builds the paper-structured generated hands, not the {', '.join(odd)} variant "
+            "(HandParameters with those left at their defaults)"
+        )
+    return p
 
 
 def _pinocchio_joint_order(params: HandParameters) -> tuple[str, ...]:

@@ -43,7 +43,7 @@ from ..planning.planner import Plan
 from ..planning.tasks import PAPER_OBJECTS, TASKS, Task, run_task
 from ..solvers.closed_form import closed_form
 from ._mujoco import require_mujoco
-from .model import SimModel, SimSettings, build_model
+from .model import SimModel, SimSettings, build_model, hand_parameters
 
 __all__ = [
     "DEFAULT_DROP_DISTANCE",
@@ -388,6 +388,11 @@ class SimResult:
 
 
 def _check_hand(hand: Hand, sim: SimModel) -> None:
+    if hand_parameters(hand) != sim.params:
+        raise InvalidInput(
+            f"hand: expected the simulated hand's parameters {sim.params!r}, got {hand.params!r} "
+            "(build the model with build_model(..., hand.params))"
+        )
     if tuple(hand.joint_names) != sim.joint_names:
         raise InvalidInput(
             f"hand: expected the joints {', '.join(sim.joint_names)} of the simulated hand, got "
@@ -412,7 +417,7 @@ def simulate_plan(
 
     Args:
         plan: The plan (its grasp, object and material set the scene).
-        hand: The planner's hand (same parameters as the simulated one: the prototype).
+        hand: The planner's hand, a generated one (its ``params`` build the MuJoCo model).
         settings: Simulation settings (default :class:`SimSettings`).
         step_time: Time per plan step [s] (> 0).
         hold_time: Hold after the last waypoint [s] (>= 0).
@@ -437,7 +442,8 @@ def simulate_plan(
     if not (math.isfinite(hold_time) and hold_time >= 0):
         raise InvalidInput(f"hold_time: expected a finite value >= 0 s, got {hold_time!r}")
     g = plan.grasp
-    model = sim if sim is not None else build_model(g.obj, plan.contact.material, settings=settings)
+    params = hand_parameters(hand)
+    model = sim if sim is not None else build_model(g.obj, plan.contact.material, params, settings=settings)
     _check_hand(hand, model)
     depths = squeeze_depths(model, hand, g.q, g.fingers)
     if waypoints is None:
