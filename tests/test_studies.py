@@ -72,3 +72,28 @@ def test_mujoco_studies_run(tmp_path, capsys, name, args) -> None:
     assert code == 0
     assert list(tmp_path.glob("*.csv")), f"{name} wrote no CSV"
     assert "ecoflex-00-30" in out
+
+
+def test_calibration_protocol_holds_out_and_passes(tmp_path, capsys) -> None:
+    code, out = run_study(
+        "calibration.py",
+        [
+            "--out",
+            str(tmp_path),
+            "--protocol",
+            "table1+one-table2",
+            "--tolerance",
+            "0.1",
+            "--resolution",
+            "2",
+            "--json",
+        ],
+        capsys,
+    )
+    summary = json.loads(out.strip().splitlines()[-1])
+    (r,) = summary["protocols"]
+    roles = {(p["quantity"], p["material"]): p["role"] for p in r["predictions"]}
+    assert roles[("Table II", "ecoflex-00-50")] == "fitted" and roles[("Table II", "dragon-skin-30")] == "held-out"
+    assert code == 0 and r["passed"] and r["max_abs_held_out_error_deg"] <= r["criterion"]["tolerance_deg"]
+    assert summary["prototype_base_radius_mm"] == 75.0 and 40 < summary["calibrated_hand"]["base_radius_mm"] < 50
+    assert "predicted (error)" in (tmp_path / "calibration.md").read_text()
