@@ -381,21 +381,32 @@ def _cmd_tasks(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
+    from ..model.hand import load_hand
     from ..sim import simulate_tasks
-    from ..sim.run import text_table
+    from ..sim.run import simulate_motion, text_table
 
-    tasks = ("a", "b", "c", "d") if "all" in args.task else tuple(args.task)
-    rows = simulate_tasks(tasks, tuple(args.object), tuple(args.material))
+    hand = load_hand(args.hand)
+    if args.translate is not None or args.rotate:
+        # Any displacement, as `plan` takes it: planned from the paper's start, then simulated.
+        motion = _displacement(argparse.Namespace(translate=args.translate or (0.0, 0.0, 0.0), rotate=args.rotate))
+        rows = [
+            simulate_motion(motion, o, m, hand=hand, solver=args.solver, steps=args.steps).to_json()
+            for o in args.object
+            for m in args.material
+        ]
+    else:
+        tasks = ("a", "b", "c", "d") if "all" in args.task else tuple(args.task)
+        rows = simulate_tasks(tasks, tuple(args.object), tuple(args.material), hand=hand)
     if args.json:
         print(json.dumps({"tasks": rows}))
     else:
         print(text_table(rows))
-    dropped = [r for r in rows if r["dropped"]]
-    for r in dropped:
-        print(
-            f"graspopt: error: task {r['task']} ({r['object']}, {r['material']}): the object dropped", file=sys.stderr
-        )
-    return 1 if dropped else 0
+    bad = [r for r in rows if r["dropped"] or r["plan_status"] != "ok"]
+    for r in bad:
+        what = f"task {r['task']}" if r["task"] else "the motion"
+        why = "the object dropped" if r["dropped"] else f"the plan is {r['plan_status']} (its solved steps were run)"
+        print(f"graspopt: error: {what} ({r['object']}, {r['material']}): {why}", file=sys.stderr)
+    return 1 if bad else 0
 
 
 # ---------------------------------------------------------------------------------- parser
@@ -481,8 +492,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot-dir", metavar="DIR", default=None, help="write a Fig. 10-like figure per task into DIR")
     p.set_defaults(func=_cmd_tasks)
 
-    p = sub.add_parser("simulate", help="execute the paper's tasks in MuJoCo (needs the 'sim' extra)")
+    p = sub.add_parser(
+        "simulate", help="execute the paper's tasks, or any displacement, in MuJoCo (needs the 'sim' extra)"
+    )
+    _hand_arg(p)
     _json_arg(p)
+    p.add_argument(
+        "--translate", nargs=3, type=float, default=None, metavar=("X", "Y", "Z"), help="translation [mm] (not --task)"
+    )
+    p.add_argument(
+        "--rotate", nargs=2, action="append", metavar=("AXIS", "DEG"), help="rotation about x|y|z [deg] (repeatable)"
+    )
+    p.add_argument("--solver", default="auto", choices=("auto", "closed-form", "casadi"))
+    p.add_argument("--steps", type=int, default=None, help="plan steps (default: 1 mm / 1 deg per step)")
     p.add_argument("--task", nargs="+", default=["all"], choices=("a", "b", "c", "d", "all"))
     p.add_argument("--object", nargs="+", default=["sphere"], help="sphere | cube | sphere:MM | cube:MM")
     p.add_argument("--material", nargs="+", default=["ecoflex-00-30"], help=f"one or more of {', '.join(names)}")

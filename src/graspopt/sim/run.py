@@ -35,11 +35,13 @@ from types import MappingProxyType
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from ..errors import InvalidInput
 from ..model.hand import Hand, load_hand
-from ..model.objects import GraspedObject, parse_object
-from ..planning.planner import Plan
+from ..model.objects import Displacement, GraspedObject, parse_object
+from ..planning.planner import Plan, plan
+from ..planning.start import initial_grasp
 from ..planning.tasks import PAPER_OBJECTS, TASKS, Task, run_task
 from ..solvers.closed_form import closed_form
 from ._mujoco import require_mujoco
@@ -51,13 +53,16 @@ __all__ = [
     "SimResult",
     "Simulation",
     "achieved_percent",
+    "rotation_error",
     "servo_compliance",
+    "simulate_motion",
     "simulate_plan",
     "simulate_task",
     "simulate_tasks",
     "squeeze_depths",
     "squeezed",
     "text_table",
+    "uncommanded",
 ]
 
 #: Fall below the commanded height that counts as a drop [m]: well above any slip the soft
@@ -309,6 +314,20 @@ def achieved_percent(commanded: np.ndarray, achieved: np.ndarray) -> float | Non
     return 100.0 * float(np.asarray(achieved, dtype=float) @ c) / nc
 
 
+def uncommanded(commanded: np.ndarray, achieved: np.ndarray) -> np.ndarray:
+    """The part of ``achieved`` perpendicular to ``commanded`` (all of it for a zero command)."""
+    c = np.asarray(commanded, dtype=float)
+    a = np.asarray(achieved, dtype=float)
+    nc = float(c @ c)
+    return a.copy() if nc == 0.0 else a - (float(a @ c) / nc) * c
+
+
+def rotation_error(commanded: np.ndarray, achieved: np.ndarray) -> np.ndarray:
+    """Rotation vector [rad] of ``exp(achieved) exp(commanded)^T`` (world axes; Pinocchio's SO(3))."""
+    R = pin.exp3(np.asarray(achieved, dtype=float)) @ pin.exp3(np.asarray(commanded, dtype=float)).T
+    return np.asarray(pin.log3(R), dtype=float)
+
+
 @dataclass(frozen=True, eq=False)
 class SimResult:
     """A plan executed in MuJoCo.
@@ -324,6 +343,10 @@ class SimResult:
         achieved_rotation: Measured rotation vector of ``R_end R_start^T`` [rad].
         translation_percent: Achieved / commanded translation along the command [%] or None.
         rotation_percent: Achieved / commanded rotation along the command [%] or None.
+        translation_error: Achieved − commanded translation, world frame [m]: the full vector,
+            the motion that was not commanded included.
+        rotation_error: Rotation vector of ``R_achieved R_commanded^T``, world axes [rad]: the
+            full vector, the rotation that was not commanded included.
         dropped: Whether the object dropped.
         drop_time: When it dropped, from the start of the move [s], or None.
         grip_force: Finger -> measured normal force after settling [N].
@@ -347,6 +370,8 @@ class SimResult:
     achieved_rotation: np.ndarray
     translation_percent: float | None
     rotation_percent: float | None
+    translation_error: np.ndarray
+    rotation_error: np.ndarray
     dropped: bool
     drop_time: float | None
     grip_force: Mapping[str, float]
@@ -376,6 +401,16 @@ class SimResult:
                 "rotation_vector": vec(self.achieved_rotation),
             },
             "achieved_percent": {"translation": self.translation_percent, "rotation": self.rotation_percent},
+            "error": {
+                "translation": vec(self.translation_error),
+                "rotation_vector": vec(self.rotation_error),
+                "translation_norm": float(np.linalg.norm(self.translation_error)),
+                "rotation_angle": float(np.linalg.norm(self.rotation_error)),
+            },
+            "uncommanded": {
+                "translation": vec(uncommanded(self.commanded_translation, self.achieved_translation)),
+                "rotation_vector": vec(uncommanded(self.commanded_rotation, self.achieved_rotation)),
+            },
             "dropped": self.dropped,
             "drop_time": self.drop_time,
             "grip_force": dict(self.grip_force),
@@ -480,6 +515,8 @@ def simulate_plan(
         achieved_rotation=rotation,
         translation_percent=achieved_percent(t_cmd, translation),
         rotation_percent=achieved_percent(w_cmd, rotation),
+        translation_error=translation - t_cmd,
+        rotation_error=rotation_error(w_cmd, rotation),
         dropped=run.dropped,
         drop_time=None if run.drop_time is None else run.drop_time - t_move,
         grip_force=MappingProxyType(grip),
@@ -538,6 +575,40 @@ def simulate_task(
     )
 
 
+def simulate_motion(
+    displacement: Displacement,
+    obj: str | GraspedObject,
+    material: str,
+    *,
+    hand: Hand | None = None,
+    solver: str = "auto",
+    steps: int | None = None,
+    settings: SimSettings | None = None,
+    step_time: float = DEFAULT_STEP_TIME,
+) -> SimResult:
+    """Plan any displacement of the object from the paper's start and execute it in MuJoCo.
+
+    Args:
+        displacement: The object's commanded motion (world frame, about its centre of mass).
+        obj: ``"sphere"``, ``"cube"``, ``"sphere:70"``, ``"cube:70"`` or an object.
+        material: Fingertip material name.
+        hand: A generated hand (default: the prototype); its parameters build the model.
+        solver: The planner's solver (``"auto"``, ``"closed-form"``, ``"casadi"``).
+        steps: Plan steps (default: the planner's, 1 mm / 1° per step).
+        settings: Simulation settings.
+        step_time: Time per plan step [s].
+
+    Raises:
+        InvalidInput: a hand the simulation cannot build, an unknown object.
+    """
+    h = load_hand() if hand is None else hand
+    hand_parameters(h)  # refuse a hand the simulation cannot build before planning
+    name, o = _object(obj)
+    grasp = initial_grasp(h, PAPER_OBJECTS[o] if isinstance(o, str) else o)
+    p = plan(h, grasp, displacement, material, solver=solver, steps=steps)
+    return simulate_plan(p, h, settings=settings, step_time=step_time, object_name=name)
+
+
 def simulate_tasks(
     tasks: Sequence[str] = ("a", "b", "c", "d"),
     objects: Sequence[str | GraspedObject] = ("sphere",),
@@ -567,7 +638,9 @@ def text_table(rows: Sequence[Mapping]) -> str:
     """The rows of :func:`simulate_tasks` as a text table (mm, degrees, %).
 
     One line per commanded quantity (a translation along its axis, a rotation about its
-    axis), beside the paper's experimental row of Table III for the same task.
+    axis), beside the paper's experimental row of Table III for the same task. "full error"
+    is the norm of the whole error vector — ``|achieved − commanded|`` [mm], or the angle of
+    ``R_achieved R_commanded^T`` [deg] — the motion that was not commanded included.
     """
     from ..planning.tasks import PAPER_TABLE_III
     from ..units import table
@@ -583,13 +656,15 @@ def text_table(rows: Sequence[Mapping]) -> str:
         if np.any(cmd_t):
             i = int(np.argmax(np.abs(cmd_t)))
             label = f"T~{'xyz'[i]} [mm]"
-            quantities.append((label, 1e3 * cmd_t[i], 1e3 * got_t[i], r["achieved_percent"]["translation"]))
+            err = 1e3 * r["error"]["translation_norm"]
+            quantities.append((label, 1e3 * cmd_t[i], 1e3 * got_t[i], r["achieved_percent"]["translation"], err))
         if np.any(cmd_w):
             i = int(np.argmax(np.abs(cmd_w)))
             label = f"R~{'xyz'[i]} [deg]"
             percent = r["achieved_percent"]["rotation"]
-            quantities.append((label, math.degrees(cmd_w[i]), math.degrees(got_w[i]), percent))
-        for label, commanded, achieved, percent in quantities:
+            err = math.degrees(r["error"]["rotation_angle"])
+            quantities.append((label, math.degrees(cmd_w[i]), math.degrees(got_w[i]), percent, err))
+        for label, commanded, achieved, percent, err in quantities:
             p_cmd, p_got = paper.get(label, (math.nan, math.nan))
             out.append(
                 [
@@ -600,8 +675,9 @@ def text_table(rows: Sequence[Mapping]) -> str:
                     f"{commanded:.2f}",
                     f"{achieved:.2f}",
                     "-" if percent is None else f"{percent:.1f}",
-                    f"{p_got:.2f}",
-                    f"{100.0 * p_got / p_cmd:.1f}",
+                    f"{err:.2f}",
+                    f"{p_got:.2f}" if math.isfinite(p_got) else "-",
+                    f"{100.0 * p_got / p_cmd:.1f}" if math.isfinite(p_got) else "-",
                     "YES" if r["dropped"] else "no",
                 ]
             )
@@ -614,6 +690,7 @@ def text_table(rows: Sequence[Mapping]) -> str:
             "commanded",
             "simulated",
             "sim %",
+            "full error [mm|deg]",
             "paper exp.",
             "paper %",
             "dropped",
