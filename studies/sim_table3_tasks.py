@@ -11,13 +11,25 @@ softest material, one picture per task and object (start | end) ``sim_task_<t>_<
 prints the Table III comparison and checks the issue's goal (>= 95 % of every commanded
 quantity for the softest material, no drop).
 
-    python studies/sim_table3_tasks.py [--out DIR] [--no-pictures]
+Then, as the paper did ("5 trials of sphere"), ``--trials`` (5) seeded trials per task, object
+and material on perturbed models (graspopt.sim.perturb: a constant servo error N(0, σ²) per
+joint, μ × U(0.9, 1.1) per pad, the COM U(±1 mm) per axis off the centre; the plan is the
+unperturbed one), at each servo σ of ``--servo-std`` (0.5°, our estimate of the motors'
+backlash, and 2° as a stress level). A trial **succeeds** when the object did not drop and the
+full error (vector: the uncommanded motion included) is at most 20 % of the command, for the
+translation and for the rotation. Reported: the success rate per material (the paper: "softer
+fingertip[s] have higher successful rate"), and the achieved percentages (along the command)
+with their spread. Writes ``sim_table3_trials.csv``.
+
+    python studies/sim_table3_tasks.py [--out DIR] [--no-pictures] [--trials 5] [--servo-std 0.5 2] [--json]
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
+import math
 import os
 import sys
 import time
@@ -28,7 +40,9 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # headless offscreen rendering; befor
 from graspopt.contact.materials import materials
 from graspopt.model.hand import load_hand
 from graspopt.planning.tasks import PAPER_TABLE_III
+from graspopt.sim.perturb import perturbed_task
 from graspopt.sim.run import simulate_task, text_table
+from graspopt.units import table
 
 SOFTEST = "ecoflex-00-30"  # the lowest modulus of the three (graspopt.contact.materials)
 GOAL_PERCENT = 95.0  # the issue's goal for the softest material
@@ -68,6 +82,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "out" / "sim")
     parser.add_argument("--no-pictures", action="store_true")
+    parser.add_argument("--trials", type=int, default=5, help="seeded perturbed trials per task (0: none)")
+    parser.add_argument("--servo-std", type=float, nargs="+", default=[0.5, 2.0], help="servo σ levels [deg]")
+    parser.add_argument("--tasks", default="abcd", help="tasks of the trials (default abcd)")
+    parser.add_argument("--json", action="store_true", help="print the trials' summary as JSON on the last line")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
@@ -128,7 +146,124 @@ def main(argv: list[str] | None = None) -> int:
         f"goal (>= {GOAL_PERCENT:g} % on every task, {SOFTEST}, no drop): {'met' if ok else 'NOT met'} "
         f"(worst {worst:.1f} %); {time.perf_counter() - t0:.1f} s"
     )
+    if args.trials > 0:
+        summary = trials(hand, names, args)
+        summary["goal_met"] = ok
+        if args.json:
+            print(json.dumps(summary))
     return 0 if ok else 1
+
+
+#: Largest full error, relative to the command, of a successful trial.
+SUCCESS_ERROR = 0.20
+
+
+def _success(r: dict) -> bool:
+    if r["dropped"]:
+        return False
+    for key, norm in (("translation", "translation_norm"), ("rotation_vector", "rotation_angle")):
+        cmd = math.sqrt(sum(v * v for v in r["commanded"][key]))
+        if cmd > 0 and r["error"][norm] > SUCCESS_ERROR * cmd:
+            return False
+    return True
+
+
+def _spread(values: list[float]) -> tuple[float, float]:
+    n = len(values)
+    mean = sum(values) / n
+    return mean, math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1)) if n > 1 else 0.0
+
+
+def trials(hand, names: list[str], args: argparse.Namespace) -> dict:  # noqa: ANN001
+    """The seeded perturbed trials (module docstring): tables, CSV and a JSON summary."""
+    rows, levels = [], {}
+    for sigma in args.servo_std:
+        for t in args.tasks:
+            for o in ("sphere", "cube"):
+                for m in names:
+                    for k in range(args.trials):
+                        seed = 10_000 + 100 * k + "abcd".index(t)
+                        r, p = perturbed_task(t, o, m, seed, hand=hand, servo_std=math.radians(sigma))
+                        j = r.to_json()
+                        rows.append({"servo_std_deg": sigma, "seed": seed, "success": _success(j), **j})
+    with open(args.out / "sim_table3_trials.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        keys = ["servo_std_deg", "task", "object", "material", "seed", "success", "dropped"]
+        w.writerow([*keys, "translation_percent", "rotation_percent", "error_translation_m", "error_rotation_rad"])
+        for r in rows:
+            w.writerow(
+                [r[k] for k in keys]
+                + [r["achieved_percent"]["translation"], r["achieved_percent"]["rotation"]]
+                + [r["error"]["translation_norm"], r["error"]["rotation_angle"]]
+            )
+    for sigma in args.servo_std:
+        at = [r for r in rows if r["servo_std_deg"] == sigma]
+        body = []
+        for t in args.tasks:
+            for o in ("sphere", "cube"):
+                for m in names:
+                    rs = [r for r in at if (r["task"], r["object"], r["material"]) == (t, o, m)]
+                    held = [r for r in rs if not r["dropped"]]  # a dropped object's motion is its fall
+                    cells = []
+                    for key in ("translation", "rotation"):
+                        vals = [r["achieved_percent"][key] for r in held if r["achieved_percent"][key] is not None]
+                        mean, sd = _spread(vals) if vals else (math.nan, math.nan)
+                        cells.append("-" if not vals else f"{mean:.1f} ± {sd:.1f}")
+                    full = [1e3 * r["error"]["translation_norm"] for r in held]
+                    rot = [math.degrees(r["error"]["rotation_angle"]) for r in held]
+                    body.append(
+                        [
+                            t,
+                            o,
+                            m,
+                            f"{sum(r['success'] for r in rs)}/{len(rs)}",
+                            len(rs) - len(held),
+                            *cells,
+                            f"{max(full):.2f}" if full else "-",
+                            f"{max(rot):.2f}" if rot else "-",
+                        ]
+                    )
+        print(
+            f"\nTable III, {args.trials} seeded trials, servo σ {sigma:g}°, μ ±10 %, COM ±1 mm "
+            "(mean ± sd and max full error over the trials that kept the object)"
+        )
+        print(
+            table(
+                [
+                    "task",
+                    "object",
+                    "material",
+                    "success",
+                    "drops",
+                    "T along cmd [%]",
+                    "R along cmd [%]",
+                    "max full T error [mm]",
+                    "max full R error [deg]",
+                ],
+                body,
+            )
+        )
+        rate = {
+            m: sum(r["success"] for r in at if r["material"] == m) / max(1, sum(r["material"] == m for r in at))
+            for m in names
+        }
+        levels[sigma] = rate
+        print("success rate per material: " + ", ".join(f"{m} {100 * v:.0f} %" for m, v in rate.items()))
+    order = [m for m in ("dragon-skin-30", "ecoflex-00-50", "ecoflex-00-30") if m in names]
+    claim = {}
+    for sigma, rate in levels.items():
+        v = [rate[m] for m in order]
+        rising = all(a <= b for a, b in zip(v, v[1:], strict=False)) and v[0] < v[-1]
+        same = len(set(v)) == 1
+        claim[sigma] = "reproduced" if rising else "not distinguished (equal rates)" if same else "not reproduced"
+        print(f"'softer -> higher success' at servo σ {sigma:g}°: {claim[sigma]}")
+    return {
+        "trials": args.trials,
+        "success_error": SUCCESS_ERROR,
+        "success_rate": {str(s): r for s, r in levels.items()},
+        "softer_higher_success": {str(s): c for s, c in claim.items()},
+        "n_runs": len(rows),
+    }
 
 
 if __name__ == "__main__":

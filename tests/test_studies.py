@@ -61,7 +61,7 @@ def test_bench_plan_prints_its_figures(capsys) -> None:
 @pytest.mark.parametrize(
     ("name", "args"),
     [
-        ("sim_table3_tasks.py", ["--no-pictures"]),
+        ("sim_table3_tasks.py", ["--no-pictures", "--trials", "1", "--servo-std", "0.5", "--tasks", "a"]),
         ("sim_table2_theta1.py", ["--trials", "1"]),
         ("sim_fig9_phi.py", []),
     ],

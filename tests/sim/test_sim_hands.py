@@ -76,3 +76,20 @@ def test_simulation_refuses_generator_variants_and_locked_hands() -> None:
     with pytest.raises(InvalidInput, match="mirrored"):
         hand_parameters(load_hand(PROTOTYPE.with_(mirrored=True)))
     assert load_hand(PROTOTYPE.with_(wrist=True), lock=["wrist"]).params is None
+
+
+def test_perturbation_is_seeded_and_reaches_the_model() -> None:
+    from graspopt.sim.model import build_model
+    from graspopt.sim.perturb import Perturbation, apply
+
+    hand = load_hand()
+    sim = build_model(initial_grasp(hand, Sphere()).obj, "ecoflex-00-30")
+    a, b = Perturbation.draw(7, sim), Perturbation.draw(7, sim)
+    np.testing.assert_array_equal(a.joint_offset, b.joint_offset)
+    assert np.all(np.abs(a.com_offset) <= 0.001) and all(0.9 <= v <= 1.1 for v in a.mu_factor.values())
+    apply(sim, a)
+    pid = sim.model.pair("A_pad_object").id
+    np.testing.assert_allclose(sim.model.pair_friction[pid], np.array(sim.contacts["A"].friction) * a.mu_factor["A"])
+    np.testing.assert_array_equal(sim.model.body_ipos[sim.object_body], a.com_offset)
+    with pytest.raises(InvalidInput, match="mu_scatter"):
+        Perturbation.draw(1, sim, mu_scatter=1.5)

@@ -447,6 +447,7 @@ def simulate_plan(
     task: str = "",
     object_name: str | None = None,
     sim: SimModel | None = None,
+    command_offset: object = None,
 ) -> SimResult:
     """Execute a plan in MuJoCo (module docstring) and measure the object's motion.
 
@@ -462,6 +463,8 @@ def simulate_plan(
         task: Task name for the result.
         object_name: Object name for the result (default: the object's label).
         sim: A model built for this plan's object and material (default: built here).
+        command_offset: A constant error added to every joint command [rad], ``(nq,)`` (a
+            servo's calibration error, :mod:`graspopt.sim.perturb`); default none.
 
     Returns:
         The :class:`SimResult`.
@@ -487,9 +490,12 @@ def simulate_plan(
     else:
         raw = np.atleast_2d(np.asarray(waypoints, dtype=float))
         motion = np.zeros((len(raw), 3))
-    commands = np.array([squeezed(hand, q, depths) for q in raw])
+    offset = np.zeros(len(g.q)) if command_offset is None else np.asarray(command_offset, dtype=float)
+    if offset.shape != g.q.shape or not np.isfinite(offset).all():
+        raise InvalidInput(f"command_offset: expected {len(g.q)} finite values [rad], got {command_offset!r}")
+    commands = np.array([squeezed(hand, q, depths) for q in raw]) + offset
     run = Simulation(model, g.q, drop_distance=drop_distance)
-    run.grasp(squeezed(hand, g.q, depths))
+    run.grasp(squeezed(hand, g.q, depths) + offset)
     contacts = run.pad_contacts()
     grip = {f: contacts.get(f, (0.0, 0.0))[0] for f in g.fingers}
     pen = {f: contacts.get(f, (0.0, 0.0))[1] for f in g.fingers}
