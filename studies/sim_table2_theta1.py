@@ -12,13 +12,27 @@ analytic and continuation domains (graspopt.planning.domain.analytic_domain,
 graspopt.planning.continuation.continuation_domain: main = some equilibrium remains, sub = the
 initial one is kept). Writes ``sim_table2_theta1.csv`` (every trial) and ``sim_table2_theta1.png``.
 
-    python studies/sim_table2_theta1.py [--out DIR] [--trials 5]
+**Why MuJoCo (Table II's protocol) and the continuation (object held) differ.** The
+continuation re-solves θ2–θ4 at every step so that the contact stays on the sphere with β
+fixed; it has no forces and ends where no line lies in both friction cones. In Table II's
+protocol θ2–θ4 hold: finger A's pad swings on an arc about its yaw axis, away from the sphere,
+the squeeze relaxes, and the sphere falls when the grip can no longer carry it — when the pad
+normal force reaches Coulomb's minimum ``m g / (2 μ)``. The study prints the measured pad
+force in the last 2° before each drop beside that minimum: a drop at the minimum is a grip
+loss, not the cone exit the continuation models.
+
+With ``--variant`` (default) the same trials run on the calibrated variant
+``HandParameters(base_radius=b)``, b fitted as in studies/calibration.py (protocol
+"table1+one-table2"); the prototype (75 mm) is unchanged.
+
+    python studies/sim_table2_theta1.py [--out DIR] [--trials 5] [--no-variant] [--material ...] [--json]
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
 import math
 import sys
 import time
@@ -26,9 +40,18 @@ from pathlib import Path
 
 import numpy as np
 
-from graspopt.contact.materials import TABLE_I_THETA1_DOMAIN_DEG, TABLE_II_THETA1_DOMAIN_DEG, materials
+from graspopt.contact.materials import (
+    DEFAULT_OBJECT_MASS,
+    STANDARD_GRAVITY,
+    TABLE_I_THETA1_DOMAIN_DEG,
+    TABLE_II_THETA1_DOMAIN_DEG,
+    materials,
+    resolve_contact,
+)
+from graspopt.model.generator import PROTOTYPE
 from graspopt.model.hand import load_hand
 from graspopt.model.objects import Sphere
+from graspopt.planning.calibration import SOFTNESS_ORDER, fit_base_radius
 from graspopt.planning.continuation import continuation_domain
 from graspopt.planning.domain import analytic_domain
 from graspopt.planning.start import initial_grasp
@@ -36,53 +59,62 @@ from graspopt.sim.experiments import theta1_drop
 from graspopt.units import table
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "out" / "sim")
-    parser.add_argument("--trials", type=int, default=5)
-    args = parser.parse_args(argv)
-    args.out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
-    hand = load_hand()
-    grasp = initial_grasp(hand, Sphere())
-    names = [m.name for m in materials()]
-    trials = {
-        (m, d): [theta1_drop(m, d, seed=1000 * (d > 0) + k, hand=hand) for k in range(args.trials)]
+def force_before_drop(trial, window: float = math.radians(2.0)) -> float | None:  # noqa: ANN001
+    """Median normal force on the turning pad over the last ``window`` [rad] before the drop [N].
+
+    The median: the sliding pad's force chatters (stick-slip, brief separations) just before a drop.
+    """
+    if not trial.dropped or not trial.history:
+        return None
+    end = trial.history[-1][0]
+    near = [fa for a, fa, _ in trial.history if abs(end - a) <= window]
+    return float(np.median(near)) if near else None
+
+
+def sweep(hand, names: list[str], n: int) -> dict:  # noqa: ANN001
+    """n perturbed θ1 trials per material and direction on ``hand``."""
+    return {
+        (m, d): [theta1_drop(m, d, seed=1000 * (d > 0) + k, hand=hand) for k in range(n)]
         for m in names
         for d in (-1, 1)
     }
-    with open(args.out / "sim_table2_theta1.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["material", "direction", "seed", "dropped", "theta1_at_drop_rad", "settle_dropped", "grip_force_N"])
-        for (m, d), ts in trials.items():
-            for t in ts:
-                w.writerow([m, d, t.seed, t.dropped, t.angle, t.settle_dropped, t.grip_force])
-    rows = []
-    summary = {}
+
+
+def summarise(hand, names: list[str], trials: dict) -> list[dict]:  # noqa: ANN001
+    """Per material: MuJoCo's drop angles, the model's domains, the grip at the drop."""
+    grasp = initial_grasp(hand, Sphere())
+    out = []
     for m in names:
         lo = np.array([math.degrees(t.angle) for t in trials[m, -1]])
         hi = np.array([math.degrees(t.angle) for t in trials[m, 1]])
-        all_dropped = all(t.dropped for d in (-1, 1) for t in trials[m, d])
         dom = analytic_domain(hand, grasp, m, "A")
         cont = continuation_domain(hand, grasp, m, "A")
-        fmt = lambda d: "[{:.1f} {:.1f}]".format(*map(math.degrees, d)) if d else "empty"  # noqa: E731
-        summary[m] = (lo.mean(), hi.mean())
-        rows.append(
-            [
-                m,
-                f"[{lo.mean():.1f} {hi.mean():.1f}]",
-                f"±{lo.std():.1f} / ±{hi.std():.1f}",
-                "yes" if all_dropped else "NO (limit reached)",
-                "[{:g} {:g}]".format(*TABLE_II_THETA1_DOMAIN_DEG[m]),
-                "[{:g} {:g}]".format(*TABLE_I_THETA1_DOMAIN_DEG[m]),
-                fmt(dom.main),
-                fmt(dom.sub),
-                fmt(cont.main),
-                fmt(cont.sub),
-                f"{np.mean([t.grip_force for d in (-1, 1) for t in trials[m, d]]):.2f}",
-            ]
+        forces = [f for d in (-1, 1) for t in trials[m, d] if (f := force_before_drop(t)) is not None]
+        mu = resolve_contact(m).friction_coefficient
+        deg = lambda d: [math.degrees(d[0]), math.degrees(d[1])] if d else None  # noqa: E731
+        out.append(
+            {
+                "material": m,
+                "mujoco_deg": [float(lo.mean()), float(hi.mean())],
+                "mujoco_std_deg": [float(lo.std()), float(hi.std())],
+                "all_dropped": all(t.dropped for d in (-1, 1) for t in trials[m, d]),
+                "paper_table2_deg": list(TABLE_II_THETA1_DOMAIN_DEG[m]),
+                "paper_table1_deg": list(TABLE_I_THETA1_DOMAIN_DEG[m]),
+                "analytic_main_deg": deg(dom.main),
+                "analytic_sub_deg": deg(dom.sub),
+                "continuation_main_deg": deg(cont.main),
+                "continuation_sub_deg": deg(cont.sub),
+                "grip_force_N": float(np.mean([t.grip_force for d in (-1, 1) for t in trials[m, d]])),
+                "pad_force_before_drop_N": float(np.mean(forces)) if forces else None,
+                "coulomb_minimum_N": DEFAULT_OBJECT_MASS * STANDARD_GRAVITY / (2.0 * mu),
+            }
         )
-    print(f"θ1 of finger A at the drop, mean of {args.trials} perturbed trials per direction [deg]")
+    return out
+
+
+def print_table(title: str, rows: list[dict]) -> None:
+    fmt = lambda d: "[{:.1f} {:.1f}]".format(*d) if d else "empty"  # noqa: E731
+    print(title)
     print(
         table(
             [
@@ -93,16 +125,90 @@ def main(argv: list[str] | None = None) -> int:
                 "paper Table II (exp.)",
                 "paper Table I (model)",
                 "analytic main",
-                "analytic sub",
-                "continuation main",
-                "continuation sub",
-                "grip [N]",
+                "continuation main (object held)",
+                "pad force, last 2° before drop (median) [N]",
+                "Coulomb min mg/2μ [N]",
             ],
-            rows,
+            [
+                [
+                    r["material"],
+                    fmt(r["mujoco_deg"]),
+                    "±{:.1f} / ±{:.1f}".format(*r["mujoco_std_deg"]),
+                    "yes" if r["all_dropped"] else "NO (limit reached)",
+                    "[{:g} {:g}]".format(*r["paper_table2_deg"]),
+                    "[{:g} {:g}]".format(*r["paper_table1_deg"]),
+                    fmt(r["analytic_main_deg"]),
+                    fmt(r["continuation_main_deg"]),
+                    "-" if r["pad_force_before_drop_N"] is None else f"{r['pad_force_before_drop_N']:.2f}",
+                    f"{r['coulomb_minimum_N']:.2f}",
+                ]
+                for r in rows
+            ],
         )
     )
-    _figure(args.out / "sim_table2_theta1.png", names, summary)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "out" / "sim")
+    parser.add_argument("--trials", type=int, default=5)
+    parser.add_argument("--material", nargs="+", default=[m.name for m in materials()])
+    parser.add_argument("--no-variant", action="store_true", help="skip the calibrated base-distance variant")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON on the last line")
+    args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    hand = load_hand()
+    names = list(args.material)
+    trials = sweep(hand, names, args.trials)
+    hands = {"prototype": (PROTOTYPE.base_radius, trials)}
+    if not args.no_variant:
+        mu = {m: resolve_contact(m).friction_coefficient for m in SOFTNESS_ORDER}
+        b = fit_base_radius(mu, ["ecoflex-00-50"], resolution=1e-4)  # protocol "table1+one-table2"
+        variant = load_hand(PROTOTYPE.with_(base_radius=b, name="calibrated_prototype"))
+        hands["calibrated"] = (b, sweep(variant, names, args.trials))
+    with open(args.out / "sim_table2_theta1.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(
+            ["hand", "base_radius_m", "material", "direction", "seed", "dropped", "theta1_at_drop_rad"]
+            + ["settle_dropped", "grip_force_N", "pad_force_before_drop_N"]
+        )
+        for label, (b, ts_all) in hands.items():
+            for (m, d), ts in ts_all.items():
+                for t in ts:
+                    w.writerow(
+                        [label, b, m, d, t.seed, t.dropped, t.angle, t.settle_dropped, t.grip_force]
+                        + [force_before_drop(t)]
+                    )
+    summary = {}
+    for label, (b, ts_all) in hands.items():
+        h = hand if label == "prototype" else load_hand(PROTOTYPE.with_(base_radius=b, name="calibrated_prototype"))
+        rows = summarise(h, names, ts_all)
+        summary[label] = {"base_radius_mm": 1e3 * b, "rows": rows}
+        print_table(
+            f"\n{label} (base distance {1e3 * b:.1f} mm): θ1 of finger A at the drop, mean of {args.trials} "
+            "perturbed trials per direction [deg]",
+            rows,
+        )
+    for label, data in summary.items():
+        ratios = [
+            f"{r['material']} {r['pad_force_before_drop_N'] / r['coulomb_minimum_N']:.2f}"
+            for r in data["rows"]
+            if r["pad_force_before_drop_N"] is not None
+        ]
+        data["force_over_coulomb_minimum"] = ratios
+        print(
+            f"{label}: pad force before the drop / Coulomb's minimum m g / (2 μ): {', '.join(ratios) or 'no drop'} "
+            "(≈ 1: the grip was lost; the continuation, object held, ends at the cone exit instead)"
+        )
+    _figure(
+        args.out / "sim_table2_theta1.png",
+        names,
+        {r["material"]: r["mujoco_deg"] for r in summary["prototype"]["rows"]},
+    )
     print(f"wrote {args.out / 'sim_table2_theta1.csv'} and .png; {time.perf_counter() - t0:.1f} s")
+    if args.json:
+        print(json.dumps(summary))
     return 0
 
 

@@ -62,7 +62,7 @@ def test_bench_plan_prints_its_figures(capsys) -> None:
     ("name", "args"),
     [
         ("sim_table3_tasks.py", ["--no-pictures", "--trials", "1", "--servo-std", "0.5", "--tasks", "a"]),
-        ("sim_table2_theta1.py", ["--trials", "1"]),
+        ("sim_table2_theta1.py", ["--trials", "1", "--material", "ecoflex-00-30"]),
         ("sim_fig9_phi.py", []),
     ],
 )

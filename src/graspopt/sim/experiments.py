@@ -86,6 +86,8 @@ class Theta1Trial:
         angle: Measured θ1 change at the drop [rad] (signed), or the largest reached.
         settle_dropped: The object dropped while settling, before θ1 moved.
         grip_force: Mean measured pad normal force after settling [N].
+        history: Every 0.5° of the sweep: (θ1 change [rad], normal force on the turning
+            finger's pad [N], on the other pads (mean) [N]), up to the drop.
     """
 
     material: str
@@ -96,6 +98,7 @@ class Theta1Trial:
     angle: float
     settle_dropped: bool
     grip_force: float
+    history: tuple[tuple[float, float, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -211,13 +214,26 @@ def theta1_drop(
     dt = sim.model.opt.timestep
     q = q_start.copy()
     n_sweep = math.ceil(abs(limit) / (rate * dt))
+    every = max(1, round(math.radians(0.5) / (rate * dt)))
+    history: list[tuple[float, float, float]] = []
+    others = [g for g in grasp.fingers if g != f.name]
+
+    def record() -> None:
+        forces = run.pad_contacts()
+        rest = float(np.mean([forces.get(g, (0.0, 0.0))[0] for g in others])) if others else 0.0
+        history.append((float(run.data.qpos[adr]) - theta0, forces.get(f.name, (0.0, 0.0))[0], rest))
+
     for k in range(1, n_sweep + 1):
         q[i1] = q_start[i1] + direction * min(rate * k * dt, abs(limit))
         run.step(q.copy())
         if run.dropped:
-            return Theta1Trial(material, f.name, direction, seed, True, float(run.data.qpos[adr]) - theta0, False, grip)
+            angle = float(run.data.qpos[adr]) - theta0
+            return Theta1Trial(material, f.name, direction, seed, True, angle, False, grip, tuple(history))
+        if k % every == 0:
+            record()
     run.hold(_END_HOLD)
-    return Theta1Trial(material, f.name, direction, seed, run.dropped, float(run.data.qpos[adr]) - theta0, False, grip)
+    angle = float(run.data.qpos[adr]) - theta0
+    return Theta1Trial(material, f.name, direction, seed, run.dropped, angle, False, grip, tuple(history))
 
 
 def _distal_angle_between(run: Simulation, sim) -> float:  # noqa: ANN001
