@@ -97,3 +97,16 @@ def test_calibration_protocol_holds_out_and_passes(tmp_path, capsys) -> None:
     assert code == 0 and r["passed"] and r["max_abs_held_out_error_deg"] <= r["criterion"]["tolerance_deg"]
     assert summary["prototype_base_radius_mm"] == 75.0 and 40 < summary["calibrated_hand"]["base_radius_mm"] < 50
     assert "predicted (error)" in (tmp_path / "calibration.md").read_text()
+
+
+def test_fig11_stamp_reports_area_and_classes(tmp_path, capsys) -> None:
+    pytest.importorskip("mujoco")
+    code, out = run_study(
+        "sim_fig11_stamp.py",
+        ["--out", str(tmp_path), "--trials", "0", "--task", "a", "--object", "sphere", "--json"],
+        capsys,
+    )
+    summary = json.loads(out.strip().splitlines()[-1])
+    assert code == 0 and summary["softer_larger_area"] == {"sphere": True}
+    assert set(summary["nominal_classes"].values()) == {"held"}
+    assert (tmp_path / "sim_fig11_stamp.png").stat().st_size > 0
