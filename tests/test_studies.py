@@ -110,3 +110,16 @@ def test_fig11_stamp_reports_area_and_classes(tmp_path, capsys) -> None:
     assert code == 0 and summary["softer_larger_area"] == {"sphere": True}
     assert set(summary["nominal_classes"].values()) == {"held"}
     assert (tmp_path / "sim_fig11_stamp.png").stat().st_size > 0
+
+
+def test_fig7_variants_show_where_r_matters(tmp_path, capsys) -> None:
+    code, out = run_study(
+        "fig7_variants.py", ["--out", str(tmp_path), "--material", "ecoflex-00-30", "--no-mujoco", "--json"], capsys
+    )
+    (r,) = json.loads(out.strip().splitlines()[-1])["rows"]
+    assert code == 0
+    for kind in ("paper", "consistent", "consistent-asymmetric"):  # symmetric about the normals: 2λ, r or not
+        assert r[f"{kind}_deg"] == pytest.approx(r["two_lambda_deg"], abs=0.02)
+    assert r["asymmetric_deg"] > r["asymmetric_r0_deg"] + 1.0  # the clearance widens the asymmetric sweep
+    assert r["consistent_penetration_mm"] == 0.0 and r["paper_plane_overlap_mm"] > 10.0
+    assert (tmp_path / "fig7_variants.png").stat().st_size > 0

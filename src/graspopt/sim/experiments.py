@@ -252,6 +252,7 @@ def phi_drop(
     hand: Hand | None = None,
     settings: SimSettings | None = None,
     drop_distance: float | None = None,
+    split: tuple[float, float] = (0.5, 0.5),
 ) -> PhiTrial:
     """Widen φ step by step until the sphere drops (module docstring).
 
@@ -267,6 +268,9 @@ def phi_drop(
         drop_distance: Fall (with gravity) or escape (without) that counts as a drop [m];
             None: 10 mm fall, or 1 mm escape (without gravity nothing pulls a squeezed-out
             object away: it creeps out of the pads, and is lost once it has left its place).
+        split: The share of φ each grasping finger's pad tilts by, in the grasp's finger
+            order: (½, ½) the paper's symmetric bend; (1, 0) the asymmetric one (the first
+            finger alone tilts by φ, the other holds).
 
     Returns:
         The :class:`PhiTrial`.
@@ -277,6 +281,8 @@ def phi_drop(
     step = _positive("step", step, "rad")
     rate = _positive("rate", rate, "rad/s")
     max_phi = _positive("max_phi", max_phi, "rad")
+    if len(split) != 2 or not all(math.isfinite(v) and 0 <= v <= 1 for v in split) or abs(sum(split) - 1) > 1e-12:
+        raise InvalidInput(f"split: expected two shares in [0, 1] summing to 1, got {split!r}")
     h = load_hand() if hand is None else hand
     s = SimSettings(pad_above=_PHI_PAD_ABOVE) if settings is None else settings
     grasp, sim, depths, q_start, run, grip = _start(
@@ -302,11 +308,11 @@ def phi_drop(
 
     for k in range(1, n_steps + 1):
         phi = min(k * step, max_phi)
-        psi = phi / 2
-        omega = math.pi / 2 - psi
         target_q = q.copy()
         try:
-            for f in grasp.fingers:
+            for f, share in zip(grasp.fingers, split, strict=False):
+                psi = share * phi
+                omega = math.pi / 2 - psi
                 e_x, _, e_z = h.finger_axes(f, q_start)
                 n = math.sin(omega) * e_x - math.cos(omega) * e_z  # pad normal, tilted down by ψ
                 d = math.cos(omega) * e_x + math.sin(omega) * e_z  # distal direction
