@@ -123,3 +123,12 @@ def test_fig7_variants_show_where_r_matters(tmp_path, capsys) -> None:
     assert r["asymmetric_deg"] > r["asymmetric_r0_deg"] + 1.0  # the clearance widens the asymmetric sweep
     assert r["consistent_penetration_mm"] == 0.0 and r["paper_plane_overlap_mm"] > 10.0
     assert (tmp_path / "fig7_variants.png").stat().st_size > 0
+
+
+def test_sim_agreement_counts_both_ways(capsys) -> None:
+    pytest.importorskip("mujoco")
+    code, out = run_study("sim_agreement.py", ["--n", "6", "--material", "dragon-skin-30", "--json"], capsys)
+    s = json.loads(out.strip().splitlines()[-1])["materials"]["all"]
+    assert code == 0 and s["n"] == 6
+    assert s["holds_stayed"] + s["holds_escaped"] + s["fails_stayed"] + s["fails_escaped"] == 6
+    assert s["holds_stayed"] > 0 and s["fails_escaped"] > 0  # both outcomes drawn (seeds 50000..50005)

@@ -1,0 +1,111 @@
+"""The 16-line test against MuJoCo on seeded random tangent grasps of the prototype.
+
+``--n`` random grasps per material (graspopt.sim.agreement.random_case: the sphere moved by up
+to ±30 mm per axis, both finger planes turned to contain it, each pad tilted by up to ±60° and
+tangent to the sphere; seeds 50 000 + k, used by no other study). For each: the model's
+verdict (the 16-line test: some line in both double-sided cones, with the material's μ and
+clearance r) against MuJoCo without gravity (escaped = the sphere left its place by 1 mm
+within a 1 s hold). Printed: the confusion table and agreement per material, and every
+disagreement with its margin (how far the best line is from a cone edge): a disagreement at a
+small margin is the model's boundary against the pad's, one at a large margin a real miss.
+
+Pad variant: MuJoCo's capsule pad (graspopt.sim.model). The issue's second variant, a pad on
+a ball joint whose range is the clearance angle, is not built (see the closing notes).
+
+    python studies/sim_agreement.py [--n 200] [--material ...] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+from graspopt.contact.materials import materials
+from graspopt.model.hand import load_hand
+from graspopt.sim.agreement import random_case
+from graspopt.units import table
+
+#: A disagreement whose |margin| is below this is at the model's boundary [deg] (our choice:
+#: the clearance's own angular width at the paper's start, atan(2r/d) ≈ 3.5–7°, halved).
+BOUNDARY_DEG = 2.0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n", type=int, default=200, help="random grasps per material")
+    parser.add_argument("--material", nargs="+", default=[m.name for m in materials()])
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON on the last line")
+    args = parser.parse_args(argv)
+    t0 = time.perf_counter()
+    hand = load_hand()
+    cases = [random_case(50_000 + k, m, hand=hand) for m in args.material for k in range(args.n)]
+    body, summary = [], {"pad": "capsule", "n_per_material": args.n, "materials": {}}
+    for m in [*args.material, "all"]:
+        cs = [c for c in cases if m in ("all", c.material)]
+        tp = sum(c.predicted_holds and not c.escaped for c in cs)
+        fn = sum(c.predicted_holds and c.escaped for c in cs)
+        fp = sum(not c.predicted_holds and not c.escaped for c in cs)
+        tn = sum(not c.predicted_holds and c.escaped for c in cs)
+        rate = (tp + tn) / len(cs)
+        body.append([m, len(cs), tp, fn, fp, tn, f"{100 * rate:.1f}"])
+        summary["materials"][m] = {
+            "n": len(cs),
+            "holds_stayed": tp,
+            "holds_escaped": fn,
+            "fails_stayed": fp,
+            "fails_escaped": tn,
+            "agreement": rate,
+        }
+    print(f"16-line test vs MuJoCo (capsule pad, no gravity), {args.n} seeded random tangent grasps per material")
+    print(
+        table(
+            ["material", "n", "holds/stayed", "holds/ESCAPED", "fails/STAYED", "fails/escaped", "agreement [%]"],
+            body,
+        )
+    )
+    wrong = [c for c in cases if not c.agrees]
+    boundary = [c for c in wrong if abs(math.degrees(c.margin)) < BOUNDARY_DEG]
+    rows = [
+        [
+            c.material,
+            c.seed,
+            "holds" if c.predicted_holds else "fails",
+            "escaped" if c.escaped else "stayed",
+            f"{math.degrees(c.margin):+.2f}",
+            " / ".join(f"{math.degrees(t):.1f}" for t in c.tilts),
+            " / ".join(f"{1e3 * v:.1f}" for v in c.offset),
+            "holds" if c.holds_without_clearance else "fails",
+        ]
+        for c in wrong
+    ]
+    if rows:
+        print("\ndisagreements (margin: the best line's distance from a cone edge, + inside)")
+        headers = ["material", "seed", "model", "MuJoCo", "margin [deg]", "tilts ψA / ψB [deg]", "offset [mm]"]
+        print(table([*headers, "model with r = 0"], rows))
+    print(
+        f"\n{len(wrong)} disagreements, {len(boundary)} within ±{BOUNDARY_DEG:g}° of the model's boundary "
+        f"(redraws of unreachable grasps: {sum(c.redraws for c in cases)}); {time.perf_counter() - t0:.1f} s"
+    )
+    by_clearance = [c for c in wrong if c.predicted_holds and not c.holds_without_clearance]
+    rigid = [c for c in wrong if c.predicted_holds and c.holds_without_clearance]
+    worst = max((abs(math.degrees(c.margin)) for c in rigid), default=0.0)
+    print(
+        f"{len(by_clearance)} of them hold only through the clearance (the model with r = 0 fails); "
+        f"{len(rigid)} hold by the rigid Coulomb test too, within {worst:.2f}° of the cone edge: there MuJoCo's "
+        "contact slips a little inside the Coulomb cone (its elliptic cone shares μ with the spin and rolling "
+        "moments, and its soft friction creeps: graspopt.sim.contact), the physics being the weaker side"
+    )
+    summary["disagreements"] = len(wrong)
+    summary["held_only_by_clearance"] = len(by_clearance)
+    summary["at_boundary"] = len(boundary)
+    summary["disagreement_margins_deg"] = [math.degrees(c.margin) for c in wrong]
+    if args.json:
+        print(json.dumps(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
