@@ -381,11 +381,10 @@ def _cmd_tasks(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from ..model.hand import load_hand
     from ..sim import simulate_tasks
     from ..sim.run import simulate_motion, text_table
 
-    hand = load_hand(args.hand)
+    hand = _load(args)
     if args.translate is not None or args.rotate:
         # Any displacement, as `plan` takes it: planned from the paper's start, then simulated.
         motion = _displacement(argparse.Namespace(translate=args.translate or (0.0, 0.0, 0.0), rotate=args.rotate))
