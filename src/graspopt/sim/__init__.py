@@ -7,6 +7,9 @@ independent physics: its object body's pose is the measurement, never our kinema
     model        the hand's URDF (graspopt.model.generator) -> MjSpec: servos, capsule pads, object
     run          execute a plan (squeeze, settle, follow, hold) and measure the object
     experiments  the paper's drop experiments: θ1 (Table II) and φ (Fig. 9)
+    perturb      seeded trial perturbations: servo error, μ scatter, COM offset (Table III)
+    stamp        Fig. 11's stamping test: the contact's track on the pad, patch area
+    agreement    the 16-line test against MuJoCo on seeded random tangent grasps
     render       pictures: MuJoCo's offscreen renderer, or a matplotlib drawing
 
 ``contact`` needs only numpy; everything else needs ``mujoco`` (``pip install
