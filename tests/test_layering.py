@@ -2,7 +2,8 @@
 
     model -> contact -> solvers -> planning -> interface      (sim beside interface)
 
-``errors`` and ``units`` serve every stage and import no other part of graspopt. The CLI
+``errors`` and ``units`` serve every stage and import no other part of graspopt; ``checks`` (the
+argument checks) serves every stage too and imports only those two. The CLI
 (interface) may drive the simulator; the simulator never imports the interface. The imports are
 read with ``ast`` from the source, lazy (function-level) imports included.
 """
@@ -19,10 +20,11 @@ import graspopt
 PACKAGE = Path(graspopt.__file__).resolve().parent
 
 # stage -> the stages it may import from (itself included)
-SHARED = {"errors", "units"}
+SHARED = {"errors", "units", "checks"}
 ALLOWED = {
     "errors": set(),
     "units": set(),
+    "checks": {"errors", "units"},
     "model": {"model"} | SHARED,
     "contact": {"model", "contact"} | SHARED,
     "solvers": {"model", "contact", "solvers"} | SHARED,
@@ -105,6 +107,7 @@ def test_no_import_goes_to_a_stage_on_the_right() -> None:
         (["sim", "run"], "from ..interface import report\n", "graspopt.interface"),
         (["model", "objects"], "import graspopt.contact.cones\n", "graspopt.contact.cones"),
         (["errors"], "from .model import hand\n", "graspopt.model"),
+        (["checks"], "from .model.hand import Hand\n", "graspopt.model.hand"),
         (["planning", "tasks"], "from .. import __version__\n", "front door"),
     ],
 )

@@ -126,7 +126,7 @@ def test_start_holds_with_margin_lambda(hand: Hand, start: np.ndarray, name: str
     contact = resolve_contact(name)
     assert res.fingers == ("A", "B")
     assert res.contact == contact
-    assert res.holds.shape == () and bool(res.holds)
+    assert res.holds is True and isinstance(res.margin, float)  # Python scalars for one q
     lam = math.atan(contact.friction_coefficient)
     assert float(res.margin) == pytest.approx(lam, abs=1e-12)
     ref = reference(
@@ -168,7 +168,7 @@ def test_batch_equals_per_configuration(hand: Hand, near_start: np.ndarray) -> N
     assert batch.holds.shape == batch.margin.shape == (len(near_start),)
     for k, q in enumerate(near_start):
         one = equilibrium(hand, q, "ecoflex-00-50")
-        assert one.holds.shape == ()
+        assert isinstance(one.holds, bool) and isinstance(one.margin, float)
         assert bool(one.holds) == bool(batch.holds[k])
         assert float(one.margin) == pytest.approx(float(batch.margin[k]), abs=1e-15)
         assert int(one.pair.best_line) == int(batch.pair.best_line[k])

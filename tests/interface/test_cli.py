@@ -69,7 +69,7 @@ def test_plan_json_has_the_documented_fields(capsys, hand, start) -> None:
     assert data["object"]["kind"] == "sphere" and data["object"]["size"] == pytest.approx(0.070)
     np.testing.assert_allclose(data["object"]["com"], start.com, atol=1e-12)
     np.testing.assert_allclose(data["initial_q"], start.q, atol=1e-12)
-    assert data["status"] == "ok" and data["failed_step"] is None and data["reason"] == ""
+    assert data["status"] == "ok" and data["failed_step"] is None and data["reason"] is None
     assert data["material"] == "dragon-skin-30" and data["solver"] == "closed-form" and data["n_steps"] == 4
     # mm and degrees on the command line, SI in the JSON
     np.testing.assert_allclose(data["displacement"]["translation"], [0.005, 0.0, 0.002], atol=1e-15)

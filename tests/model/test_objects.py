@@ -137,10 +137,10 @@ def test_parse_object_good(text, kind, size) -> None:
         ("ball:70", r"object: expected 'sphere:SIZE_MM' or 'cube:SIZE_MM', got 'ball:70'"),
         ("", r"object: expected 'sphere:SIZE_MM'"),
         ("sphere:abc", r"object: expected a size in mm after ':', got 'abc'"),
-        ("cube:-5", r"size: expected a finite value > 0 m"),
-        ("sphere:0", r"diameter: expected a finite value > 0 m"),
-        ("sphere:nan", r"diameter: expected a finite value > 0 m"),
-        ("sphere:inf", r"diameter: expected a finite value > 0 m"),
+        ("cube:-5", r"size: expected a finite value > 0 \[m\]"),
+        ("sphere:0", r"diameter: expected a finite value > 0 \[m\]"),
+        ("sphere:nan", r"diameter: expected a finite value > 0 \[m\]"),
+        ("sphere:inf", r"diameter: expected a finite value > 0 \[m\]"),
     ],
 )
 def test_parse_object_bad(text, match) -> None:
@@ -197,7 +197,7 @@ def test_moved_to_keeps_the_size() -> None:
 
 @pytest.mark.parametrize("bad", [0.0, -0.07, math.nan, math.inf])
 def test_bad_sizes(bad) -> None:
-    with pytest.raises(InvalidInput, match=r"diameter: expected a finite value > 0 m"):
+    with pytest.raises(InvalidInput, match=r"diameter: expected a finite value > 0 \[m\]"):
         Sphere(diameter=bad)
-    with pytest.raises(InvalidInput, match=r"size: expected a finite value > 0 m"):
+    with pytest.raises(InvalidInput, match=r"size: expected a finite value > 0 \[m\]"):
         Cube(size=bad)

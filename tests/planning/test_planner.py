@@ -66,7 +66,7 @@ def test_random_small_displacements_meet_targets_and_keep_beta(hand, starts, t, 
     d = Displacement(translation=t, rotation_vector=w)
     p = plan(hand, g, d, material, solver="closed-form", steps=steps)
     assert p.status == "ok", p.reason
-    assert p.ok and p.failed_step is None and p.reason == "" and len(p.steps) == steps == p.n_steps
+    assert p.ok and p.failed_step is None and p.reason is None and len(p.steps) == steps == p.n_steps
     check_steps(hand, g, p)
     np.testing.assert_array_equal(p.final_q, p.steps[-1].q)
     trans, rot = achieved_motion(p)

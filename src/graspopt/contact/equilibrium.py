@@ -13,7 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import checks
 from ..errors import InvalidInput
+from ..model.grasp import check_hand
 from ..model.hand import Hand
 from .cones import PairEquilibrium, PairwiseEquilibrium, pair_equilibrium, pairwise_equilibrium
 from .fingertips import contact_frames
@@ -35,8 +37,10 @@ class GraspEquilibrium:
     Attributes:
         fingers: The grasping fingers.
         contact: The soft-contact parameters (r, μ) used.
-        holds: Whether the grasp is in equilibrium, shape ``()`` or ``(N,)``.
-        margin: The best line's signed margin [rad], negative when the grasp fails.
+        holds: Whether the grasp is in equilibrium: a Python ``bool`` for one configuration,
+            a boolean array ``(N,)`` for a batch.
+        margin: The best line's signed margin [rad], negative when the grasp fails: a Python
+            ``float`` for one configuration, an array ``(N,)`` for a batch.
         pair: The pair result (best pair for more than two fingers; for a batch of a
             multi-finger hand, the first configuration's best pair).
         pairwise: Every pair's result, or None for two fingers.
@@ -44,8 +48,8 @@ class GraspEquilibrium:
 
     fingers: tuple[str, ...]
     contact: SoftContact
-    holds: np.ndarray
-    margin: np.ndarray
+    holds: bool | np.ndarray
+    margin: float | np.ndarray
     pair: PairEquilibrium
     pairwise: PairwiseEquilibrium | None
 
@@ -85,8 +89,10 @@ def equilibrium(
         FrameNotFound: an unknown finger name.
         UnknownMaterial: an unknown material name (the message lists the known ones).
     """
+    check_hand(hand)
     contact = resolve_contact(material)
-    names = tuple(hand.finger(f).name for f in (fingers if fingers is not None else [f.name for f in hand.fingers]))
+    given = [f.name for f in hand.fingers] if fingers is None else checks.names("fingers", fingers)
+    names = tuple(hand.finger(f).name for f in given)
     if len(names) < 2:
         raise InvalidInput(f"fingers: expected at least two grasping fingers, got {list(names)}")
     if len(set(names)) != len(names):
@@ -95,11 +101,18 @@ def equilibrium(
     mu, r = contact.friction_coefficient, contact.clearance_radius
     if len(names) == 2:
         pair = pair_equilibrium(frames[names[0]], frames[names[1]], mu, r)
-        return GraspEquilibrium(names, contact, pair.holds, pair.margin, pair, None)
+        return GraspEquilibrium(names, contact, *_scalars(pair.holds, pair.margin), pair, None)
     every = pairwise_equilibrium(frames, mu, r)
     best = np.asarray(every.best_pair)
     first = int(best.flat[0]) if best.ndim else int(best)
     pair = every.per_pair.select(first)
     if pair.batch_shape:
         pair = pair.select(0)
-    return GraspEquilibrium(names, contact, every.any_holds, np.max(every.margin, axis=-1), pair, every)
+    return GraspEquilibrium(names, contact, *_scalars(every.any_holds, np.max(every.margin, axis=-1)), pair, every)
+
+
+def _scalars(holds: np.ndarray, margin: np.ndarray) -> tuple[bool | np.ndarray, float | np.ndarray]:
+    """Python ``bool`` / ``float`` for one configuration (0-d arrays), the arrays for a batch."""
+    if np.ndim(holds) == 0:
+        return bool(holds), float(margin)
+    return holds, margin

@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 import os
 import string
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -32,6 +33,7 @@ import numpy as np
 import yourdfpy
 from lxml import etree  # yourdfpy's own XML backend
 
+from .. import checks
 from ..errors import InvalidInput
 
 __all__ = ["PROTOTYPE", "PROTOTYPE_URDF", "HandParameters", "finger_names", "hand_urdf", "write_hand_urdf"]
@@ -116,14 +118,12 @@ class HandParameters:
         if not (isinstance(self.n_fingers, int) and self.n_fingers >= 2):
             raise InvalidInput(f"n_fingers: expected an integer >= 2, got {self.n_fingers!r}")
         for key in ("base_radius", "l2", "l3", "l4", "fingertip_radius", "link_radius", "density"):
-            value = getattr(self, key)
-            if not (math.isfinite(value) and value > 0):
-                raise InvalidInput(f"{key}: expected a finite value > 0, got {value!r}")
-        if not (math.isfinite(self.l1) and self.l1 >= 0):
-            raise InvalidInput(f"l1: expected a finite value >= 0, got {self.l1!r}")
-        if len(self.limits) != 4:
-            raise InvalidInput(f"limits: expected 4 (lower, upper) pairs, got {len(self.limits)}")
-        for i, (lo, hi) in enumerate(self.limits, start=1):
+            checks.positive(key, getattr(self, key))
+        checks.non_negative("l1", self.l1)
+        if isinstance(self.limits, str | bytes) or not isinstance(self.limits, Sequence) or len(self.limits) != 4:
+            raise InvalidInput(f"limits: expected 4 (lower, upper) pairs, got {checks.describe(self.limits)}")
+        for i, limit in enumerate(self.limits, start=1):
+            lo, hi = checks.pair(f"limits of joint {i}", limit, "rad")
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
                 raise InvalidInput(f"limits of joint {i}: expected finite lower < upper, got ({lo}, {hi})")
         if self.finger_joints not in (3, 4):
@@ -340,6 +340,7 @@ def _mimic_joints(robot: yourdfpy.Robot) -> list[yourdfpy.Joint]:
 
 def hand_urdf(params: HandParameters = PROTOTYPE) -> str:
     """The URDF text of the hand described by ``params``."""
+    checks.instance("params", params, HandParameters, "graspopt.HandParameters")
     urdf = yourdfpy.URDF(robot=_robot(params), build_scene_graph=False, load_meshes=False)
     root = urdf.write_xml()
     if params.mimic_distal is not None:  # yourdfpy 0.0.5x parses <mimic> but does not write it

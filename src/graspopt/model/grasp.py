@@ -20,6 +20,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from .. import checks
 from ..errors import InvalidInput
 from .hand import Finger, Hand
 from .objects import GraspedObject
@@ -28,17 +29,44 @@ __all__ = [
     "Grasp",
     "assemble_grasp",
     "beta",
+    "check_grasp",
+    "check_hand",
+    "grasping_finger",
     "distal_angle_keeping_beta",
     "distinct_fingers",
     "grasp_from_configuration",
 ]
 
 
+#: A centre of mass closer than this to a contact leaves β undefined [m] (a nanometre: objects
+#: are centimetres, so the COM of a real grasp is never within it).
+COINCIDENT_COM = 1e-9
+
+
+def check_hand(hand: object, name: str = "hand") -> Hand:
+    """``hand`` if it is a :class:`Hand`, else InvalidInput naming the argument."""
+    return checks.instance(name, hand, Hand, "a graspopt.Hand (from graspopt.load_hand)")  # type: ignore[return-value]
+
+
 def beta(hand: Hand, finger: str | Finger, q: object, com: object) -> float:
-    """β of a finger at ``q`` for a centre of mass ``com`` (world frame, [m]) [rad]."""
+    """β of a finger at ``q`` for a centre of mass ``com`` (world frame, [m]) [rad].
+
+    Raises:
+        InvalidInput: ``com`` within :data:`COINCIDENT_COM` of the contact (β is undefined),
+            bad shapes or types.
+    """
+    check_hand(hand)
     f = hand.finger(finger)
     c = hand.contact_points(q)[f.name]
-    u = np.asarray(com, dtype=float) - c
+    m = checks.array("com", com, "a point (3,) [m]")
+    if m.shape != (3,) or not np.isfinite(m).all():
+        raise InvalidInput(f"com: expected 3 finite values [m], got {com!r}")
+    u = m - c
+    if float(np.linalg.norm(u)) < COINCIDENT_COM:
+        raise InvalidInput(
+            f"com: expected a centre of mass away from finger {f.name!r}'s contact, got one "
+            f"{float(np.linalg.norm(u)):.3g} m from it; β (the angle of the contact-to-COM vector) is undefined"
+        )
     d = hand.distal_direction(f, q)
     n = hand.pad_normal(f, q)
     return math.atan2(-float(n @ u), float(d @ u))
@@ -88,6 +116,10 @@ class Grasp:
         """The object's centre of mass at the start, world frame [m]."""
         return self.obj.com
 
+    def __repr__(self) -> str:
+        com = np.round(self.com, 6).tolist()
+        return f"Grasp({self.obj.label} at {com} m, fingers={list(self.fingers)}, hand={self.hand!r})"
+
 
 def assemble_grasp(hand: Hand, obj: GraspedObject, q: np.ndarray, fingers: Sequence[str]) -> Grasp:
     """The :class:`Grasp` of ``q`` [rad]: contacts and β from FK, no checks (callers check)."""
@@ -104,7 +136,8 @@ def assemble_grasp(hand: Hand, obj: GraspedObject, q: np.ndarray, fingers: Seque
 
 def distinct_fingers(hand: Hand, fingers: Sequence[str] | None) -> tuple[str, ...]:
     """The names of ``fingers`` (default: all of the hand's), each checked to appear once."""
-    names = tuple(hand.finger(f).name for f in (fingers if fingers is not None else [f.name for f in hand.fingers]))
+    given = [f.name for f in hand.fingers] if fingers is None else checks.names("fingers", fingers)
+    names = tuple(hand.finger(f).name for f in given)
     twice = sorted({f for f in names if names.count(f) > 1})
     if twice:
         raise InvalidInput(
@@ -128,14 +161,63 @@ def grasp_from_configuration(
     Raises:
         InvalidInput: a contact off the object's surface, a finger named twice, bad shapes.
     """
+    check_hand(hand)
+    checks.instance("obj", obj, GraspedObject, "a graspopt.Sphere or graspopt.Cube")
+    tolerance = checks.non_negative("contact_tolerance", contact_tolerance, "m")
     names = distinct_fingers(hand, fingers)
     qq = hand.check_q(q)
     contacts = hand.contact_points(qq)
     for f in names:
         gap = float(obj.surface_distance(contacts[f]))
-        if abs(gap) > contact_tolerance:
+        if abs(gap) > tolerance:
             raise InvalidInput(
                 f"finger {f!r}: contact is {1e3 * gap:+.3f} mm from the {obj.label}'s surface; expected "
-                f"within {1e3 * contact_tolerance:g} mm (move the object's com or the configuration)"
+                f"within {1e3 * tolerance:g} mm (move the object's com or the configuration)"
             )
     return assemble_grasp(hand, obj, qq, names)
+
+
+#: How far a grasp's stored contacts may lie from the FK of its ``q`` on the hand it is used
+#: with [m]: rounding only (FK reproduces them to ~1e-16 m on the hand that made them).
+PAIRING_TOLERANCE = 1e-9
+
+
+def check_grasp(hand: Hand, grasp: object) -> Grasp:
+    """``grasp`` if it is a :class:`Grasp` that belongs to ``hand``; else InvalidInput.
+
+    A grasp belongs to a hand when it was made on it, or when the hand reproduces it: same
+    configuration size, the grasping fingers exist, and FK of ``grasp.q`` puts every contact
+    where the grasp says to :data:`PAIRING_TOLERANCE` (the same URDF loaded twice passes; a
+    grasp of the prototype planned on a generated hand of other lengths does not).
+    """
+    check_hand(hand)
+    checks.instance("grasp", grasp, Grasp, "a graspopt.Grasp (from graspopt.initial_grasp)")
+    if grasp.hand is hand:
+        return grasp  # type: ignore[return-value]
+    where = f"the grasp was made on {grasp.hand!r}, not on {hand!r}"
+    if np.shape(grasp.q) != (hand.nq,) or any(f not in {g.name for g in hand.fingers} for f in grasp.fingers):
+        raise InvalidInput(f"grasp: expected a grasp of this hand; {where} (other joints or fingers)")
+    contacts = hand.contact_points(grasp.q)
+    worst = max(float(np.linalg.norm(contacts[f] - grasp.contacts[f])) for f in grasp.fingers)
+    if not worst <= PAIRING_TOLERANCE:
+        raise InvalidInput(
+            f"grasp: expected a grasp of this hand; {where}, whose FK puts the contacts up to "
+            f"{1e3 * worst:.3f} mm from the grasp's (build the grasp on this hand)"
+        )
+    turned = max(
+        abs(math.remainder(beta(hand, f, grasp.q, grasp.com) - grasp.betas[f], 2 * math.pi)) for f in grasp.fingers
+    )
+    if not turned <= PAIRING_TOLERANCE:
+        raise InvalidInput(
+            f"grasp: expected a grasp of this hand; {where}, on which β differs by up to {turned:.3g} rad "
+            "(build the grasp on this hand)"
+        )
+    return grasp  # type: ignore[return-value]
+
+
+def grasping_finger(hand: Hand, grasp: Grasp, finger: object, name: str = "finger") -> str:
+    """The name of ``finger`` (a name or a Finger of ``hand``), checked to be one of the grasp's."""
+    f = hand.finger(finger).name  # type: ignore[arg-type]
+    if f not in grasp.fingers:
+        raise InvalidInput(f"{name}: expected one of the grasping fingers {', '.join(grasp.fingers)}, got {f!r}")
+    return f

@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from .. import checks
 from ..errors import FrameNotFound, HandModelError, InvalidInput, UnsupportedFingerStructure
 from .generator import PROTOTYPE, PROTOTYPE_URDF, HandParameters, hand_urdf
 from .locking import LockSpec, lock_values, narrow_mimic_limits, reduce_model
@@ -164,9 +165,21 @@ class Hand:
         return 0.5 * (self.lower + self.upper)
 
     def finger(self, finger: str | Finger) -> Finger:
-        """The finger of that name (a :class:`Finger` passes through)."""
+        """The finger of that name (a :class:`Finger` of this hand passes through).
+
+        Raises:
+            FrameNotFound: a name the hand has no finger of.
+            InvalidInput: neither a name nor a :class:`Finger`, or a Finger of another hand.
+        """
         if isinstance(finger, Finger):
+            if self._by_name.get(finger.name) != finger:
+                raise InvalidInput(
+                    f"finger: expected a Finger of this hand ({', '.join(self._by_name)}), got one of another hand: "
+                    f"{finger.name!r} on frame {finger.contact_frame!r} (pass its name to use this hand's)"
+                )
             return finger
+        if not isinstance(finger, str):
+            raise InvalidInput(f"finger: expected a finger name (str) or a Finger, got {checks.describe(finger)}")
         try:
             return self._by_name[finger]
         except KeyError:
@@ -209,7 +222,7 @@ class Hand:
         Raises:
             InvalidInput: wrong shape or a non-finite value.
         """
-        arr = np.asarray(q, dtype=float)
+        arr = checks.array("q", q, f"{self.nq} joint values [rad]")
         ok = arr.shape == (self.nq,) or (batch and arr.ndim == 2 and arr.shape[1] == self.nq)
         if not ok:
             want = f"({self.nq},)" + (f" or (N, {self.nq})" if batch else "")
@@ -233,6 +246,7 @@ class Hand:
 
     def frame_placement(self, frame: str, q: object) -> pin.SE3:
         """Placement of a frame in the world frame at ``q`` (a copy)."""
+        checks.instance("frame", frame, str, "a frame name (str)")
         fid = frame_by_name(self.model, frame)
         data = self._fk(self.check_q(q))
         return pin.SE3(data.oMf[fid])
@@ -484,6 +498,34 @@ def _build_model(xml: str, where: str) -> tuple[pin.Model, UrdfFacts]:
     return model, facts
 
 
+#: Longest string :func:`load_hand` takes as a file name (Linux's PATH_MAX, 4096 bytes).
+MAX_PATH_CHARS = 4096
+
+
+def _check_source(source: object) -> object:
+    """The ``source`` of :func:`load_hand`, checked for type; a leading UTF-8 BOM dropped from text."""
+    expected = "a built-in hand name, a URDF path, URDF text (str starting with '<') or HandParameters"
+    if isinstance(source, bytes | bytearray):
+        raise InvalidInput(f"source: expected {expected}, got bytes (decode them first: source.decode('utf-8'))")
+    checks.instance("source", source, str | os.PathLike | HandParameters, expected)
+    if not isinstance(source, str):
+        return source
+    if source[:1] in ("\ufffe", "\xff", "\xfe") or source[:2] in ("\xff\xfe", "\xfe\xff"):
+        raise InvalidInput(
+            "source: expected URDF text or a path, got text that starts with a UTF-16 byte-order mark "
+            "(decode the file as UTF-16, or pass its path)"
+        )
+    text = source.removeprefix("\ufeff")
+    if text.lstrip().startswith("<"):
+        return text
+    if len(text) > MAX_PATH_CHARS or "\0" in text:
+        why = f"{len(text)} characters, more than {MAX_PATH_CHARS}" if len(text) > MAX_PATH_CHARS else "a NUL character"
+        raise InvalidInput(
+            f"source: expected {expected}; got a string that is neither URDF text nor a file name ({why})"
+        )
+    return text
+
+
 def load_hand(
     source: str | os.PathLike[str] | HandParameters = "prototype",
     *,
@@ -505,6 +547,9 @@ def load_hand(
             a wrist; they leave ``q``. Mimic joints follow their leader, and a locked leader
             takes them along. See :mod:`graspopt.model.locking`.
 
+    A UTF-8 byte-order mark before URDF text, or at the start of a file, is skipped; a file
+    that starts with a UTF-16 mark is read as UTF-16.
+
     Raises:
         HandModelError: the URDF cannot be read or parsed, is over the size limits of
             :mod:`graspopt.model.urdf_checks`, is malformed (named), or has no usable finger:
@@ -513,9 +558,12 @@ def load_hand(
         FrameNotFound: a named tip frame or locked joint, or a link a joint refers to, does
             not exist.
         InvalidInput: a malformed ``tips`` or ``lock``, or a lock value outside the joint's
-            limits.
+            limits; a ``source`` of the wrong type (bytes: decode them first), text that starts
+            with a UTF-16 mark, a string that is neither URDF text nor a possible file name
+            (longer than :data:`MAX_PATH_CHARS`, or holding a NUL).
     """
     urdf: Path | None
+    source = _check_source(source)
     params = None  # the generating parameters, kept only when the hand is exactly that hand
     if isinstance(source, HandParameters):
         params = source if tips is None else None
@@ -530,15 +578,20 @@ def load_hand(
             params = PROTOTYPE if source == "prototype" and tips is None else None
             tips = builtin_tips if tips is None else tips
         else:
-            urdf = Path(text).expanduser().resolve()
-            if not urdf.is_file():
+            try:
+                urdf = Path(text).expanduser().resolve()
+                is_file = urdf.is_file()
+            except (OSError, ValueError) as exc:  # a name too long for the file system, a NUL
+                raise HandModelError(f"no URDF file at {text[:200]!r}: {exc}") from None
+            if not is_file:
                 raise HandModelError(
                     f"no URDF file at {urdf}; give a path to a .urdf file or one of: {', '.join(BUILTIN_HANDS)}"
                 )
         where = str(urdf)
         try:
             check_urdf_size(urdf.stat().st_size, where)
-            xml = urdf.read_text()
+            raw = urdf.read_bytes()
+            xml = raw.decode("utf-16") if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else raw.decode("utf-8-sig")
         except (OSError, UnicodeDecodeError) as exc:
             raise HandModelError(f"{urdf}: cannot read the URDF: {exc}") from exc
     model, facts = _build_model(xml, where)

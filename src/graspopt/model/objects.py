@@ -8,29 +8,36 @@ to the object moves to ``m + R (p − m) + t``, and the centre of mass to ``m + 
 
 from __future__ import annotations
 
-import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
 
+from .. import checks
 from ..errors import InvalidInput
 
-__all__ = ["Cube", "Displacement", "GraspedObject", "Sphere", "parse_object"]
+__all__ = ["MAX_OBJECT_SIZE", "MAX_TRANSLATION", "Cube", "Displacement", "GraspedObject", "Sphere", "parse_object"]
+
+#: Largest object size (sphere diameter, cube edge) [m] and largest displacement translation
+#: [m]: a hand holds objects of centimetres and moves them by millimetres (the paper's 70 mm
+#: sphere, 15–20 mm tasks); 1 m is far beyond any hand, and a value over it is a unit slip
+#: (millimetres given as metres) until proven otherwise. The error says so.
+MAX_OBJECT_SIZE = 1.0
+MAX_TRANSLATION = 1.0
 
 
 def _vector3(name: str, value: object) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
+    arr = checks.array(name, value, "3 finite values")
     if arr.shape != (3,) or not np.isfinite(arr).all():
         raise InvalidInput(f"{name}: expected 3 finite values, got {value!r}")
     return arr
 
 
-def _positive(name: str, value: object, unit: str) -> float:
-    v = float(value)  # type: ignore[arg-type]
-    if not (math.isfinite(v) and v > 0):
-        raise InvalidInput(f"{name}: expected a finite value > 0 {unit}, got {value!r}")
+def _size(name: str, value: object) -> float:
+    v = checks.positive(name, value, "m")
+    if v > MAX_OBJECT_SIZE:
+        raise checks.too_large(name, v, MAX_OBJECT_SIZE, "limit of a grasped object (MAX_OBJECT_SIZE)")
     return v
 
 
@@ -61,12 +68,12 @@ class GraspedObject(ABC):
 
 @dataclass(frozen=True, kw_only=True)
 class Sphere(GraspedObject):
-    """A sphere of ``diameter`` [m], centre of mass at its centre."""
+    """A sphere of ``diameter`` [m] (at most :data:`MAX_OBJECT_SIZE`), centre of mass at its centre."""
 
     diameter: float = 0.070  # the paper's 70 mm sphere (sec. IV)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "diameter", _positive("diameter", self.diameter, "m"))
+        object.__setattr__(self, "diameter", _size("diameter", self.diameter))
         object.__setattr__(self, "com", _vector3("com", self.com))
 
     @property
@@ -84,12 +91,12 @@ class Sphere(GraspedObject):
 
 @dataclass(frozen=True, kw_only=True)
 class Cube(GraspedObject):
-    """A cube of edge ``size`` [m], faces parallel to the world axes at the start."""
+    """A cube of edge ``size`` [m] (at most :data:`MAX_OBJECT_SIZE`), faces parallel to the world axes at the start."""
 
     size: float = 0.070  # the paper's 70 mm cube (sec. IV-B)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "size", _positive("size", self.size, "m"))
+        object.__setattr__(self, "size", _size("size", self.size))
         object.__setattr__(self, "com", _vector3("com", self.com))
 
     @property
@@ -124,7 +131,8 @@ class Displacement:
     """A rigid displacement of the object in its frame O.
 
     Attributes:
-        translation: World-parallel translation of the centre of mass [m].
+        translation: World-parallel translation of the centre of mass [m], at most
+            :data:`MAX_TRANSLATION` long.
         rotation_vector: Rotation about the centre of mass, axis × angle, world-parallel
             axes [rad] (right-handed: a positive angle about +y turns +z towards +x).
     """
@@ -135,6 +143,11 @@ class Displacement:
     def __post_init__(self) -> None:
         object.__setattr__(self, "translation", _vector3("translation", self.translation))
         object.__setattr__(self, "rotation_vector", _vector3("rotation_vector", self.rotation_vector))
+        length = float(np.linalg.norm(self.translation))
+        if length > MAX_TRANSLATION:
+            raise checks.too_large(
+                "translation", length, MAX_TRANSLATION, "limit of an in-hand displacement (MAX_TRANSLATION)"
+            )
 
     @classmethod
     def from_axis_angle(cls, axis: object, angle: float, translation: object = (0.0, 0.0, 0.0)) -> Displacement:
@@ -143,7 +156,8 @@ class Displacement:
         norm = float(np.linalg.norm(a))
         if norm == 0.0:
             raise InvalidInput("axis: expected a non-zero vector, got (0, 0, 0)")
-        return cls(translation=np.asarray(translation, dtype=float), rotation_vector=a / norm * float(angle))
+        turn = checks.real("angle", angle, "rad")
+        return cls(translation=_vector3("translation", translation), rotation_vector=a / norm * turn)
 
     @property
     def rotation(self) -> np.ndarray:

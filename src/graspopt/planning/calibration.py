@@ -25,6 +25,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 
+from .. import checks
 from ..contact.materials import (
     TABLE_I_THETA1_DOMAIN_DEG,
     TABLE_II_THETA1_DOMAIN_DEG,
@@ -34,7 +35,7 @@ from ..contact.materials import (
 )
 from ..errors import InvalidInput
 from ..model.generator import PROTOTYPE, HandParameters
-from ..model.grasp import Grasp
+from ..model.grasp import Grasp, check_grasp, grasping_finger
 from ..model.hand import Hand, load_hand
 from ..model.objects import Sphere
 from .continuation import continuation_domain
@@ -115,14 +116,16 @@ def calibrate_friction(
     """
     if method not in ("analytic", "continuation"):
         raise InvalidInput(f"method: expected 'analytic' or 'continuation', got {method!r}")
-    lo, hi = (float(v) for v in mu_bounds)
+    check_grasp(hand, grasp)
+    lo, hi = checks.pair("mu_bounds", mu_bounds)
     if not (0 < lo < hi and math.isfinite(hi)):
         raise InvalidInput(f"mu_bounds: expected 0 < lower < upper, got {mu_bounds!r}")
-    target = half_width(measured)
+    target = half_width(checks.pair("measured", measured, "rad"))
     if not target > 0:
         raise InvalidInput(f"measured: expected lo < hi [rad], got {measured!r}")
+    tolerance = checks.positive("tolerance", tolerance, "rad")
     base = resolve_contact(material)
-    f = finger or grasp.fingers[0]
+    f = grasp.fingers[0] if finger is None else grasping_finger(hand, grasp, finger)
     count = 0
 
     def predict(mu: float) -> float:

@@ -25,11 +25,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import checks
 from ..contact.cones import pair_equilibrium
 from ..contact.fingertips import contact_frames
 from ..contact.materials import Material, SoftContact, resolve_contact
 from ..errors import InvalidInput
-from ..model.grasp import Grasp
+from ..model.grasp import Grasp, check_grasp, grasping_finger
 from ..model.hand import Hand
 from .domain import Theta1Domain
 
@@ -122,6 +123,18 @@ class _Tracker:
         return True, result.q, np.asarray(eq.holding), ""
 
 
+def _sweep_parameters(step: object, tolerance: object, max_angle: object) -> tuple[float, float, float]:
+    """``step``, ``tolerance`` > 0 and ``max_angle`` in (0, π] [rad], finite (NaN refused)."""
+    values = (
+        checks.positive("step", step, "rad"),
+        checks.positive("tolerance", tolerance, "rad"),
+        checks.positive("max_angle", max_angle, "rad"),
+    )
+    if values[2] > math.pi:
+        raise InvalidInput(f"max_angle: expected a value in (0, π] [rad], got {values[2]!r}")
+    return values
+
+
 def continuation_boundary(
     tracker: _Tracker,
     direction: int,
@@ -132,8 +145,7 @@ def continuation_boundary(
     max_angle: float = math.radians(89.0),
 ) -> Boundary:
     """Walk θ1 in ``direction`` (±1) until ``predicate(holding lines)`` fails; bisect the end."""
-    if step <= 0 or tolerance <= 0:
-        raise InvalidInput(f"step, tolerance: expected > 0, got {step} and {tolerance}")
+    step, tolerance, max_angle = _sweep_parameters(step, tolerance, max_angle)
     start_solves = tracker.solves
     good, q_good = 0.0, tracker.grasp.q.copy()
     bad, reason, detail = None, "limit", ""
@@ -181,9 +193,9 @@ def continuation_domain(
         material: Fingertip material or resolved contact.
         finger: The finger whose θ1 turns.
         other: The finger it grasps against (default: the other grasping finger).
-        step: θ1 step of the sweep [rad].
-        tolerance: Bisection tolerance on the boundary [rad].
-        max_angle: Largest |θ1 change| swept [rad].
+        step: θ1 step of the sweep [rad] (> 0).
+        tolerance: Bisection tolerance on the boundary [rad] (> 0).
+        max_angle: Largest |θ1 change| swept [rad], in (0, π].
         solver: ``"auto"`` (SQP, and IPOPT where SQP fails: the speed of the one and the
             robustness of the other near the fold where the finger plane leaves the object),
             ``"sqp"`` or ``"ipopt"`` for the re-solves.
@@ -192,10 +204,18 @@ def continuation_domain(
 
     Returns:
         A :class:`ContinuationDomain` (angles relative to θ1 at the initial grasp).
+
+    Raises:
+        InvalidInput: NaN, negative or zero ``step`` / ``tolerance`` / ``max_angle``; a grasp
+            of another hand; a finger that is not grasping.
     """
+    check_grasp(hand, grasp)
+    _sweep_parameters(step, tolerance, max_angle)
     contact = resolve_contact(material)
-    name = hand.finger(finger).name
-    partner = other or next((f for f in grasp.fingers if f != name), None)
+    name = grasping_finger(hand, grasp, finger)
+    partner = (
+        next((f for f in grasp.fingers if f != name), None) if other is None else grasping_finger(hand, grasp, other)
+    )
     if partner is None:
         raise InvalidInput(f"finger {name!r}: the θ1 domain needs a second grasping finger, got {grasp.fingers}")
     tracker = _Tracker(hand, grasp, contact, name, partner, solver)

@@ -31,7 +31,7 @@ from ..contact.cones import pair_equilibrium
 from ..contact.fingertips import contact_frames
 from ..contact.materials import Material, SoftContact, resolve_contact
 from ..errors import InvalidInput
-from ..model.grasp import Grasp
+from ..model.grasp import Grasp, check_grasp, grasping_finger
 from ..model.hand import Hand
 
 __all__ = ["Theta1Domain", "analytic_domain", "line_gammas"]
@@ -103,11 +103,15 @@ def analytic_domain(
 
     Raises:
         UnsupportedFingerStructure: the finger has no yaw joint of the paper's structure.
-        InvalidInput: the grasp has no second finger.
+        InvalidInput: the grasp has no second finger, a finger that is not grasping, a grasp
+            of another hand.
     """
+    check_grasp(hand, grasp)
     contact = resolve_contact(material)
     lam = contact.friction_angle
-    gamma, holding = line_gammas(hand, grasp, contact, hand.finger(finger).name, other)
+    name = grasping_finger(hand, grasp, finger)
+    other = None if other is None else grasping_finger(hand, grasp, other, "other")
+    gamma, holding = line_gammas(hand, grasp, contact, name, other)
     g = gamma[holding]
     if g.size == 0:
         return Theta1Domain(finger, "analytic", None, None, (), lam)

@@ -14,7 +14,6 @@ keeps every step solved before it. Nothing raises from inside the planner except
 from __future__ import annotations
 
 import math
-import numbers
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -22,22 +21,53 @@ from types import MappingProxyType
 
 import numpy as np
 
+from .. import checks
 from ..contact.equilibrium import GraspEquilibrium, equilibrium
 from ..contact.materials import Material, SoftContact, resolve_contact
 from ..errors import GraspoptError, InvalidInput
-from ..model.grasp import Grasp, beta, distal_angle_keeping_beta
+from ..model.grasp import Grasp, beta, check_grasp, distal_angle_keeping_beta
 from ..model.hand import Hand
 from ..model.objects import Displacement
 from ..solvers.closed_form import closed_form
 from .domain import Theta1Domain, analytic_domain
 
-__all__ = ["DEFAULT_STEP_ANGLE", "DEFAULT_STEP_LENGTH", "Plan", "PlanStep", "default_steps", "plan"]
+__all__ = [
+    "DEFAULT_STEP_ANGLE",
+    "DEFAULT_STEP_LENGTH",
+    "MAX_PLAN_BYTES",
+    "MAX_STEPS",
+    "Plan",
+    "PlanStep",
+    "default_steps",
+    "estimated_bytes",
+    "plan",
+]
 
 #: Largest translation of one default step [m] and largest rotation [rad]: 1 mm and 1°, small
 #: against the 70 mm object so that each step is "a small transformation T" (sec. III).
 DEFAULT_STEP_LENGTH = 0.001
 DEFAULT_STEP_ANGLE = math.radians(1.0)
 SOLVERS = ("auto", "closed-form", "casadi")
+
+#: Most steps one plan may have: 100 m of 1 mm steps, or 278 turns of 1° steps — far beyond
+#: an in-hand motion (at most ``MAX_TRANSLATION`` = 1 m), and about 90 s of closed-form
+#: planning (0.84 ms a step on the prototype, measured on the shared 2-core machine).
+MAX_STEPS = 100_000
+
+#: Most memory a plan's steps may take [bytes] (1 GiB), estimated before planning by
+#: :func:`estimated_bytes` (a step of the prototype holds 6.3 kB, measured with tracemalloc).
+MAX_PLAN_BYTES = 1 << 30
+
+
+def estimated_bytes(n_steps: int, n_fingers: int, nq: int) -> int:
+    """An upper estimate of the memory the steps of a plan hold [bytes].
+
+    Per step: 3 kB of fixed parts, 2 kB per pair of fingers (its 16-line equilibrium), 0.5 kB
+    per finger (targets, contacts, β) and 16 B per joint; 6.1 kB for the prototype, whose
+    measured steps hold 6.3 kB (tracemalloc, 400 steps).
+    """
+    pairs = n_fingers * (n_fingers - 1) // 2
+    return n_steps * (3000 + 2000 * pairs + 500 * n_fingers + 16 * nq)
 
 
 def default_steps(displacement: Displacement) -> int:
@@ -78,6 +108,13 @@ class PlanStep:
     equilibrium: GraspEquilibrium
     theta1_in_domain: Mapping[str, bool]
 
+    def __repr__(self) -> str:
+        eq = self.equilibrium
+        return (
+            f"PlanStep(index={self.index}, fraction={self.fraction:.6g}, holds={eq.holds}, "
+            f"margin={math.degrees(float(eq.margin)):.3f} deg, max_contact_error={self.max_contact_error:.3g} m)"
+        )
+
     @property
     def max_contact_error(self) -> float:
         """Largest distance between a target and its FK contact [m]."""
@@ -100,7 +137,7 @@ class Plan:
             longer in equilibrium; the plan stops there).
         failed_step: The index of the step that could not be solved or lost the
             equilibrium, or None.
-        reason: Why (the error's message), or "".
+        reason: Why (the error's message), or None when the plan is ``"ok"``.
         best_partial: The best configuration found for the failed step, or None.
         domains: Finger -> analytic θ1 domain of the initial grasp.
         seconds: Wall time of the planning [s].
@@ -114,7 +151,7 @@ class Plan:
     n_steps: int
     status: str
     failed_step: int | None
-    reason: str
+    reason: str | None
     best_partial: np.ndarray | None
     domains: Mapping[str, Theta1Domain]
     seconds: float
@@ -130,9 +167,30 @@ class Plan:
         return self.steps[-1].q if self.steps else self.grasp.q
 
     @property
+    def q(self) -> np.ndarray:
+        """The trajectory: the initial configuration, then every solved step's [rad].
+
+        Shape ``(len(steps) + 1, nq)``: ``(n_steps + 1, nq)`` for a plan that is ``"ok"``.
+        """
+        return np.vstack([self.grasp.q] + [s.q for s in self.steps])
+
+    @property
     def holds_throughout(self) -> bool:
-        """Whether the grasp equilibrium holds at every solved step."""
-        return all(bool(s.equilibrium.holds) for s in self.steps)
+        """Whether the plan is ``"ok"`` and the grasp equilibrium holds at every step.
+
+        False for a failed plan: the steps after the failure were never checked.
+        """
+        return self.ok and all(bool(s.equilibrium.holds) for s in self.steps)
+
+    def __repr__(self) -> str:
+        margin = (
+            f", final margin {math.degrees(float(self.steps[-1].equilibrium.margin)):.3f} deg" if self.steps else ""
+        )
+        failed = f", failed at step {self.failed_step}" if self.failed_step is not None else ""
+        return (
+            f"Plan(status={self.status!r}, solver={self.solver!r}, fingers={list(self.grasp.fingers)}, "
+            f"steps={len(self.steps)}/{self.n_steps}{failed}{margin}, seconds={self.seconds:.3f})"
+        )
 
 
 #: Largest rotation about the line through two contacts that is still "none" [rad].
@@ -159,6 +217,32 @@ def _check_controllable(grasp: Grasp, displacement: Displacement) -> None:
                 "which two point contacts cannot impose; the nearest achievable rotation vector is "
                 f"{np.round(rest, 9).tolist()} rad"
             )
+
+
+def _check_steps(steps: object, displacement: Displacement, n_fingers: int, nq: int) -> int:
+    """The number of steps, bounded by :data:`MAX_STEPS` and :data:`MAX_PLAN_BYTES`."""
+    # 2.5 steps is not rounded silently; numpy integers are fine, bools are not.
+    if steps is None:
+        wanted = max(
+            float(np.linalg.norm(displacement.translation)) / DEFAULT_STEP_LENGTH,
+            displacement.angle / DEFAULT_STEP_ANGLE,
+        )
+        if wanted > MAX_STEPS:
+            raise InvalidInput(
+                f"displacement: needs {math.ceil(wanted)} steps of 1 mm / 1 deg, more than MAX_STEPS = {MAX_STEPS}; "
+                f"give a smaller displacement (the rotation turns {math.degrees(displacement.angle):.6g} deg)"
+            )
+        n = default_steps(displacement)
+    else:
+        n = checks.integer("steps", steps, 1, MAX_STEPS, " (MAX_STEPS)")
+    need = estimated_bytes(n, n_fingers, nq)
+    if need > MAX_PLAN_BYTES:
+        raise InvalidInput(
+            f"steps: {n} steps of {n_fingers} fingers would hold about {need / 2**30:.2f} GiB, more than "
+            f"MAX_PLAN_BYTES = {MAX_PLAN_BYTES / 2**30:g} GiB; expected at most "
+            f"{MAX_PLAN_BYTES // estimated_bytes(1, n_fingers, nq)} steps"
+        )
+    return n
 
 
 def _pick_solver(hand: Hand, grasp: Grasp, solver: str) -> str:
@@ -210,26 +294,26 @@ def plan(
         material: Fingertip material (name or :class:`Material`) or resolved contact.
         solver: ``"closed-form"`` (paper-structured fingers), ``"casadi"`` (any finger) or
             ``"auto"`` (closed form when every grasping finger allows it).
-        steps: Number of equal steps (default :func:`default_steps`).
+        steps: Number of equal steps (default :func:`default_steps`), at most
+            :data:`MAX_STEPS`, and few enough that the plan fits :data:`MAX_PLAN_BYTES`.
 
     Returns:
         A :class:`Plan`; a step that cannot be solved ends it with ``status == "failed"``, a
         step whose grasp is no longer in equilibrium with ``status == "equilibrium-lost"``.
 
     Raises:
-        InvalidInput: a bad solver name, step count or displacement.
+        InvalidInput: a bad solver name, step count or displacement; a ``hand`` that is not a
+            Hand; a ``grasp`` made on another hand (:func:`graspopt.model.grasp.check_grasp`).
         UnknownMaterial: an unknown material name.
         UnsupportedFingerStructure: ``solver="closed-form"`` for a finger it cannot solve.
     """
     t0 = time.perf_counter()
+    check_grasp(hand, grasp)
     contact = resolve_contact(material)
     chosen = _pick_solver(hand, grasp, solver)
     if not isinstance(displacement, Displacement):
         raise InvalidInput(f"displacement: expected a graspopt.Displacement, got {type(displacement).__name__}")
-    # 2.5 steps is not rounded silently; numpy integers are fine, bools are not.
-    if steps is not None and (isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or steps < 1):
-        raise InvalidInput(f"steps: expected an integer >= 1, got {steps!r}")
-    n = default_steps(displacement) if steps is None else int(steps)
+    n = _check_steps(steps, displacement, len(grasp.fingers), hand.nq)
     _check_controllable(grasp, displacement)
     domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers if hand.is_paper_structured(f)}
     nlp = None
@@ -239,7 +323,7 @@ def plan(
         nlp = StepProblem(hand, grasp, contact)
     q = grasp.q.copy()
     solved: list[PlanStep] = []
-    failed, reason, partial, lost = None, "", None, False
+    failed, reason, partial, lost = None, None, None, False
     for k in range(1, n + 1):
         s = k / n
         step = displacement.fraction(s)

@@ -12,8 +12,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .. import checks
 from ..errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
-from ..model.grasp import Grasp, assemble_grasp, distinct_fingers, grasp_from_configuration
+from ..model.grasp import Grasp, assemble_grasp, check_hand, distinct_fingers, grasp_from_configuration
 from ..model.hand import Hand
 from ..model.objects import GraspedObject, Sphere
 from ..model.structure import AXIS_ANGLE_TOLERANCE
@@ -61,7 +62,8 @@ def initial_grasp(
         InvalidInput: a contact off the object's surface, a finger named twice, bad shapes.
         UnreachableTarget / OutsideJointLimits: the paper's start is out of reach.
     """
-    obj = Sphere() if obj is None else obj
+    check_hand(hand)
+    obj = Sphere() if obj is None else checks.instance("obj", obj, GraspedObject, "a graspopt.Sphere or graspopt.Cube")
     names = distinct_fingers(hand, fingers)
     if q is not None:
         return grasp_from_configuration(hand, obj, q, names, contact_tolerance=contact_tolerance)
@@ -97,8 +99,7 @@ def initial_grasp(
             qq = sol.apply(hand, qq)
         return qq
 
-    if height is None:
-        height = _best_height(hand, names, start)
+    height = _best_height(hand, names, start) if height is None else checks.real("height", height, "m")
     qq = start(float(height))
     return assemble_grasp(hand, obj.moved_to(middle + float(height) * up), qq, names)
 

@@ -39,8 +39,10 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from .. import checks
 from ..errors import InvalidInput, OutsideJointLimits, UnreachableTarget
 from ..model.chain import frame_chain
+from ..model.grasp import check_hand
 from ..model.hand import Finger, Hand
 from ..model.kinematics import walk
 from .polish import check, fk_residual, polish
@@ -64,6 +66,10 @@ BRANCHES: tuple[tuple[int, int], ...] = ((1, 1), (1, -1), (-1, 1), (-1, -1))
 _REACH = np.array([1.0, 1.0, -1.0, -1.0])
 _ELBOW = np.array([1.0, -1.0, 1.0, -1.0])
 _TWO_PI = 2.0 * math.pi
+#: Largest |coordinate| of a target [m]: far beyond any hand (a target there is garbage or a
+#: unit slip), and small enough that the squared distances of the formulas stay finite (a
+#: coordinate of 1.3e154 m would make the distance outside the workspace inf).
+MAX_COORDINATE = 1e6
 _INV_TWO_PI = 1.0 / _TWO_PI
 #: Added to the cost of a branch outside the pool (> 4π², the largest cost of a wrapped branch).
 _OUT_OF_POOL = 100.0
@@ -102,7 +108,7 @@ class ClosedFormResult:
 
     Attributes:
         point: The target contact point, world frame [m].
-        omega: The target distal angle [rad].
+        omega: The target distal angle [rad], reduced to [−π, π].
         solution: The chosen branch: within limits (unless limits were not respected) and
             nearest ``q_near`` (or the middle of the joint ranges when no ``q_near`` is given);
             checked by Pinocchio FK, and for a finger whose axes are parallel only within
@@ -347,12 +353,19 @@ _SOLVERS: weakref.WeakKeyDictionary[Hand, dict[str, _Solver]] = weakref.WeakKeyD
 
 
 def _solver(hand: Hand, finger: str | Finger) -> _Solver:
-    per_hand = _SOLVERS.get(hand)
+    try:
+        per_hand = _SOLVERS.get(hand)
+    except TypeError:  # not weak-referenceable or unhashable: not a Hand
+        check_hand(hand)
+        raise
     if per_hand is None:
+        check_hand(hand)
         per_hand = _SOLVERS.setdefault(hand, {})
-    solver = per_hand.get(finger.name if isinstance(finger, Finger) else finger)
+    # A Finger (or anything but a name) is checked to be one of this hand's.
+    key = finger if isinstance(finger, str) else hand.finger(finger).name
+    solver = per_hand.get(key)
     if solver is None:
-        f = hand.finger(finger)  # raises FrameNotFound for an unknown name
+        f = hand.finger(key)  # raises FrameNotFound for an unknown name
         solver = per_hand[f.name] = _Solver(hand, f)
     return solver
 
@@ -364,13 +377,31 @@ def _finite(values: list[float]) -> bool:
 
 def _check_targets(point: object, omega: object, *, finite: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Targets as arrays ``(N, 3)``, ``(N,)``; ``finite=False`` leaves the NaN check to the caller."""
-    p = np.asarray(point, dtype=float)
-    w = np.asarray(omega, dtype=float)
+    p = checks.array("point", point, "target points (N, 3) [m]")
+    w = checks.array("omega", omega, "distal angles (N,) [rad]")
     if p.ndim != 2 or p.shape[1] != 3 or w.shape != (p.shape[0],):
         raise InvalidInput(f"point, omega: expected shapes (N, 3) and (N,), got {p.shape} and {w.shape}")
     if finite and not (np.all(np.isfinite(p)) and np.all(np.isfinite(w))):
         raise InvalidInput("point, omega: expected finite values, got NaN or inf")
+    if finite and p.size and float(np.abs(p).max()) > MAX_COORDINATE:
+        raise _far(p[np.argmax(np.abs(p).max(axis=1))])
     return p, w
+
+
+def _far(point: object) -> InvalidInput:
+    return InvalidInput(
+        f"point: expected coordinates within ±{MAX_COORDINATE:g} m (MAX_COORDINATE), got {np.asarray(point).tolist()}"
+    )
+
+
+def _reduced(omega: np.ndarray) -> np.ndarray:
+    """``omega`` with every angle outside [−π, π] reduced modulo 2π exactly (a copy if any is)."""
+    big = np.abs(omega) > math.pi
+    if not big.any():
+        return omega
+    out = omega.copy()
+    out[big] = [checks.reduce_angle(float(v)) for v in omega[big]]
+    return out
 
 
 def _check_q_near(hand: Hand, s: _Solver, q_near: object, n: int | None, *, finite: bool = True) -> np.ndarray:
@@ -378,7 +409,7 @@ def _check_q_near(hand: Hand, s: _Solver, q_near: object, n: int | None, *, fini
 
     ``finite=False`` leaves the NaN check of an ``(n, nq)`` array to the caller.
     """
-    qn = np.asarray(q_near, dtype=float)
+    qn = checks.array("q_near", q_near, f"a configuration of the hand ({hand.nq} values [rad])")
     if qn.ndim >= 1 and qn.shape[-1] != hand.nq:
         raise InvalidInput(
             f"q_near: expected the whole hand's configuration ({hand.nq} values, joints "
@@ -459,6 +490,9 @@ def _solve_chunk(
     pt, w = point[sl], omega[sl]
     if not (np.isfinite(pt).all() and np.isfinite(w).all() and (q_near is None or np.isfinite(q_near[sl]).all())):
         return False
+    if float(np.abs(pt).max()) > MAX_COORDINATE:
+        return False  # raised by the caller's _check_targets
+    w = _reduced(w)
     if q_near is None:
         c = out.centre  # (4, 1), broadcast over the targets
         fill = out.fill
@@ -567,7 +601,8 @@ def closed_form_batch(
         hand: The hand.
         finger: A paper-structured finger (name or :class:`Finger`).
         point: Target contact points ``(N, 3)`` in the world frame [m].
-        omega: Target distal angles ``(N,)`` [rad] (see :meth:`Hand.distal_angle`).
+        omega: Target distal angles ``(N,)`` [rad] (see :meth:`Hand.distal_angle`), reduced
+            modulo 2π exactly.
         q_near: Hand configuration ``(nq,)`` or ``(N, nq)`` to choose the nearest branch to.
         respect_limits: Choose only among branches within the joint limits (when any is).
         branches: Also return every branch's joint values (``branch_q``, 128 bytes a target).
@@ -577,7 +612,8 @@ def closed_form_batch(
 
     Raises:
         UnsupportedFingerStructure: the finger does not have the paper's structure.
-        InvalidInput: wrong shapes or non-finite values.
+        InvalidInput: wrong shapes or types, non-finite values, a coordinate beyond
+            :data:`MAX_COORDINATE`.
     """
     s = _solver(hand, finger)
     # Shapes now; NaN and inf chunk by chunk in the workers (a serial pass over 10^6 targets
@@ -699,7 +735,8 @@ def closed_form(
         hand: The hand.
         finger: A paper-structured finger (name or :class:`Finger`).
         point: Target contact point ``(3,)`` in the world frame [m].
-        omega: Target distal angle [rad] (see :meth:`Hand.distal_angle`).
+        omega: Target distal angle [rad] (see :meth:`Hand.distal_angle`); any finite value,
+            reduced modulo 2π exactly (:func:`graspopt.checks.reduce_angle`).
         q_near: Hand configuration ``(nq,)`` [rad]; the branch nearest it is chosen (and each
             angle is given the 2π-representative nearest it, read within the joint's limits:
             see ``_NEAREST``). Without it, the middle of the
@@ -714,21 +751,30 @@ def closed_form(
         OutsideJointLimits: every reaching branch violates a limit (``respect_limits=True``);
             names the joint of the nearest branch.
         UnsupportedFingerStructure: the finger does not have the paper's structure.
-        InvalidInput: wrong shapes or non-finite values.
+        InvalidInput: wrong shapes or types, non-finite values, a coordinate beyond
+            :data:`MAX_COORDINATE`.
     """
     s = _solver(hand, finger)
-    p = np.asarray(point, dtype=float)
+    p = (
+        point
+        if type(point) is np.ndarray and point.dtype == np.float64
+        else checks.array("point", point, "a point (3,) [m]")
+    )
     if p.shape != (3,):
         raise InvalidInput(f"point: expected shape (3,), got {p.shape}; use closed_form_batch for (N, 3)")
-    om = float(omega)
+    om = omega if type(omega) is float else checks.real("omega", omega, "rad")
     target = p.tolist()
     if not (math.isfinite(om) and _finite(target)):
         raise InvalidInput(f"point, omega: expected finite values, got {target} and {om}")
+    if not -math.pi <= om <= math.pi:
+        om = checks.reduce_angle(om)
+    if max(abs(target[0]), abs(target[1]), abs(target[2])) > MAX_COORDINATE:
+        raise _far(target)
     if q_near is None:
         centre = s.middle_f
     else:
         is_float_array = isinstance(q_near, np.ndarray) and q_near.dtype == np.float64
-        qn = q_near if is_float_array else np.asarray(q_near, dtype=float)
+        qn = q_near if is_float_array else checks.array("q_near", q_near, f"a configuration ({s.nq} values [rad])")
         if qn.shape != (s.nq,) or not _finite(qn.tolist()):
             _check_q_near(hand, s, qn, None)  # raises the documented InvalidInput
         centre = [min(max(v, lo), hi) for v, lo, hi in zip(qn[s.q_cols].tolist(), s.lower, s.upper, strict=True)]

@@ -46,9 +46,10 @@ from types import MappingProxyType
 
 import numpy as np
 
+from .. import checks
 from ..contact.materials import SoftContact, resolve_contact
 from ..errors import GraspoptError, InvalidInput, OutsideJointLimits, UnreachableTarget
-from ..model.grasp import beta, distal_angle_keeping_beta, grasp_from_configuration
+from ..model.grasp import beta, check_hand, distal_angle_keeping_beta, grasp_from_configuration
 from ..model.hand import Hand
 from ..model.objects import Sphere
 from .closed_form import BRANCHES, closed_form
@@ -334,21 +335,20 @@ def cross_validate(
         InvalidInput: Bad counts, ranges or solver.
         UnsupportedFingerStructure: A finger the closed form cannot solve.
     """
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise InvalidInput(f"n: expected an integer >= 1, got {n!r}")
+    check_hand(hand)
+    checks.integer("n", n, 1)
     if solver not in SOLVERS:
         raise InvalidInput(f"solver: expected one of {', '.join(SOLVERS)}, got {solver!r}")
-    margin = float(limit_margin)
+    margin = checks.real("limit_margin", limit_margin)
     if not 0.0 <= margin < 0.5:
         raise InvalidInput(f"limit_margin: expected 0 <= margin < 0.5, got {limit_margin!r}")
     rho = _check_range("com_distance", com_distance, "[m]")
-    step_len, step_ang = float(step_length), float(step_angle)
-    if not (math.isfinite(step_len) and step_len >= 0 and math.isfinite(step_ang) and step_ang >= 0):
-        raise InvalidInput(f"step_length, step_angle: expected finite values >= 0, got {step_length!r}, {step_angle!r}")
+    step_len = checks.non_negative("step_length", step_length, "m")
+    step_ang = checks.non_negative("step_angle", step_angle, "rad")
     names = (
         [f.name for f in hand.fingers if hand.is_paper_structured(f)]
         if fingers is None
-        else [hand.finger(f).name for f in fingers]
+        else [hand.finger(f).name for f in checks.names("fingers", fingers)]
     )
     if not names:
         raise InvalidInput("fingers: the hand has no paper-structured finger to cross-validate")

@@ -1,29 +1,33 @@
 """The NLP built once: variables, parameters, constraints, solvers and the report function.
 
 **Solvers.** ``"ipopt"`` (default) and ``"sqp"`` (CasADi's ``sqpmethod``; QP solver daqp by
-default, qpOASES or qrqp selectable — all three ship in the casadi wheel; qpOASES's licence
-banner is silenced). Built once per problem; targets, COM, previous configuration, β values,
-λ and the bounds are inputs of each call, never a rebuild. Each solve starts from the
-previous configuration (primal warm start) and, for SQP, from the last successful solve's
-multipliers (dual warm start; IPOPT's interior-point multipliers are not reused: IPOPT
-converges in 3 iterations from the primal start alone). The Hessian of the Lagrangian leaves
-out the inequalities' curvature (exact where they are inactive; see ``_Builder._hessian``).
-Solver output is silenced.
+default, qpOASES or qrqp selectable — all three ship in the casadi wheel). Built once per
+problem; targets, COM, previous configuration, β values, λ and the bounds are inputs of each
+call, never a rebuild. Each solve starts from the previous configuration (primal warm start)
+and, for SQP, from the last successful solve's multipliers (dual warm start; IPOPT's interior-
+point multipliers are not reused: IPOPT converges in 3 iterations from the primal start alone).
+The Hessian of the Lagrangian leaves out the inequalities' curvature (exact where they are
+inactive; see ``_Builder._hessian``).
+
+Solver output is silenced by the solvers' own print options (IPOPT ``print_level`` 0 and
+``sb``, ``print_time`` off; sqpmethod's header, iterations and status off; the QP solvers'
+printing off), never by touching the process's file descriptors, which other threads share.
+One exception no option reaches: qpOASES prints its licence banner to stdout from its C++
+constructor, whatever ``printLevel`` says, each time a problem with ``qpsol="qpoases"`` is
+built. Choose daqp (the default) or qrqp where stdout must stay clean (``--json``).
 """
 
 from __future__ import annotations
 
 import math
-import os
-import sys
-from collections.abc import Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from collections.abc import Mapping, Sequence
 from types import MappingProxyType
 
 import casadi as ca
 import numpy as np
 
 from ...errors import InvalidInput
+from ...model.grasp import check_hand
 from ...model.hand import Hand
 from .checks import _finite
 from .results import _Table
@@ -79,7 +83,8 @@ _SQP_OPTIONS = {
 #: IPOPT 14 -> 1).
 ROBUST_QPSOL = "qrqp"
 
-#: QP solvers of CasADi's sqpmethod that ship in the casadi wheel, with their quiet options.
+#: QP solvers of CasADi's sqpmethod that ship in the casadi wheel, with their quiet options
+#: (qpOASES still prints its licence banner when built: see the module docstring).
 QP_SOLVERS: Mapping[str, Mapping[str, object]] = MappingProxyType(
     {
         "daqp": {"error_on_fail": False},
@@ -87,22 +92,6 @@ QP_SOLVERS: Mapping[str, Mapping[str, object]] = MappingProxyType(
         "qrqp": {"print_iter": False, "print_header": False, "print_info": False, "error_on_fail": False},
     }
 )
-
-
-@contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """Silence file descriptor 1 (qpOASES prints its licence banner from C++ when built)."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    try:
-        with open(os.devnull, "w") as null:
-            os.dup2(null.fileno(), 1)
-            try:
-                yield
-            finally:
-                os.dup2(saved, 1)
-    finally:
-        os.close(saved)
 
 
 class _Builder:
@@ -124,6 +113,7 @@ class _Builder:
         qpsol: str,
         restart: bool,
     ) -> None:
+        check_hand(hand)
         if solver not in SOLVERS:
             raise InvalidInput(f"solver: expected one of {', '.join(SOLVERS)}, got {solver!r}")
         if qpsol not in QP_SOLVERS:
@@ -220,14 +210,13 @@ class _Builder:
         plugin = "ipopt" if self.solver == "ipopt" else "sqpmethod"
         nlp = {"x": x, "p": self._p, "f": f, "g": g}
         try:
-            with _quiet_stdout():
-                self._nlpsol = ca.nlpsol("graspopt_step", plugin, nlp, opts)
-                self._robust = self._nlpsol
-                if self.solver == "ipopt" or self.qpsol != ROBUST_QPSOL:
-                    ropts = dict(_SQP_OPTIONS, qpsol=ROBUST_QPSOL, qpsol_options=dict(QP_SOLVERS[ROBUST_QPSOL]))
-                    ropts.update(self._jit_options())
-                    ropts["hess_lag"] = self._hessian(f, g, np.flatnonzero(lbg == ubg), solver="sqp")
-                    self._robust = ca.nlpsol("graspopt_step_robust", "sqpmethod", nlp, ropts)
+            self._nlpsol = ca.nlpsol("graspopt_step", plugin, nlp, opts)
+            self._robust = self._nlpsol
+            if self.solver == "ipopt" or self.qpsol != ROBUST_QPSOL:
+                ropts = dict(_SQP_OPTIONS, qpsol=ROBUST_QPSOL, qpsol_options=dict(QP_SOLVERS[ROBUST_QPSOL]))
+                ropts.update(self._jit_options())
+                ropts["hess_lag"] = self._hessian(f, g, np.flatnonzero(lbg == ubg), solver="sqp")
+                self._robust = ca.nlpsol("graspopt_step_robust", "sqpmethod", nlp, ropts)
         except RuntimeError as exc:  # pragma: no cover - e.g. a JIT compiler that is missing
             raise InvalidInput(
                 f"CasADi could not build the {self.solver} problem: {str(exc).strip().splitlines()[-1]}"

@@ -14,7 +14,7 @@ import casadi as ca
 import numpy as np
 
 from ...errors import InvalidInput
-from ...model.grasp import Grasp
+from ...model.grasp import Grasp, check_grasp
 from ...model.hand import Hand
 from ...model.objects import Cube, Sphere
 from .builder import DEFAULT_TOLERANCE
@@ -72,8 +72,7 @@ class FingerProblem(_Program):
         jit: bool = False,
         qpsol: str = "daqp",
     ) -> None:
-        if not isinstance(grasp, Grasp):
-            raise InvalidInput(f"grasp: expected a graspopt.model.grasp.Grasp, got {type(grasp).__name__}")
+        check_grasp(hand, grasp)  # a Grasp, of this hand
         name = hand.finger(finger).name
         if name not in grasp.fingers:
             raise InvalidInput(f"finger: {name!r} is not grasping; the grasp's fingers are {', '.join(grasp.fingers)}")

@@ -33,7 +33,7 @@ from ...contact.cones import LINE_CORNERS, pair_equilibrium
 from ...contact.frames import CORNER_SIGNS
 from ...contact.materials import SoftContact
 from ...errors import InvalidInput
-from ...model.grasp import Grasp
+from ...model.grasp import Grasp, check_grasp
 from ...model.hand import Hand
 from .builder import DEFAULT_TOLERANCE
 from .checks import _bounds_pair, _finite, _per_finger, _vector3
@@ -118,8 +118,7 @@ class StepProblem(_Program):
         qpsol: str = "daqp",
         restart: bool = True,
     ) -> None:
-        if not isinstance(grasp, Grasp):
-            raise InvalidInput(f"grasp: expected a graspopt.model.grasp.Grasp, got {type(grasp).__name__}")
+        check_grasp(hand, grasp)  # a Grasp, of this hand
         if not isinstance(contact, SoftContact):
             raise InvalidInput(
                 f"contact: expected a graspopt.contact.materials.SoftContact (see resolve_contact), got "
