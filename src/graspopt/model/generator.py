@@ -115,6 +115,7 @@ class HandParameters:
     mirrored: bool = False
 
     def __post_init__(self) -> None:
+        checks.instance("name", self.name, str, "a robot name (str)")
         if not (isinstance(self.n_fingers, int) and self.n_fingers >= 2):
             raise InvalidInput(f"n_fingers: expected an integer >= 2, got {self.n_fingers!r}")
         for key in ("base_radius", "l2", "l3", "l4", "fingertip_radius", "link_radius", "density"):
@@ -361,6 +362,7 @@ def hand_urdf(params: HandParameters = PROTOTYPE) -> str:
 
 def write_hand_urdf(path: str | os.PathLike[str], params: HandParameters = PROTOTYPE) -> Path:
     """Write the URDF of the hand described by ``params`` to ``path`` and return the path."""
+    checks.instance("path", path, str | os.PathLike, "a file path (str or os.PathLike)")
     out = Path(path)
     out.write_text(hand_urdf(params))
     return out

@@ -172,12 +172,13 @@ class Hand:
             InvalidInput: neither a name nor a :class:`Finger`, or a Finger of another hand.
         """
         if isinstance(finger, Finger):
-            if self._by_name.get(finger.name) != finger:
+            own = self._by_name.get(finger.name)
+            if own != finger:
                 raise InvalidInput(
                     f"finger: expected a Finger of this hand ({', '.join(self._by_name)}), got one of another hand: "
                     f"{finger.name!r} on frame {finger.contact_frame!r} (pass its name to use this hand's)"
                 )
-            return finger
+            return own  # type: ignore[return-value]
         if not isinstance(finger, str):
             raise InvalidInput(f"finger: expected a finger name (str) or a Finger, got {checks.describe(finger)}")
         try:

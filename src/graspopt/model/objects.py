@@ -34,6 +34,13 @@ def _vector3(name: str, value: object) -> np.ndarray:
     return arr
 
 
+def _points(name: str, value: object) -> np.ndarray:
+    arr = checks.array(name, value, "points (..., 3) [m]")
+    if arr.ndim == 0 or arr.shape[-1] != 3 or not np.isfinite(arr).all():
+        raise InvalidInput(f"{name}: expected finite points of shape (..., 3) [m], got shape {arr.shape}")
+    return arr
+
+
 def _size(name: str, value: object) -> float:
     v = checks.positive(name, value, "m")
     if v > MAX_OBJECT_SIZE:
@@ -81,7 +88,7 @@ class Sphere(GraspedObject):
         return 0.5 * self.diameter
 
     def surface_distance(self, points: object) -> np.ndarray:  # noqa: D102
-        p = np.asarray(points, dtype=float)
+        p = _points("points", points)
         return np.linalg.norm(p - self.com, axis=-1) - 0.5 * self.diameter
 
     @property
@@ -104,7 +111,7 @@ class Cube(GraspedObject):
         return 0.5 * self.size
 
     def surface_distance(self, points: object) -> np.ndarray:  # noqa: D102
-        d = np.abs(np.asarray(points, dtype=float) - self.com) - 0.5 * self.size
+        d = np.abs(_points("points", points) - self.com) - 0.5 * self.size
         outside = np.linalg.norm(np.maximum(d, 0.0), axis=-1)
         return outside + np.minimum(np.max(d, axis=-1), 0.0)
 
@@ -170,11 +177,12 @@ class Displacement:
         return float(np.linalg.norm(self.rotation_vector))
 
     def fraction(self, s: float) -> Displacement:
-        """The displacement scaled by ``s`` ∈ [0, 1] along its screw-free path (t s, θ s)."""
+        """The displacement scaled by ``s`` along its screw-free path (t s, θ s); s ∈ [0, 1] on the path."""
+        s = checks.real("s", s)
         return Displacement(self.translation * s, self.rotation_vector * s)
 
     def apply(self, points: object, com: object) -> np.ndarray:
         """Move object-fixed world points ``(..., 3)`` with the object whose COM is ``com``."""
-        p = np.asarray(points, dtype=float)
+        p = _points("points", points)
         m = _vector3("com", com)
         return m + (p - m) @ self.rotation.T + self.translation

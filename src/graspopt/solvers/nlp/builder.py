@@ -19,13 +19,13 @@ built. Choose daqp (the default) or qrqp where stdout must stay clean (``--json`
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from types import MappingProxyType
 
 import casadi as ca
 import numpy as np
 
+from ... import checks
 from ...errors import InvalidInput
 from ...model.grasp import check_hand
 from ...model.hand import Hand
@@ -120,9 +120,7 @@ class _Builder:
             raise InvalidInput(f"qpsol: expected one of {', '.join(QP_SOLVERS)}, got {qpsol!r}")
         self.qpsol = qpsol
         self.restart = bool(restart)
-        tol = float(tolerance)
-        if not (math.isfinite(tol) and tol > 0):
-            raise InvalidInput(f"tolerance: expected a finite value > 0 [m or rad], got {tolerance!r}")
+        tol = checks.positive("tolerance", tolerance, "m or rad")
         self.hand = hand
         self.solver = solver
         self.tolerance = tol
