@@ -15,7 +15,7 @@ from types import MappingProxyType
 
 import numpy as np
 import pytest
-from corpus import proto, refused, start
+from corpus import proto, refused, start, within
 
 import graspopt as go
 from graspopt.errors import FrameNotFound, HandModelError, InvalidInput
@@ -158,3 +158,50 @@ def test_a_grasp_whose_contacts_are_not_its_fk_is_refused(shift: float) -> None:
     moved = {f: c + np.array([shift, 0.0, 0.0]) for f, c in g.contacts.items()}
     forged = replace(g, hand=go.load_hand("prototype"), contacts=MappingProxyType(moved))
     refused(lambda: go.plan(proto(), forged, go.Displacement(), "ecoflex-00-30"), InvalidInput, "grasp", "mm from")
+
+
+# ----------------------------------------------------------------------------- load's refusals
+def _chain(n: int, axis: str = "0 1 0", kind: str = "revolute", extra: str = "") -> str:
+    """A chain of ``n`` joints of ``kind`` about ``axis`` (a plain, otherwise valid URDF)."""
+    links = "".join(f"<link name='l{i}'/>" for i in range(n + 1))
+    limit = "<limit lower='-1' upper='1' effort='1' velocity='1'/>" if kind in ("revolute", "prismatic") else ""
+    joints = "".join(
+        f"<joint name='j{i}' type='{kind}'><parent link='l{i}'/><child link='l{i + 1}'/>"
+        f"<origin xyz='0 0 0.01'/><axis xyz='{axis}'/>{limit}</joint>"
+        for i in range(n)
+    )
+    return f"<robot name='chain'>{links}{joints}{extra}</robot>"
+
+
+def _tree(n: int) -> str:
+    """``n`` one-joint fingers on one palm: a wide tree of moving joints."""
+    links = "<link name='palm'/>" + "".join(f"<link name='t{i}'/>" for i in range(n))
+    joints = "".join(
+        f"<joint name='j{i}' type='revolute'><parent link='palm'/><child link='t{i}'/>"
+        "<axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>"
+        for i in range(n)
+    )
+    return f"<robot name='tree'>{links}{joints}</robot>"
+
+
+LOAD_REFUSALS = {
+    "zero axis": (_chain(3, "0 0 0"), "axis"),
+    "tiny axis": (_chain(3, "0 1e-300 0"), "axis"),
+    "nan axis": (_chain(3, "0 nan 0"), "axis"),
+    "inf axis": (_chain(3, "inf 0 0"), "axis"),
+    "4000-link chain (segfaulted)": (_chain(3999, kind="fixed"), "links"),
+    "1000-joint tree (23 GB of Data)": (_tree(1000), "MAX_LINKS"),
+    "200-joint tree": (_tree(200), "moving joints"),
+    "65 moving joints": (_chain(65), "moving joints"),
+    "3 MiB": (_chain(3)[:-8] + "<!--" + "x" * (3 << 20) + "--></robot>", "bytes"),
+    "entities": ("<!DOCTYPE r [<!ENTITY a 'b'>]>" + _chain(2), "ENTITY"),
+    "duplicate link": (_chain(2).replace("<link name='l2'/>", "<link name='l1'/>"), "l1"),
+    "duplicate joint": (_chain(2).replace("name='j1'", "name='j0'"), "j0"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(LOAD_REFUSALS))
+def test_a_hand_over_the_limits_or_with_a_broken_axis_is_refused_before_parsing(case: str) -> None:
+    text, words = LOAD_REFUSALS[case]
+    message = refused(lambda: within(10.0, lambda: go.load_hand(text)), HandModelError)
+    assert words in message, message
