@@ -96,7 +96,7 @@ BAD_CALLS = [
 ]
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("seed", range(24))
 def test_refusals_from_many_threads_name_their_own_argument(seed: int) -> None:
     """16 threads, each refusing a shuffled bad call: each gets its own message, none crosses."""
     rng = np.random.default_rng(seed)
