@@ -4,6 +4,10 @@ The hand-level wrapper of :mod:`graspopt.contact.cones`: contact frames by forwa
 (:mod:`graspopt.contact.fingertips`), the clearance radius r and friction coefficient μ from the
 material (:mod:`graspopt.contact.materials`), then the 16-line test of section II for every pair of
 grasping fingers. Vectorised over a batch of configurations.
+
+With more than two fingers, or with an external wrench (``wrench="gravity"`` or a 6-vector),
+the verdict and margin come from the n-finger model of :mod:`graspopt.contact.wrench`; the
+two-finger, no-load path is the 16-line test unchanged.
 """
 
 from __future__ import annotations
@@ -17,9 +21,11 @@ from .. import checks
 from ..errors import InvalidInput
 from ..model.grasp import check_hand
 from ..model.hand import Hand
+from ..model.objects import GraspedObject
 from .cones import PairEquilibrium, PairwiseEquilibrium, pair_equilibrium, pairwise_equilibrium
 from .fingertips import contact_frames
-from .materials import Material, SoftContact, resolve_contact
+from .materials import DEFAULT_OBJECT_MASS, Material, SoftContact, resolve_contact
+from .wrench import DEFAULT_GRAVITY_DIRECTION, WrenchEquilibrium, gravity_wrench, object_mass, wrench_equilibrium
 
 __all__ = ["GraspEquilibrium", "equilibrium"]
 
@@ -44,6 +50,9 @@ class GraspEquilibrium:
         pair: The pair result (best pair for more than two fingers; for a batch of a
             multi-finger hand, the first configuration's best pair).
         pairwise: Every pair's result, or None for two fingers.
+        wrench: The n-finger result (:class:`~graspopt.contact.wrench.WrenchEquilibrium`,
+            forces per finger [N]) when it decided ``holds`` and ``margin`` (more than two
+            fingers, or a wrench), else None.
     """
 
     fingers: tuple[str, ...]
@@ -52,6 +61,7 @@ class GraspEquilibrium:
     margin: float | np.ndarray
     pair: PairEquilibrium
     pairwise: PairwiseEquilibrium | None
+    wrench: WrenchEquilibrium | None = None
 
     def as_json(self) -> dict:
         """A JSON-ready summary (SI units)."""
@@ -65,6 +75,8 @@ class GraspEquilibrium:
         }
         if self.pair.batch_shape == ():
             out["holding_lines"] = np.flatnonzero(self.pair.holding).tolist()
+        if self.wrench is not None:
+            out["forces"] = np.asarray(self.wrench.forces).tolist()
         return out
 
 
@@ -74,6 +86,11 @@ def equilibrium(
     material: str | Material | SoftContact,
     *,
     fingers: Sequence[str] | None = None,
+    wrench: str | object | None = None,
+    obj: GraspedObject | None = None,
+    mass: float | None = None,
+    gravity_direction: object = DEFAULT_GRAVITY_DIRECTION,
+    grip_force: float | None = None,
 ) -> GraspEquilibrium:
     """Whether the grasp at ``q`` is in equilibrium (paper section II).
 
@@ -82,10 +99,24 @@ def equilibrium(
         q: Configuration ``(nq,)`` or batch ``(N, nq)`` [rad].
         material: Fingertip material (name or :class:`Material`) or a resolved contact.
         fingers: The grasping fingers (default: all fingers of the hand; at least two).
+        wrench: None (no load, the paper), ``"gravity"`` (the object's weight at its centre of
+            mass) or a ``(6,)`` / ``(N, 6)`` wrench on the object [N, N m], world frame.
+        obj: The object, for ``"gravity"``: its centre of mass, and its mass from its size at
+            :data:`~graspopt.contact.wrench.DEFAULT_DENSITY` unless ``mass`` is given. None: the
+            centre of mass is the mean of the contact points, the mass ``mass`` or
+            :data:`~graspopt.contact.materials.DEFAULT_OBJECT_MASS`.
+        mass: The object's mass [kg] for ``"gravity"`` (> 0).
+        gravity_direction: Direction of gravity in the world frame (default −z).
+        grip_force: Largest normal force per fingertip [N] with a wrench (default: the
+            contact's Hertz grip force, else :data:`~graspopt.contact.materials.DEFAULT_GRIP_FORCE`).
+
+    With more than two fingers or a wrench, ``holds``/``margin`` come from
+    :func:`graspopt.contact.wrench.wrench_equilibrium` (``result.wrench``).
 
     Raises:
         InvalidInput: fewer than two fingers, a finger named twice, a bad ``q`` (shape,
-            NaN), μ <= 0 or r < 0.
+            NaN), μ <= 0 or r < 0, a wrench of the wrong shape or an unknown name, a mass
+            <= 0, coincident contacts.
         FrameNotFound: an unknown finger name.
         UnknownMaterial: an unknown material name (the message lists the known ones).
     """
@@ -99,8 +130,14 @@ def equilibrium(
         raise InvalidInput(f"fingers: expected two distinct fingers, got {list(names)}")
     frames = contact_frames(hand, q, names)
     mu, r = contact.friction_coefficient, contact.clearance_radius
+    w = _external_wrench(wrench, frames, names, obj, mass, gravity_direction)
+    if w is not None or len(names) > 2:
+        grip = grip_force if grip_force is not None else contact.grip_force
+        res = wrench_equilibrium([frames[f] for f in names], mu, r, w, grip_force=grip)
     if len(names) == 2:
         pair = pair_equilibrium(frames[names[0]], frames[names[1]], mu, r)
+        if w is not None:
+            return GraspEquilibrium(names, contact, *_scalars(res.holds, res.margin), pair, None, res)
         return GraspEquilibrium(names, contact, *_scalars(pair.holds, pair.margin), pair, None)
     every = pairwise_equilibrium(frames, mu, r)
     best = np.asarray(every.best_pair)
@@ -108,7 +145,7 @@ def equilibrium(
     pair = every.per_pair.select(first)
     if pair.batch_shape:
         pair = pair.select(0)
-    return GraspEquilibrium(names, contact, *_scalars(every.any_holds, np.max(every.margin, axis=-1)), pair, every)
+    return GraspEquilibrium(names, contact, *_scalars(res.holds, res.margin), pair, every, res)
 
 
 def _scalars(holds: np.ndarray, margin: np.ndarray) -> tuple[bool | np.ndarray, float | np.ndarray]:
@@ -116,3 +153,27 @@ def _scalars(holds: np.ndarray, margin: np.ndarray) -> tuple[bool | np.ndarray, 
     if np.ndim(holds) == 0:
         return bool(holds), float(margin)
     return holds, margin
+
+
+def _external_wrench(
+    wrench: object,
+    frames: dict,
+    names: tuple[str, ...],
+    obj: GraspedObject | None,
+    mass: float | None,
+    direction: object,
+) -> np.ndarray | None:
+    """The wrench on the object [N, N m] (world frame) from ``equilibrium``'s arguments."""
+    if wrench is None:
+        return None
+    if isinstance(wrench, str):
+        if wrench != "gravity":
+            raise InvalidInput(f"wrench: expected None, 'gravity' or a (6,) array, got {wrench!r}")
+        if obj is not None:
+            com = obj.com
+            m = object_mass(obj) if mass is None else mass
+        else:
+            com = np.mean([frames[f].point for f in names], axis=0)
+            m = DEFAULT_OBJECT_MASS if mass is None else mass
+        return gravity_wrench(m, com, direction)
+    return np.asarray(wrench, dtype=float)
