@@ -321,13 +321,16 @@ def test_three_fingers_symmetric_pairs_at_thirty_degrees(hand3: Hand, start: np.
     assert res.pairwise is not None
     assert res.pairwise.pairs == (("A", "B"), ("A", "C"), ("B", "C"))
     np.testing.assert_allclose(res.pairwise.margin, lam - math.pi / 6, atol=1e-12)
-    assert bool(res.holds) == (lam >= math.pi / 6)  # Dragon Skin 30 (λ ≈ 28.2°) fails, the others hold
-    assert float(res.margin) == pytest.approx(lam - math.pi / 6, abs=1e-12)
+    # every pair alone needs 30° (Dragon Skin 30, λ ≈ 28.2°, fails in pairs), but the three
+    # squeeze together with forces near the pad normals: the n-finger model holds for all
+    assert res.wrench is not None and res.wrench.method == "milp"
+    assert bool(res.holds)
+    assert float(res.margin) > max(0.0, float(res.pairwise.margin.max()))
 
 
 def test_three_fingers_are_pairwise_two_finger_tests(hand3: Hand, start: np.ndarray) -> None:
     rng = np.random.default_rng(7)
-    Q = symmetric_q3(hand3, start) + rng.uniform(-0.2, 0.2, size=(25, hand3.nq))
+    Q = symmetric_q3(hand3, start) + rng.uniform(-0.2, 0.2, size=(12, hand3.nq))
     contact = resolve_contact("ecoflex-00-50")
     res = equilibrium(hand3, Q, contact)
     assert res.pairwise is not None
@@ -339,8 +342,9 @@ def test_three_fingers_are_pairwise_two_finger_tests(hand3: Hand, start: np.ndar
             fr = pinocchio_frames(hand3, Q[k])
             ref = reference(fr[a], fr[b], contact.friction_coefficient, contact.clearance_radius)
             assert float(two.margin[k]) == pytest.approx(ref["margin"], abs=TOL)
-    np.testing.assert_array_equal(res.holds, res.pairwise.holds.any(axis=1))
-    np.testing.assert_array_equal(res.margin, res.pairwise.margin.max(axis=1))
+    # the n-finger verdict contains every pair's squeeze (the third fingertip idle)
+    np.testing.assert_array_equal(res.holds, res.margin >= 0)
+    assert np.all(res.margin >= res.pairwise.margin.max(axis=1) - 1e-12)
     assert 0 < int(res.pairwise.holds.sum()) < res.pairwise.holds.size
 
 

@@ -76,8 +76,10 @@ the corners of the first fingertips and spreads the others' forces over their fo
 θ* of a leaf is found by bisection to ``tolerance`` rad. Without the binaries (the root node)
 the problem is the *spread relaxation*: the force may pass through any point of the box face and
 the face may carry a torsional moment (a contact patch); it contains every choice of one point
-per face (a force at ``Σ w_k p_ik`` is the sum of the forces ``w_k f`` at the corners), so it bounds the continuous-point model from above, as the
-corner model bounds it from below. ``relaxation="spread"`` stops there (an LP per θ).
+per face (a force at ``Σ w_k p_ik`` is the sum of the forces ``w_k f`` at the corners), so it
+bounds the continuous-point model from above, as the corner model bounds it from below. Without
+a wrench, every pair's closed-form squeeze (the other fingertips idle) is a corner solution too:
+the n-finger margin is never below the best pair's. ``relaxation="spread"`` stops there (an LP per θ).
 
 The cost: the closed forms are vectorised (µs per grasp, ``studies/bench_equilibrium.py``);
 the n >= 3 path solves tens to hundreds of small HiGHS LPs per grasp (0.1–1 s per grasp).
@@ -235,7 +237,8 @@ class WrenchEquilibrium:
             solution exists even at θ = π/2 (margin at the floor), zeros.
         points: The interval point each force acts through, ``B + (n, 3)`` [m], world frame.
         corners: Its corner index (order of ``CORNER_SIGNS``), ``B + (n,)``; −1 where the
-            spread relaxation spreads it.
+            spread relaxation spreads it or the fingertip carries no force (its point is then
+            the contact centre, or the centre of pressure when spread).
         friction_angle: λ = atan μ, ``B`` [rad].
         method: ``"closed-form"`` (two fingers), ``"milp"`` (corner choice) or ``"spread"``.
     """
@@ -468,6 +471,12 @@ def _solve_at(
     """
     n, per = points.shape[:2]
     fn, lock, rows, cols = _solver(n, per, edges, corners, w is not None)
+    # moments about the contacts' centroid o, per length ρ: rows of one size (conditioning)
+    o = points.reshape(-1, 3).mean(axis=0)
+    rho = max(float(np.linalg.norm(points - o, axis=-1).max()), MIN_CONTACT_DISTANCE)
+    points = (points - o) / rho
+    if w is not None:
+        w = np.concatenate([w[:3], (w[3:] - np.cross(o, w[:3])) / rho])
     gen = _edge_generators(normal, t1, t2, theta, edges)  # (n, m, 3)
     n_a = per * n * edges
     big_a = np.zeros((rows, cols))
@@ -500,12 +509,22 @@ def _solve_at(
     ubx[n_a:] = 1.0
     with lock:
         out = fn(g=np.zeros(cols), a=big_a, lba=lba, uba=uba, lbx=np.zeros(cols), ubx=ubx)
-        status = fn.stats()["return_status"]
+        stats = fn.stats()
+        status = stats["return_status"]
     if status in ("Infeasible", "Primal infeasible or unbounded"):
         return None
-    if status != "Optimal":
-        raise SolverFailed(f"HiGHS: expected Optimal or Infeasible at cone angle {theta!r} rad, got {status!r}")
-    x = np.asarray(out["x"]).reshape(-1)[:n_a].reshape(n, per, edges)
+    x_all = np.asarray(out["x"]).reshape(-1)
+    if status == "Unknown":
+        # HiGHS stopped without a verdict (seen on near-degenerate problems): accept its point
+        # only if it satisfies the constraints, else count the problem as infeasible (a
+        # conservative answer: it can only lower the margin)
+        res = big_a @ x_all
+        scale_r = 1e-9 * (1.0 + np.abs(lba[np.isfinite(lba)]).max(initial=0.0))
+        if not (np.all(res >= lba - scale_r) and np.all(res <= uba + scale_r) and np.all(x_all >= -scale_r)):
+            return None
+    elif status != "Optimal":
+        raise SolverFailed(f"HiGHS at cone angle {theta!r} rad: {status}")
+    x = x_all[:n_a].reshape(n, per, edges)
     return np.einsum("ikj,ijc->ikc", np.maximum(x, 0.0), gen)
 
 
@@ -528,6 +547,7 @@ def _many_fingers(
     edges: int,
     corners: bool,
     tolerance: float,
+    known: tuple[float, np.ndarray, tuple[int, ...]] | None = None,
 ) -> tuple[float, np.ndarray | None, tuple[int, ...] | None]:
     """One grasp: (θ*, forces (n, 4, 3) at θ* or None, the corner chosen per fingertip or None).
 
@@ -535,7 +555,8 @@ def _many_fingers(
     the corners, fingertip by fingertip; a node fixes the corners of the first fingertips and
     spreads the others' forces (its LP relaxes every choice below it), a node infeasible at the
     best θ found so far (less ``tolerance``) is cut, and a feasible leaf is bisected to its own
-    θ*. Exact for the corner model up to ``tolerance`` and the polygonal cones.
+    θ*. Exact for the corner model up to ``tolerance`` and the polygonal cones. ``known``: a
+    corner solution found otherwise (θ, forces (n, 4, 3), corners), the first upper bound.
     """
     n = points.shape[0]
     top = math.pi / 2 - 1e-9  # cos θ > 0: the normalisation and the grip bound need it
@@ -578,10 +599,11 @@ def _many_fingers(
 
     guess = tuple(int(k) for k in np.argmax(_dot(best, normal[:, None]), axis=1))
     leaf = first(fixed(guess))
-    upper, sol, chosen = math.pi / 2, None, None
-    if leaf is not None:
-        _, upper, sol = bisect(fixed(guess), max(lower, leaf[0]), leaf[1], leaf[2])
-        chosen = guess
+    upper, sol, chosen = known if known is not None else (math.pi / 2, None, None)
+    if leaf is not None and leaf[1] < upper:
+        _, up, found = bisect(fixed(guess), max(lower, leaf[0]), leaf[1], leaf[2])
+        if up < upper:
+            upper, sol, chosen = up, found, guess
     stack: list[tuple[int, ...]] = [(k,) for k in range(4)]
     while stack:
         choice = stack.pop()
@@ -600,6 +622,36 @@ def _many_fingers(
     if sol is None:
         return math.pi / 2, None, None
     return upper, sol, chosen
+
+
+def _pair_bounds(c: np.ndarray, nn: np.ndarray, t1: np.ndarray, t2: np.ndarray, lam: np.ndarray, r: np.ndarray):  # noqa: ANN202
+    """Every pair's closed-form squeeze (no wrench), per grasp: the other fingertips carry nothing.
+
+    Returns ``(pairs, θ* (M, P), forces (M, P, 2, 3), corners (M, P, 2))``.
+    """
+    n = c.shape[1]
+    pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
+    out = []
+    for i, j in pairs:
+        fr = [ContactFrame._trusted(c[:, k], nn[:, k], t1[:, k], t2[:, k]) for k in (i, j)]
+        out.append(_two_fingers(fr[0], fr[1], lam, r, None, np.ones(len(lam))))
+    theta = np.stack([o[0] for o in out], axis=1)
+    forces = np.stack([o[1] for o in out], axis=1)
+    corners = np.stack([o[3] for o in out], axis=1)
+    return pairs, theta, forces, corners
+
+
+def _pair_solution(bounds, b: int, n: int) -> tuple[float, np.ndarray, tuple[int, ...]]:  # noqa: ANN001
+    """The best pair of grasp b as an n-finger corner solution (θ, forces (n, 4, 3), corners)."""
+    pairs, theta, forces, corners = bounds
+    p = int(np.argmin(theta[b]))
+    f4 = np.zeros((n, 4, 3))
+    choice = [0] * n
+    for side, i in enumerate(pairs[p]):
+        k = int(corners[b, p, side])
+        f4[i, k] = forces[b, p, side]
+        choice[i] = k
+    return float(theta[b, p]), f4, tuple(choice)
 
 
 # --------------------------------------------------------------------------------------------
@@ -698,11 +750,13 @@ def wrench_equilibrium(
         points = np.empty((m, n, 3))
         corner_ix = np.full((m, n), -1, dtype=np.intp)
         corners = relaxation == "corners"
+        pairs = _pair_bounds(c, nn, t1, t2, lam_f, r_f) if w_f is None else None
         for b in range(m):
             pts = _corners(c[b], t1[b], t2[b], np.full(n, r_f[b]))  # (n, 4, 3)
             wb = None if w_f is None else w_f[b]
+            known = None if pairs is None or not corners else _pair_solution(pairs, b, n)
             th, f4, chosen = _many_fingers(
-                pts, nn[b], t1[b], t2[b], float(lam_f[b]), wb, float(grip_f[b]), edges, corners, tol
+                pts, nn[b], t1[b], t2[b], float(lam_f[b]), wb, float(grip_f[b]), edges, corners, tol, known
             )
             theta[b] = th
             if f4 is None:
@@ -713,8 +767,9 @@ def wrench_equilibrium(
                 per = per * (grip_f[b] / max(float(np.max(_dot(per, nn[b]))), 1e-300))
             forces[b] = per
             if chosen is not None:
-                corner_ix[b] = chosen
-                points[b] = pts[np.arange(n), list(chosen)]
+                idle = np.linalg.norm(per, axis=-1) == 0.0  # a fingertip that carries nothing
+                corner_ix[b] = np.where(idle, -1, chosen)
+                points[b] = np.where(idle[:, None], c[b], pts[np.arange(n), list(chosen)])
             else:
                 normal_k = _dot(f4, nn[b][:, None])  # centre of pressure of the spread force
                 weight = normal_k / np.maximum(normal_k.sum(axis=1, keepdims=True), 1e-300)
