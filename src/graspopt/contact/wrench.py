@@ -528,14 +528,6 @@ def _solve_at(
     return np.einsum("ikj,ijc->ikc", np.maximum(x, 0.0), gen)
 
 
-def _achieved(forces: np.ndarray, normal: np.ndarray) -> float:
-    """The largest angle of a fingertip's resultant to its normal [rad] (round cones)."""
-    total = forces.sum(axis=1)
-    load = np.linalg.norm(total, axis=-1) > 1e-12 * max(1.0, float(np.abs(total).max()))
-    ang = _angle(total, normal)
-    return float(np.max(np.where(load, ang, 0.0)))
-
-
 def _many_fingers(
     points: np.ndarray,
     normal: np.ndarray,
@@ -566,14 +558,13 @@ def _many_fingers(
 
     def bisect(pts: np.ndarray, lo: float, hi: float, best: np.ndarray) -> tuple[float, float, np.ndarray]:
         """(lo, θ*, solution): θ* in (lo, hi] of ``pts`` (infeasible at lo, feasible at hi with ``best``)."""
-        hi = min(hi, _achieved(best, normal))
         while hi - lo > tolerance:
             mid = 0.5 * (lo + hi)
             found = solve(pts, mid)
             if found is None:
                 lo = mid
             else:
-                best, hi = found, min(mid, _achieved(found, normal))
+                best, hi = found, mid
         return lo, hi, best
 
     def first(pts: np.ndarray) -> tuple[float, float, np.ndarray] | None:
