@@ -248,7 +248,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     hand = _load(args)
     grasp = _grasp(args, hand, parse_object(args.object))
     obj = grasp.obj
-    p = plan(hand, grasp, _displacement(args), args.material, solver=args.solver, steps=args.steps)
+    load = "gravity" if args.gravity else None
+    p = plan(hand, grasp, _displacement(args), args.material, solver=args.solver, steps=args.steps, wrench=load)
     if args.plot:
         from .plots import plot_plan
 
@@ -294,19 +295,24 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
     from ..planning.start import initial_grasp
 
     hand = _load(args)
+    obj = None
     if args.q is not None:
         q = from_deg(np.asarray(args.q, dtype=float))
     else:
-        q = initial_grasp(hand, parse_object(args.object)).q
-    e = equilibrium(hand, q, args.material)
+        grasp = initial_grasp(hand, parse_object(args.object), fingers=args.fingers)
+        q, obj = grasp.q, grasp.obj
+    load = "gravity" if args.gravity else None
+    e = equilibrium(hand, q, args.material, fingers=args.fingers, wrench=load, obj=obj, mass=args.mass)
     data = e.as_json()
     if args.json:
         print(json.dumps({"q": [float(v) for v in q], **data}))
         return 0
-    print(
-        f"grasp {'holds' if e.holds else 'FAILS'}: margin {deg(float(e.margin)):.3f} deg, "
-        f"{int(e.pair.holding.sum())} of 16 lines hold (pair {e.fingers[0]}-{e.fingers[1]})"
-    )
+    if e.wrench is None:
+        detail = f"{int(e.pair.holding.sum())} of 16 lines hold (pair {e.fingers[0]}-{e.fingers[1]})"
+    else:
+        forces = ", ".join(f"{f} {np.round(v, 3).tolist()}" for f, v in zip(e.fingers, e.wrench.forces, strict=True))
+        detail = f"{'with gravity, ' if load else ''}forces [N]: {forces}"
+    print(f"grasp {'holds' if e.holds else 'FAILS'}: margin {deg(float(e.margin)):.3f} deg, {detail}")
     return 0
 
 
@@ -467,11 +473,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--com", nargs=3, type=float, metavar=("X", "Y", "Z"), help="object's centre of mass with --q [mm]")
     p.add_argument("--fingers", nargs="+", default=None, help="grasping fingers (default: all)")
+    p.add_argument("--gravity", action="store_true", help="check every step against the object's weight")
     p.set_defaults(func=_cmd_plan)
 
     p = sub.add_parser("equilibrium", help="the grasp equilibrium at a configuration (default: the paper's start)")
     grasp_args(p)
     p.add_argument("--q", nargs="+", type=float, metavar="DEG", help="hand configuration [deg], Pinocchio order")
+    p.add_argument("--fingers", nargs="+", default=None, help="grasping fingers (default: all)")
+    p.add_argument("--gravity", action="store_true", help="hold the object's weight (gravity along -z)")
+    p.add_argument("--mass", type=float, default=None, help="object mass with --gravity [kg] (default: solid PLA)")
     p.set_defaults(func=_cmd_equilibrium)
 
     p = sub.add_parser("domain", help="the θ1 domain at the paper's start (analytic and continuation)")

@@ -283,6 +283,7 @@ def plan(
     *,
     solver: str = "auto",
     steps: int | None = None,
+    wrench: str | object | None = None,
 ) -> Plan:
     """Plan the joint motion that carries the grasped object along ``displacement``.
 
@@ -296,6 +297,9 @@ def plan(
             ``"auto"`` (closed form when every grasping finger allows it).
         steps: Number of equal steps (default :func:`default_steps`), at most
             :data:`MAX_STEPS`, and few enough that the plan fits :data:`MAX_PLAN_BYTES`.
+        wrench: The load every step's equilibrium is checked against: None (the paper's
+            squeeze), ``"gravity"`` (the object's weight at the step's centre of mass) or a
+            ``(6,)`` wrench [N, N m] (:func:`graspopt.contact.equilibrium.equilibrium`).
 
     Returns:
         A :class:`Plan`; a step that cannot be solved ends it with ``status == "failed"``, a
@@ -357,7 +361,9 @@ def plan(
                     }
                 ),
                 branch=MappingProxyType(branches),
-                equilibrium=equilibrium(hand, q_new, contact, fingers=grasp.fingers),
+                equilibrium=equilibrium(
+                    hand, q_new, contact, fingers=grasp.fingers, wrench=wrench, obj=grasp.obj.moved_to(com)
+                ),
                 theta1_in_domain=MappingProxyType(
                     {
                         f: d.sub_contains(q_new[hand.finger(f).q_indices[0]] - grasp.q[hand.finger(f).q_indices[0]])
@@ -371,10 +377,8 @@ def plan(
         if not bool(eq.holds):
             # The object would drop here: later steps would plan a motion nobody can execute.
             failed, lost = k, True
-            reason = (
-                f"equilibrium lost at step {k}: no line lies in both friction cones "
-                f"(margin {math.degrees(float(eq.margin)):.3f} deg)"
-            )
+            why = "no line lies in both friction cones" if eq.wrench is None else "no forces in the cones hold the load"
+            reason = f"equilibrium lost at step {k}: {why} (margin {math.degrees(float(eq.margin)):.3f} deg)"
             break
     return Plan(
         grasp=grasp,
