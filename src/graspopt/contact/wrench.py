@@ -129,8 +129,8 @@ DEFAULT_GRAVITY_DIRECTION = (0.0, 0.0, -1.0)
 #: Generators of each polygonal cone in the n >= 3 solver (chosen: margin error <= 0.22° at
 #: θ = 35°, see the module docstring; 16 edges give 0.53°, 32 give 0.13°).
 DEFAULT_EDGES = 24
-#: Golden-section steps of the two-finger wrench search: 0.618^60 ≈ 3e-13 of the s interval.
-GOLDEN_STEPS = 60
+#: Golden-section steps of the two-finger wrench search: 0.618^50 ≈ 3.5e-11 of the s interval.
+GOLDEN_STEPS = 50
 #: Relative tolerance on the torque about the line of two contacts, ``|u · τ_A|`` against
 #: ``|τ_A| + |F| |d|`` (chosen: round-off of hand-sized numbers is ~1e-16; 1e-9 of a 2 N weight
 #: on a 70 mm line is 1.4e-10 N m, far below any physical torsional friction).
@@ -387,8 +387,19 @@ def _two_fingers(
         lo, up = lo[sel], up[sel]
         uu, gA, gB = u[sel], ga[sel], gb[sel]
         nA, nB = np.broadcast_to(na, u.shape)[sel], np.broadcast_to(nb, u.shape)[sel]
+        # f_A = g_A − s u, f_B = g_B + s u: each cosine to its normal from five numbers per line
+        al_a, be_a, g2_a, x_a = _dot(gA, nA), _dot(uu, nA), _dot(gA, gA), _dot(gA, uu)
+        al_b, be_b, g2_b, x_b = _dot(gB, nB), _dot(uu, nB), _dot(gB, gB), _dot(gB, uu)
 
         def worst(s: np.ndarray) -> np.ndarray:
+            """−min(cos angle_A, cos angle_B): the larger angle, as a number to minimise."""
+            la = g2_a - 2.0 * s * x_a + s * s
+            lb = g2_b + 2.0 * s * x_b + s * s
+            ca = np.where(la > 1e-300, (al_a - s * be_a) / np.sqrt(np.maximum(la, 1e-300)), 1.0)
+            cb = np.where(lb > 1e-300, (al_b + s * be_b) / np.sqrt(np.maximum(lb, 1e-300)), 1.0)
+            return -np.minimum(ca, cb)
+
+        def angles(s: np.ndarray) -> np.ndarray:
             sv = s[:, None] * uu
             return np.maximum(_angle(gA - sv, nA), _angle(gB + sv, nB))
 
@@ -406,7 +417,7 @@ def _two_fingers(
         s_best = np.zeros(ok.shape)
         s_best[sel] = 0.5 * (lo + up)
         theta = np.full(ok.shape, math.pi / 2)
-        theta[sel] = np.minimum(worst(s_best[sel]), math.pi / 2)
+        theta[sel] = np.minimum(angles(s_best[sel]), math.pi / 2)
         line = np.argmin(np.where(ok, theta, np.inf), axis=1)
         line = np.where(ok.any(axis=1), line, 0)
         rows = np.arange(len(line))
