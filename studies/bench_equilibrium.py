@@ -161,6 +161,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--material", default="dragon-skin-30")
     p.add_argument("--json", action="store_true", help="print a JSON object on the last line")
+    p.add_argument(
+        "--nfinger", type=int, default=0, metavar="N", help="also time n = 2, 3, 4 (bench_wrench.py), batch N"
+    )
     args = p.parse_args(argv)
     if args.n < 1 or args.repeat < 1 or args.baseline_n < 0:
         p.error("expected --n >= 1, --repeat >= 1 and --baseline-n >= 0")
@@ -189,6 +192,12 @@ def main(argv: list[str] | None = None) -> int:
         f"  baseline agrees with the batch: {res['baseline_agrees']} "
         f"(max margin difference {res['baseline_max_margin_difference_rad']:.2e} rad)"
     )
+    if args.nfinger:  # issue 11 §4: the n-finger model beside the 16-line figure, same process
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import bench_wrench
+
+        res["nfinger"] = bench_wrench.run(args.n, args.nfinger, args.repeat, args.spread, 0.1, args.seed, args.material)
+        print("\n".join(bench_wrench.lines(res["nfinger"])))
     if args.json:
         print(json.dumps(res))
     return 0 if res["baseline_agrees"] else 1
