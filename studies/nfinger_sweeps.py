@@ -49,18 +49,30 @@ def first_loss(changes: np.ndarray, holds: np.ndarray) -> float:
     return float(changes[lost[0]]) if lost.size else math.nan
 
 
+#: A pad that MuJoCo measures below this force has lost the sphere [N] (chosen: 1 % of the grip).
+_TOUCH = 0.02
+
+
 def model_on_sweep(hand, sweep, material: str) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
-    """(holds without a load, holds with the weight at the measured grip) per recorded step."""
+    """(holds without a load, holds with the weight) per recorded step, with the fingers MuJoCo
+    sees touching the sphere; with the weight each pad presses at most with their mean force."""
     c = resolve_contact(material)
-    fr = contact_frames(hand, sweep.q)
-    frames = [fr[f.name] for f in hand.fingers]
+    mu, r = c.friction_coefficient, c.clearance_radius
+    names = [f.name for f in hand.fingers]
     weight = gravity_wrench(object_mass(Sphere()), sweep.com)
-    grip = np.maximum(sweep.pad_force, 1e-9)  # a pad that lost the sphere (0 N) grips with 1 nN
-    free = wrench_equilibrium(frames, c.friction_coefficient, c.clearance_radius, tolerance=_TOL)
-    loaded = wrench_equilibrium(
-        frames, c.friction_coefficient, c.clearance_radius, weight, grip_force=grip, tolerance=_TOL
-    )
-    return free.holds, loaded.holds
+    free, loaded = [], []
+    for q, force in zip(sweep.q, sweep.pad_force, strict=True):
+        touching = [f for f, v in zip(names, force, strict=True) if v > _TOUCH]
+        if len(touching) < 2:
+            free.append(False)
+            loaded.append(False)
+            continue
+        fr = contact_frames(hand, q, tuple(touching))
+        frames = [fr[f] for f in touching]
+        grip = float(np.mean(force[force > _TOUCH]))
+        free.append(bool(wrench_equilibrium(frames, mu, r, tolerance=_TOL).holds))
+        loaded.append(bool(wrench_equilibrium(frames, mu, r, weight, grip_force=grip, tolerance=_TOL).holds))
+    return np.array(free), np.array(loaded)
 
 
 def allegro_grasp(hand, fingers: tuple[str, ...], material: str, seed: int, tries: int, within: float = 45.0):  # noqa: ANN001, ANN201

@@ -6,7 +6,8 @@ One subpackage per stage; data flows one way, each stage imports only from those
 
     model      hand (URDF, Pinocchio), generator, structure, chain -> kinematics / symbolic,
                objects, grasp
-    contact    materials -> frames, affine -> cones (16-line test) -> fingertips -> equilibrium
+    contact    materials -> frames, affine -> cones (16-line test), wrench (n fingers, loads)
+               -> fingertips -> equilibrium
     solvers    closed_form (eqs. 1-10), nlp (CasADi), crossval
     planning   start (initial grasp) -> planner -> domain, continuation -> calibration, tasks
     interface  cli, report, plots, progress
@@ -19,6 +20,7 @@ command line and in study tables (:mod:`graspopt.units`).
 
 from .contact.equilibrium import GraspEquilibrium, equilibrium
 from .contact.materials import Material, SoftContact, get_material, register_material, resolve_contact
+from .contact.wrench import WrenchEquilibrium, gravity_wrench, wrench_equilibrium
 from .errors import (
     FrameNotFound,
     GraspoptError,
@@ -45,6 +47,8 @@ from .solvers.crossval import cross_validate
 __version__ = "0.1.0"
 
 __all__ = [
+    "WrenchEquilibrium",
+    "wrench_equilibrium",
     "PROTOTYPE",
     "Calibration",
     "ContinuationDomain",
@@ -81,6 +85,7 @@ __all__ = [
     "continuation_domain",
     "cross_validate",
     "equilibrium",
+    "gravity_wrench",
     "get_material",
     "hand_urdf",
     "initial_grasp",
