@@ -359,8 +359,9 @@ def _two_fingers(
     na, nb = fa.normal[:, None], fb.normal[:, None]
     if w is None:
         # f_B = σ u, f_A = −σ u (scale-free): the best of the two signs per line
-        plus = np.maximum(_angle(-u, na), _angle(u, nb))
-        minus = np.maximum(_angle(u, na), _angle(-u, nb))
+        angle_a, angle_b = _angle(u, na), _angle(u, nb)  # angle(−u, n) = π − angle(u, n)
+        plus = np.maximum(math.pi - angle_a, angle_b)
+        minus = np.maximum(angle_a, math.pi - angle_b)
         theta = np.minimum(plus, minus)
         sigma = np.where(plus <= minus, 1.0, -1.0)
         line = np.argmin(theta, axis=1)
