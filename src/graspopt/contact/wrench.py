@@ -573,14 +573,25 @@ def _many_fingers(
 
     def bisect(pts: np.ndarray, lo: float, hi: float, best: np.ndarray) -> tuple[float, float, np.ndarray]:
         """(lo, θ*, solution): θ* in (lo, hi] of ``pts`` (infeasible at lo, feasible at hi with ``best``)."""
+        hi = min(hi, level_of(best))
         while hi - lo > tolerance:
             mid = 0.5 * (lo + hi)
             found = solve(pts, mid)
             if found is None:
                 lo = mid
             else:
-                best, hi = found, mid
+                best, hi = found, min(mid, level_of(found))
         return lo, hi, best
+
+    def level_of(forces: np.ndarray) -> float:
+        """The smallest θ whose pyramids hold ``forces`` (n, K, 3): a feasible level <= the one solved."""
+        fn = _dot(forces, normal[:, None])
+        a, b = _dot(forces, t1[:, None]), _dot(forces, t2[:, None])
+        phi = 2.0 * math.pi * (np.arange(edges) + 0.5) / edges  # the facets, between the generators
+        reach = np.max(np.cos(phi) * a[..., None] + np.sin(phi) * b[..., None], axis=-1)
+        loaded = fn > 1e-12 * max(1.0, float(fn.max()))
+        tan = np.where(loaded, np.maximum(reach, 0.0) / (math.cos(math.pi / edges) * np.where(loaded, fn, 1.0)), 0.0)
+        return float(np.arctan(tan.max()))
 
     def first(pts: np.ndarray) -> tuple[float, float, np.ndarray] | None:
         """(lower, upper, solution) bracketing θ* of ``pts``, or None past π/2."""
