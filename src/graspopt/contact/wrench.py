@@ -437,27 +437,25 @@ def _two_fingers(
 # Three or more fingers: a mixed-integer LP per cone angle (HiGHS), bisection on the angle
 # --------------------------------------------------------------------------------------------
 
-_SOLVERS: dict[tuple[int, int, int, bool, bool], Any] = {}
+_SOLVERS: dict[tuple[tuple[int, ...], int, bool], Any] = {}
 _SOLVERS_LOCK = threading.Lock()
 
 
-def _solver(n: int, per: int, edges: int, corners: bool, loaded: bool) -> tuple[Any, threading.Lock, int, int]:
-    """The cached HiGHS problem for n fingertips of ``per`` points each: (function, lock, rows, columns)."""
+def _solver(per: tuple[int, ...], edges: int, loaded: bool) -> tuple[Any, threading.Lock, int, int]:
+    """The cached HiGHS LP for fingertips of ``per[i]`` points each: (function, lock, rows, columns)."""
     import casadi as ca  # the core's solver dependency; imported where it is used
 
-    key = (n, per, edges, corners, loaded)
+    key = (per, edges, loaded)
     with _SOLVERS_LOCK:
         if key not in _SOLVERS:
-            n_a, n_z = per * n * edges, (per * n if corners else 0)
-            rows = 6 + (n if loaded else 1) + (per * n + n if corners else 0)
-            sp = {"a": ca.Sparsity.dense(rows, n_a + n_z), "h": ca.Sparsity(n_a + n_z, n_a + n_z)}
+            cols = sum(per) * edges
+            rows = 6 + (len(per) if loaded else 1)
+            sp = {"a": ca.Sparsity.dense(rows, cols), "h": ca.Sparsity(cols, cols)}
             # presolve off, dual simplex: on these small dense LPs half the time of HiGHS's
             # defaults (0.36 -> 0.19 s per three-finger grasp, same margins)
             highs = {"output_flag": False, "presolve": "off", "solver": "simplex", "simplex_strategy": 1}
             opts = {"error_on_fail": False, "highs": highs}
-            if corners:
-                opts["discrete"] = [False] * n_a + [True] * n_z
-            _SOLVERS[key] = (ca.conic("wrench_equilibrium", "highs", sp, opts), threading.Lock(), rows, n_a + n_z)
+            _SOLVERS[key] = (ca.conic("wrench_equilibrium", "highs", sp, opts), threading.Lock(), rows, cols)
         return _SOLVERS[key]
 
 
@@ -469,7 +467,7 @@ def _edge_generators(normal: np.ndarray, t1: np.ndarray, t2: np.ndarray, theta: 
 
 
 def _solve_at(
-    points: np.ndarray,
+    points: list[np.ndarray],
     normal: np.ndarray,
     t1: np.ndarray,
     t2: np.ndarray,
@@ -477,70 +475,55 @@ def _solve_at(
     grip: float,
     theta: float,
     edges: int,
-    corners: bool,
-) -> np.ndarray | None:
-    """Forces ``(n, K, 3)`` per fingertip and point (``points`` ``(n, K, 3)``) that hold at θ, or None.
+) -> list[np.ndarray] | None:
+    """Forces per fingertip and point (``points[i]`` ``(K_i, 3)``) that hold at θ, or None.
 
-    ``corners``: with the binaries that pick one of the K points per fingertip; without, the
-    force may spread over the K points.
+    Each fingertip's force may spread over its K_i points (K_i = 1: through that point).
     """
-    n, per = points.shape[:2]
-    fn, lock, rows, cols = _solver(n, per, edges, corners, w is not None)
+    n = len(points)
+    per = tuple(len(p) for p in points)
+    fn, lock, rows, cols = _solver(per, edges, w is not None)
+    allp = np.concatenate(points)
     # moments about the contacts' centroid o, per length ρ: rows of one size (conditioning)
-    o = points.reshape(-1, 3).mean(axis=0)
-    rho = max(float(np.linalg.norm(points - o, axis=-1).max()), MIN_CONTACT_DISTANCE)
-    points = (points - o) / rho
+    o = allp.mean(axis=0)
+    rho = max(float(np.linalg.norm(allp - o, axis=-1).max()), MIN_CONTACT_DISTANCE)
     if w is not None:
         w = np.concatenate([w[:3], (w[3:] - np.cross(o, w[:3])) / rho])
     gen = _edge_generators(normal, t1, t2, theta, edges)  # (n, m, 3)
-    n_a = per * n * edges
+    owner = np.repeat(np.arange(n), per)  # the fingertip of each point
+    g = gen[owner]  # (P, m, 3): column (point, edge)
     big_a = np.zeros((rows, cols))
-    force = np.broadcast_to(gen[:, None], (n, per, edges, 3)).reshape(-1, 3)  # column (i, k, j)
-    moment = np.cross(points[:, :, None, :], gen[:, None, :, :]).reshape(-1, 3)
-    big_a[0:3, :n_a] = force.T
-    big_a[3:6, :n_a] = moment.T
+    big_a[0:3] = g.reshape(-1, 3).T
+    big_a[3:6] = np.cross(((allp - o) / rho)[:, None, :], g).reshape(-1, 3).T
     cos = math.cos(theta)
     lba, uba = np.zeros(rows), np.zeros(rows)
     if w is not None:
         lba[:6] = uba[:6] = -w
+        col_owner = np.repeat(owner, edges)
         for i in range(n):  # n_i · f_i <= F_grip
-            big_a[6 + i, i * per * edges : (i + 1) * per * edges] = cos
-        lba[6 : 6 + n], uba[6 : 6 + n] = -np.inf, grip
-        row, scale = 6 + n, grip
+            big_a[6 + i, col_owner == i] = cos
+        lba[6:], uba[6:] = -np.inf, grip
     else:
-        big_a[6, :n_a] = cos  # Σ n_i · f_i = 1
+        big_a[6] = cos  # Σ n_i · f_i = 1
         lba[6] = uba[6] = 1.0
-        row, scale = 7, 1.0
-    if corners:
-        for ik in range(per * n):  # n_i · f_ik <= M z_ik
-            big_a[row + ik, ik * edges : (ik + 1) * edges] = cos
-            big_a[row + ik, n_a + ik] = -scale
-        lba[row : row + per * n], uba[row : row + per * n] = -np.inf, 0.0
-        row += per * n
-        for i in range(n):  # one corner per fingertip
-            big_a[row + i, n_a + per * i : n_a + per * i + per] = 1.0
-        lba[row : row + n] = uba[row : row + n] = 1.0
-    ubx = np.full(cols, np.inf)
-    ubx[n_a:] = 1.0
     with lock:
-        out = fn(g=np.zeros(cols), a=big_a, lba=lba, uba=uba, lbx=np.zeros(cols), ubx=ubx)
-        stats = fn.stats()
-        status = stats["return_status"]
+        out = fn(g=np.zeros(cols), a=big_a, lba=lba, uba=uba, lbx=np.zeros(cols), ubx=np.full(cols, np.inf))
+        status = fn.stats()["return_status"]
     if status in ("Infeasible", "Primal infeasible or unbounded"):
         return None
-    x_all = np.asarray(out["x"]).reshape(-1)
+    x = np.asarray(out["x"]).reshape(-1)
     if status == "Unknown":
         # HiGHS stopped without a verdict (seen on near-degenerate problems): accept its point
         # only if it satisfies the constraints, else count the problem as infeasible (a
         # conservative answer: it can only lower the margin)
-        res = big_a @ x_all
-        scale_r = 1e-9 * (1.0 + np.abs(lba[np.isfinite(lba)]).max(initial=0.0))
-        if not (np.all(res >= lba - scale_r) and np.all(res <= uba + scale_r) and np.all(x_all >= -scale_r)):
+        res = big_a @ x
+        tol = 1e-9 * (1.0 + np.abs(lba[np.isfinite(lba)]).max(initial=0.0))
+        if not (np.all(res >= lba - tol) and np.all(res <= uba + tol) and np.all(x >= -tol)):
             return None
     elif status != "Optimal":
         raise SolverFailed(f"HiGHS at cone angle {theta!r} rad: {status}")
-    x = x_all[:n_a].reshape(n, per, edges)
-    return np.einsum("ikj,ijc->ikc", np.maximum(x, 0.0), gen)
+    f = np.einsum("pj,pjc->pc", np.maximum(x, 0.0).reshape(-1, edges), g)
+    return np.split(f, np.cumsum(per)[:-1])
 
 
 def _many_fingers(
@@ -556,86 +539,96 @@ def _many_fingers(
     tolerance: float,
     known: tuple[float, np.ndarray, tuple[int, ...]] | None = None,
 ) -> tuple[float, np.ndarray | None, tuple[int, ...] | None]:
-    """One grasp: (θ*, forces (n, 4, 3) at θ* or None, the corner chosen per fingertip or None).
+    """One grasp: (θ*, forces (n, 4, 3) per corner at θ* or None, the corner chosen per fingertip or None).
 
     Spread relaxation: bisection on θ, one LP per step. Corner choice: branch and bound over
-    the corners, fingertip by fingertip; a node fixes the corners of the first fingertips and
-    spreads the others' forces (its LP relaxes every choice below it), a node infeasible at the
-    best θ found so far (less ``tolerance``) is cut, and a feasible leaf is bisected to its own
-    θ*. Exact for the corner model up to ``tolerance`` and the polygonal cones. ``known``: a
-    corner solution found otherwise (θ, forces (n, 4, 3), corners), the first upper bound.
+    the corners, fingertip by fingertip; a node fixes the corners of the first fingertips (one
+    point each) and spreads the others' forces over their four corners (its LP relaxes every
+    choice below it), a node infeasible at the best θ found so far (less ``tolerance``) is cut,
+    and a feasible leaf is bisected to its own θ*. Exact for the corner model up to
+    ``tolerance`` and the polygonal cones. ``known``: a corner solution found otherwise
+    (θ, forces (n, 4, 3), corners), the first upper bound.
     """
     n = points.shape[0]
     top = math.pi / 2 - 1e-9  # cos θ > 0: the normalisation and the grip bound need it
+    phi = 2.0 * math.pi * (np.arange(edges) + 0.5) / edges  # the pyramids' facets, between generators
 
-    def solve(pts: np.ndarray, theta: float) -> np.ndarray | None:
-        return _solve_at(pts, normal, t1, t2, w, grip, theta, edges, False)
+    def node(choice: tuple[int, ...]) -> list[np.ndarray]:
+        return [points[i, k : k + 1] for i, k in enumerate(choice)] + [points[i] for i in range(len(choice), n)]
 
-    def bisect(pts: np.ndarray, lo: float, hi: float, best: np.ndarray) -> tuple[float, float, np.ndarray]:
-        """(lo, θ*, solution): θ* in (lo, hi] of ``pts`` (infeasible at lo, feasible at hi with ``best``)."""
+    def solve(choice: tuple[int, ...], theta: float) -> list[np.ndarray] | None:
+        return _solve_at(node(choice), normal, t1, t2, w, grip, theta, edges)
+
+    def level_of(forces: list[np.ndarray]) -> float:
+        """The smallest θ whose pyramids hold ``forces``: a feasible level <= the one solved."""
+        worst = 0.0
+        scale = max(1e-300, max(float(np.abs(f).max()) for f in forces))
+        for i, f in enumerate(forces):
+            fn = f @ normal[i]
+            reach = np.max(np.cos(phi) * (f @ t1[i])[:, None] + np.sin(phi) * (f @ t2[i])[:, None], axis=1)
+            loaded = fn > 1e-12 * scale
+            if loaded.any():
+                tan = np.maximum(reach[loaded], 0.0) / (math.cos(math.pi / edges) * fn[loaded])
+                worst = max(worst, float(tan.max()))
+        return math.atan(worst)
+
+    def bisect(choice: tuple[int, ...], lo: float, hi: float, best: list[np.ndarray]) -> tuple[float, float, list]:
+        """(lo, θ*, solution): θ* in (lo, hi] (infeasible at lo, feasible at hi with ``best``)."""
         hi = min(hi, level_of(best))
         while hi - lo > tolerance:
             mid = 0.5 * (lo + hi)
-            found = solve(pts, mid)
+            found = solve(choice, mid)
             if found is None:
                 lo = mid
             else:
                 best, hi = found, min(mid, level_of(found))
         return lo, hi, best
 
-    def level_of(forces: np.ndarray) -> float:
-        """The smallest θ whose pyramids hold ``forces`` (n, K, 3): a feasible level <= the one solved."""
-        fn = _dot(forces, normal[:, None])
-        a, b = _dot(forces, t1[:, None]), _dot(forces, t2[:, None])
-        phi = 2.0 * math.pi * (np.arange(edges) + 0.5) / edges  # the facets, between the generators
-        reach = np.max(np.cos(phi) * a[..., None] + np.sin(phi) * b[..., None], axis=-1)
-        loaded = fn > 1e-12 * max(1.0, float(fn.max()))
-        tan = np.where(loaded, np.maximum(reach, 0.0) / (math.cos(math.pi / edges) * np.where(loaded, fn, 1.0)), 0.0)
-        return float(np.arctan(tan.max()))
-
-    def first(pts: np.ndarray) -> tuple[float, float, np.ndarray] | None:
-        """(lower, upper, solution) bracketing θ* of ``pts``, or None past π/2."""
-        at = solve(pts, lam)
+    def first(choice: tuple[int, ...]) -> tuple[float, float, list] | None:
+        """(lower, upper, solution) bracketing θ* of a node, or None past π/2."""
+        at = solve(choice, lam)
         if at is not None:
             return 0.0, lam, at
-        at = solve(pts, top)
+        at = solve(choice, top)
         return None if at is None else (lam, top, at)
 
-    start = first(points)
+    def expand(forces: list[np.ndarray], choice: tuple[int, ...]) -> np.ndarray:
+        out = np.zeros((n, 4, 3))
+        for i, f in enumerate(forces):
+            if i < len(choice):
+                out[i, choice[i]] = f[0]
+            else:
+                out[i] = f
+        return out
+
+    start = first(())
     if start is None:
         return math.pi / 2, None, None
-    lower, theta, best = bisect(points, *start)  # the spread θ*: a lower bound of every choice
+    lower, theta, best = bisect((), *start)  # the spread θ*: a lower bound of every choice
     if not corners:
-        return theta, best, None
-
-    def fixed(choice: tuple[int, ...]) -> np.ndarray:
-        pts = points.copy()
-        for i, k in enumerate(choice):
-            pts[i] = points[i, k]  # all four points of a fixed fingertip at its corner
-        return pts
-
-    guess = tuple(int(k) for k in np.argmax(_dot(best, normal[:, None]), axis=1))
-    leaf = first(fixed(guess))
+        return theta, expand(best, ()), None
     upper, sol, chosen = known if known is not None else (math.pi / 2, None, None)
+    # the spread optimum's most loaded corners: the first leaf (an upper bound)
+    guess = tuple(int(np.argmax(f @ normal[i])) for i, f in enumerate(best))
+    leaf = first(guess)
     if leaf is not None and leaf[1] < upper:
-        _, up, found = bisect(fixed(guess), max(lower, leaf[0]), leaf[1], leaf[2])
+        _, up, found = bisect(guess, max(lower, leaf[0]), leaf[1], leaf[2])
         if up < upper:
-            upper, sol, chosen = up, found, guess
+            upper, sol, chosen = up, expand(found, guess), guess
     stack: list[tuple[int, ...]] = [(k,) for k in range(4)]
     while stack:
         choice = stack.pop()
-        pts = fixed(choice)
         level = min(upper - tolerance, top)
         if level <= lower:
             break
-        at = solve(pts, level)
+        at = solve(choice, level)
         if at is None:
             continue  # no choice below this node beats the best by more than the tolerance
         if len(choice) < n:
             stack.extend(choice + (k,) for k in range(4))
             continue
-        _, upper, sol = bisect(pts, lower, level, at)
-        chosen = choice
+        _, upper, found = bisect(choice, lower, level, at)
+        sol, chosen = expand(found, choice), choice
     if sol is None:
         return math.pi / 2, None, None
     return upper, sol, chosen
