@@ -82,7 +82,7 @@ a wrench, every pair's closed-form squeeze (the other fingertips idle) is a corn
 the n-finger margin is never below the best pair's. ``relaxation="spread"`` stops there (an LP per θ).
 
 The cost: the closed forms are vectorised (µs per grasp, ``studies/bench_equilibrium.py``);
-the n >= 3 path solves tens to hundreds of small HiGHS LPs per grasp (0.1–1 s per grasp).
+the n >= 3 path solves tens to hundreds of small HiGHS LPs per grasp (50–100 ms per grasp).
 
 Thread safety: the HiGHS solver objects are cached per problem shape; each solve holds a lock,
 so threads share them safely (and serialise on them).
