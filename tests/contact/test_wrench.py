@@ -379,3 +379,25 @@ def test_bad_input_is_named() -> None:
     # a torque about the contacts' line: no pushing forces hold it, the margin is the floor
     off = wrench_equilibrium(frames, 0.5, 0.0, gravity_wrench(0.1, [0, 0.01, 0]), grip_force=5.0)
     assert float(off.margin) == float(margin_floor(off.friction_angle)) and np.all(off.forces == 0)
+
+
+def test_masses_must_be_real_numbers_and_threads_agree() -> None:
+    import threading
+
+    for bad in (True, "1 kg", None):
+        with pytest.raises(InvalidInput, match=r"mass: expected a finite value > 0"):
+            gravity_wrench(bad, [0, 0, 0])
+    frames = ring_frames(np.random.default_rng(3), 3, tilt=0.4)
+    w = gravity_wrench(0.1, [0.0, 0.0, 0.0])
+    want = float(wrench_equilibrium(frames, 0.6, 0.002, w, grip_force=3.0).margin)
+    got: list[float] = []
+
+    def work() -> None:
+        got.append(float(wrench_equilibrium(frames, 0.6, 0.002, w, grip_force=3.0).margin))
+
+    threads = [threading.Thread(target=work) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert got == [want] * 4  # the cached HiGHS problems are shared safely

@@ -99,6 +99,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import checks
 from ..errors import InvalidInput, SolverFailed
 from ..model.objects import Cube, GraspedObject, Sphere
 from .frames import CORNER_SIGNS, ContactFrame, as_batch_scalar
@@ -269,13 +270,7 @@ class WrenchEquilibrium:
 
 
 def _positive(name: str, value: object, unit: str) -> float:
-    try:
-        x = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise InvalidInput(f"{name}: expected a number > 0 [{unit}], got {value!r}") from None
-    if not (math.isfinite(x) and x > 0.0):
-        raise InvalidInput(f"{name}: expected a finite value > 0 [{unit}], got {value!r}")
-    return x
+    return checks.positive(name, value, unit)  # bools, strings, NaN, inf and <= 0 refused by name
 
 
 def _frames(frames: Sequence[ContactFrame]) -> list[ContactFrame]:
