@@ -59,5 +59,15 @@ def ring_grasp(
         towards = com - pf.base_translation
         towards -= (towards @ up) * up
         front = towards / np.linalg.norm(towards)
-        q = closed_form(hand, f, com - obj.half_width * front, math.pi / 2, q_near=q).solution.apply(hand, q)
+        target = com - _reach(obj.moved_to(com), com, front) * front
+        q = closed_form(hand, f, target, math.pi / 2, q_near=q).solution.apply(hand, q)
     return assemble_grasp(hand, obj.moved_to(com), q, names)
+
+
+def _reach(obj: GraspedObject, com: np.ndarray, front: np.ndarray) -> float:
+    """Distance from the centre to the surface along −front [m] (bisection to 1e-12 m)."""
+    lo, hi = 0.0, 2.0 * obj.half_width * math.sqrt(3.0)  # inside at 0, outside at hi for a sphere or cube
+    while hi - lo > 1e-12:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if float(obj.surface_distance(com - mid * front)) < 0.0 else (lo, mid)
+    return 0.5 * (lo + hi)
