@@ -9,10 +9,13 @@ within a 1 s hold). Printed: the confusion table and agreement per material, and
 disagreement with its margin (how far the best line is from a cone edge): a disagreement at a
 small margin is the model's boundary against the pad's, one at a large margin a real miss.
 
-Pad variant: MuJoCo's capsule pad (graspopt.sim.model). The issue's second variant, a pad on
-a ball joint whose range is the clearance angle, is not built (see the closing notes).
+Pad variants (``--pad``, graspopt.sim.clearance_pad), every one on the same seeded grasps:
+MuJoCo's capsule pad welded to the distal link (graspopt.sim.model), the translational
+clearance pad (two tangential slides limited to ±r, Mindlin springs) and the angular one (a
+spherical pad on a ball joint of range r/R at its centre). A clearance pad's escape threshold
+is 1 mm + r (its joint's travel).
 
-    python studies/sim_agreement.py [--n 200] [--material ...] [--json]
+    python studies/sim_agreement.py [--n 200] [--material ...] [--pad ...] [--json]
 """
 
 from __future__ import annotations
@@ -26,23 +29,19 @@ import time
 from graspopt.contact.materials import materials
 from graspopt.model.hand import load_hand
 from graspopt.sim.agreement import random_case
+from graspopt.sim.clearance_pad import PAD_VARIANTS
 from graspopt.units import table
 
 #: A disagreement whose |margin| is below this is at the model's boundary [deg] (our choice:
 #: the clearance's own angular width at the paper's start, atan(2r/d) ≈ 3.5–7°, halved).
 BOUNDARY_DEG = 2.0
+#: List the disagreements one by one up to this many per variant (beyond, the margins' range).
+MAX_LISTED = 40
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--n", type=int, default=200, help="random grasps per material")
-    parser.add_argument("--material", nargs="+", default=[m.name for m in materials()])
-    parser.add_argument("--json", action="store_true", help="print the summary as JSON on the last line")
-    args = parser.parse_args(argv)
-    t0 = time.perf_counter()
-    hand = load_hand()
-    cases = [random_case(50_000 + k, m, hand=hand) for m in args.material for k in range(args.n)]
-    body, summary = [], {"pad": "capsule", "n_per_material": args.n, "materials": {}}
+def _report(pad: str, cases: list, args: argparse.Namespace) -> dict:
+    """Print the confusion table and the disagreements of one pad variant; its summary."""
+    body, summary = [], {"materials": {}}
     for m in [*args.material, "all"]:
         cs = [c for c in cases if m in ("all", c.material)]
         tp = sum(c.predicted_holds and not c.escaped for c in cs)
@@ -59,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
             "fails_escaped": tn,
             "agreement": rate,
         }
-    print(f"16-line test vs MuJoCo (capsule pad, no gravity), {args.n} seeded random tangent grasps per material")
+    print(f"\n16-line test vs MuJoCo ({pad} pad, no gravity), {args.n} seeded random tangent grasps per material")
     print(
         table(
             ["material", "n", "holds/stayed", "holds/ESCAPED", "fails/STAYED", "fails/escaped", "agreement [%]"],
@@ -81,27 +80,48 @@ def main(argv: list[str] | None = None) -> int:
         ]
         for c in wrong
     ]
-    if rows:
+    if rows and len(rows) <= MAX_LISTED:
         print("\ndisagreements (margin: the best line's distance from a cone edge, + inside)")
         headers = ["material", "seed", "model", "MuJoCo", "margin [deg]", "tilts ψA / ψB [deg]", "offset [mm]"]
         print(table([*headers, "model with r = 0"], rows))
+    margins = sorted(math.degrees(c.margin) for c in wrong)
     print(
-        f"\n{len(wrong)} disagreements, {len(boundary)} within ±{BOUNDARY_DEG:g}° of the model's boundary "
-        f"(redraws of unreachable grasps: {sum(c.redraws for c in cases)}); {time.perf_counter() - t0:.1f} s"
+        f"\n{len(wrong)} disagreements ({sum(c.predicted_holds for c in wrong)} holds/escaped, "
+        f"{sum(not c.predicted_holds for c in wrong)} fails/stayed), {len(boundary)} within ±{BOUNDARY_DEG:g}° "
+        f"of the model's boundary; margins {margins[0] if margins else 0:+.2f} .. {margins[-1] if margins else 0:+.2f}°"
+        f" (redraws of unreachable grasps: {sum(c.redraws for c in cases)})"
     )
     by_clearance = [c for c in wrong if c.predicted_holds and not c.holds_without_clearance]
     rigid = [c for c in wrong if c.predicted_holds and c.holds_without_clearance]
     worst = max((abs(math.degrees(c.margin)) for c in rigid), default=0.0)
     print(
         f"{len(by_clearance)} of them hold only through the clearance (the model with r = 0 fails); "
-        f"{len(rigid)} hold by the rigid Coulomb test too, within {worst:.2f}° of the cone edge: there MuJoCo's "
-        "contact slips a little inside the Coulomb cone (its elliptic cone shares μ with the spin and rolling "
-        "moments, and its soft friction creeps: graspopt.sim.contact), the physics being the weaker side"
+        f"{len(rigid)} hold by the rigid Coulomb test too, up to {worst:.2f}° inside the cone edge"
     )
     summary["disagreements"] = len(wrong)
     summary["held_only_by_clearance"] = len(by_clearance)
     summary["at_boundary"] = len(boundary)
     summary["disagreement_margins_deg"] = [math.degrees(c.margin) for c in wrong]
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n", type=int, default=200, help="random grasps per material")
+    parser.add_argument("--material", nargs="+", default=[m.name for m in materials()])
+    parser.add_argument("--pad", nargs="+", default=list(PAD_VARIANTS), choices=PAD_VARIANTS, help="pad variants")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON on the last line")
+    args = parser.parse_args(argv)
+    t0 = time.perf_counter()
+    hand = load_hand()
+    summary = {"n_per_material": args.n, "pads": {}}
+    for pad in args.pad:
+        cases = [random_case(50_000 + k, m, hand=hand, pad=pad) for m in args.material for k in range(args.n)]
+        summary["pads"][pad] = _report(pad, cases, args)
+    # Kept at the top level for the default variant's readers (README, smoke test).
+    summary.update(summary["pads"][args.pad[0]])
+    summary["pad"] = args.pad[0]
+    print(f"\n{time.perf_counter() - t0:.1f} s")
     if args.json:
         print(json.dumps(summary))
     return 0

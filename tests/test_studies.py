@@ -127,8 +127,12 @@ def test_fig7_variants_show_where_r_matters(tmp_path, capsys) -> None:
 
 def test_sim_agreement_counts_both_ways(capsys) -> None:
     pytest.importorskip("mujoco")
-    code, out = run_study("sim_agreement.py", ["--n", "6", "--material", "dragon-skin-30", "--json"], capsys)
-    s = json.loads(out.strip().splitlines()[-1])["materials"]["all"]
+    args = ["--n", "6", "--material", "dragon-skin-30", "--pad", "capsule", "slide", "--json"]
+    code, out = run_study("sim_agreement.py", args, capsys)
+    summary = json.loads(out.strip().splitlines()[-1])
+    assert set(summary["pads"]) == {"capsule", "slide"} and summary["pad"] == "capsule"
+    assert summary["pads"]["slide"]["materials"]["all"]["n"] == 6
+    s = summary["materials"]["all"]
     assert code == 0 and s["n"] == 6
     assert s["holds_stayed"] + s["holds_escaped"] + s["fails_stayed"] + s["fails_escaped"] == 6
     assert s["holds_stayed"] > 0 and s["fails_escaped"] > 0  # both outcomes drawn (seeds 50000..50005)

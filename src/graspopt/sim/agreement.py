@@ -12,9 +12,12 @@ test turns on how far the two normals are from antipodal, against 2λ and the cl
 - **Model**: the 16-line test (:func:`graspopt.contact.cones.pair_equilibrium`) on those two
   contact frames, with the material's μ and clearance radius r. It ignores gravity (two
   forces along one line), so the physics runs without gravity too.
-- **Physics**: MuJoCo's model of the hand (:func:`graspopt.sim.model.build_model`, the
-  capsule pads), the servos ramped to the squeezed grasp and held (1 s) with gravity off;
-  the object **escaped** when its centre left its place by 1 mm (nothing else moves it).
+- **Physics**: MuJoCo's model of the hand (:func:`graspopt.sim.model.build_model`, with
+  the pad variant ``pad``: :data:`graspopt.sim.clearance_pad.PAD_VARIANTS`), the servos
+  ramped to the squeezed grasp and held (1 s) with gravity off;
+  the object **escaped** when its centre left its place by 1 mm (nothing else moves it) plus,
+  for a clearance pad (``"slide"``, ``"ball"``), the clearance r: such a pad yields with the
+  object by up to r (its joint's travel), which is the model's own allowance, not an escape.
 
 The prediction *holds* agrees with *stayed*, *fails* with *escaped*.
 """
@@ -35,7 +38,7 @@ from ..model.hand import Hand, load_hand
 from ..model.objects import Sphere
 from ..planning.start import initial_grasp
 from ..solvers.closed_form import closed_form
-from .model import build_model, hand_parameters
+from .model import SimSettings, build_model, hand_parameters
 from .run import Simulation, squeeze_depths, squeezed
 
 __all__ = ["AgreementCase", "random_case"]
@@ -57,17 +60,19 @@ class AgreementCase:
     Attributes:
         seed: Its seed.
         material: Fingertip material.
+        pad: The simulated pad variant (:data:`graspopt.sim.clearance_pad.PAD_VARIANTS`).
         tilts: (ψ_A, ψ_B) [rad].
         offset: Sphere centre from the paper's start (x, y, z) [m].
         predicted_holds: The 16-line test's verdict.
         margin: The best line's margin [rad].
         holds_without_clearance: The test's verdict with r = 0 (the rigid antipodal test).
-        escaped: Whether MuJoCo's sphere left its place by 1 mm.
+        escaped: Whether MuJoCo's sphere left its place by 1 mm (+ r for a clearance pad).
         redraws: How many draws of this seed were unreachable before it.
     """
 
     seed: int
     material: str
+    pad: str
     tilts: tuple[float, float]
     offset: tuple[float, float, float]
     predicted_holds: bool
@@ -82,13 +87,16 @@ class AgreementCase:
         return self.predicted_holds != self.escaped
 
 
-def random_case(seed: int, material: str, *, hand: Hand | None = None) -> AgreementCase:
-    """Draw, predict and simulate one random tangent grasp (module docstring).
+def random_case(seed: int, material: str, *, hand: Hand | None = None, pad: str = "capsule") -> AgreementCase:
+    """Draw, predict and simulate one random tangent grasp (module docstring) with the pad variant ``pad``.
+
+    The draw depends on the seed alone, so every pad variant sees the same grasps.
 
     Raises:
-        InvalidInput: a hand the simulation cannot build.
+        InvalidInput: a hand the simulation cannot build; an unknown pad variant.
         UnknownMaterial: an unknown material.
     """
+    settings = SimSettings(pad=pad)
     h = load_hand() if hand is None else hand
     params = hand_parameters(h)
     start = initial_grasp(h, Sphere())
@@ -117,7 +125,7 @@ def random_case(seed: int, material: str, *, hand: Hand | None = None) -> Agreem
                 point = centre - radius * n
                 q = closed_form(h, f, point, omega, q_near=q).solution.apply(h, q)
                 frames.append(ContactFrame(point, n, d))
-            sim = build_model(start.obj.moved_to(centre), material, params)
+            sim = build_model(start.obj.moved_to(centre), material, params, settings)
             depths = squeeze_depths(sim, h, q, start.fingers)
             q_squeezed = squeezed(h, q, depths)
         except GraspoptError:
@@ -126,13 +134,15 @@ def random_case(seed: int, material: str, *, hand: Hand | None = None) -> Agreem
         break
     pair = pair_equilibrium(frames[0], frames[1], contact.friction_coefficient, contact.clearance_radius)
     rigid = pair_equilibrium(frames[0], frames[1], contact.friction_coefficient, 0.0)
-    run = Simulation(sim, q, criterion="escape", drop_distance=ESCAPE)
+    escape = ESCAPE + (0.0 if pad == "capsule" else contact.clearance_radius)
+    run = Simulation(sim, q, criterion="escape", drop_distance=escape)
     run.grasp(q_squeezed, gravity=False)
     run.hold(HOLD)
-    escaped = run.dropped or float(np.linalg.norm(run.com - centre)) > ESCAPE
+    escaped = run.dropped or float(np.linalg.norm(run.com - centre)) > escape
     return AgreementCase(
         int(seed),
         contact.material.name,
+        pad,
         (float(tilts[0]), float(tilts[1])),
         (float(offset[0]), float(offset[1]), float(offset[2])),
         bool(pair.holds),

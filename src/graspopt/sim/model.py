@@ -44,6 +44,7 @@ from ..model.generator import PROTOTYPE, HandParameters, finger_names, hand_urdf
 from ..model.hand import Hand
 from ..model.objects import Cube, GraspedObject, Sphere
 from ._mujoco import require_mujoco
+from .clearance_pad import PAD_VARIANTS, pad_holder
 from .contact import DEFAULT_IMPRATIO, DEFAULT_TIMESTEP, MujocoContact, contact_parameters
 
 __all__ = ["SimModel", "SimSettings", "build_model", "hand_parameters"]
@@ -68,6 +69,11 @@ class SimSettings:
         object_mass: Mass of the object [kg].
         grip_force: Design grip force per fingertip [N] for the Hertz stiffness and the
             squeeze; None: :data:`graspopt.contact.materials.DEFAULT_GRIP_FORCE`.
+        pad: How the pad hangs on the distal link, one of
+            :data:`graspopt.sim.clearance_pad.PAD_VARIANTS`: ``"capsule"`` welded (default),
+            ``"slide"`` on two tangential slides limited to ±r, ``"ball"`` on a ball joint of
+            range r/R at its centre of curvature (the paper's spherical joint with clearance;
+            sim.clearance_pad says which reproduces the model and why).
     """
 
     timestep: float = DEFAULT_TIMESTEP
@@ -78,8 +84,11 @@ class SimSettings:
     pad_above: float = 0.010
     object_mass: float = DEFAULT_OBJECT_MASS
     grip_force: float | None = None
+    pad: str = "capsule"
 
     def __post_init__(self) -> None:
+        if self.pad not in PAD_VARIANTS:
+            raise InvalidInput(f"pad: expected one of {', '.join(PAD_VARIANTS)}, got {self.pad!r}")
         for key in ("timestep", "kp", "armature", "impratio", "pad_below", "pad_above", "object_mass"):
             value = getattr(self, key)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
@@ -230,12 +239,16 @@ def build_model(
         body = spec.body(f"{f}_contact")
         for g in list(body.geoms):
             spec.delete(g)
-        pad = body.add_geom()
+        # On the URDF sphere's centre (its surface passes through the contact), along L4 (z);
+        # on the contact body itself, or on a clearance joint (sim.clearance_pad).
+        half = (s.pad_below + s.pad_above) / 2.0
+        centre = [-r, 0.0, (s.pad_above - s.pad_below) / 2.0]
+        holder, pos, capsule = pad_holder(body, f, s.pad, contact, r, centre, half)
+        pad = holder.add_geom()
         pad.name = f"{f}_pad"
-        pad.type = mujoco.mjtGeom.mjGEOM_CAPSULE
-        pad.size = [r, (s.pad_below + s.pad_above) / 2.0, 0.0]
-        # On the URDF sphere's centre (its surface passes through the contact), along L4 (z).
-        pad.pos = [-r, 0.0, (s.pad_above - s.pad_below) / 2.0]
+        pad.type = mujoco.mjtGeom.mjGEOM_CAPSULE if capsule else mujoco.mjtGeom.mjGEOM_SPHERE
+        pad.size = [r, half, 0.0]
+        pad.pos = pos
         pad.contype = 0
         pad.conaffinity = 0
         pad.rgba = [0.2, 0.6, 0.9, 1.0]
@@ -299,7 +312,7 @@ def build_model(
     obj_id = model.body("object").id
     contacts = {}
     for f in fingers:
-        pad_body = model.body(f"{f}_contact").id
+        pad_body = int(model.geom_bodyid[model.geom(f"{f}_pad").id])  # the contact body, or the clearance pad's
         a_hat = float(model.body_invweight0[obj_id, 0] + model.body_invweight0[pad_body, 0])
         # A capsule pad parallel to a box face touches it along a line: 2 points.
         c = contact_parameters(contact, a_hat, timestep=s.timestep, points=1 if isinstance(obj, Sphere) else 2)
