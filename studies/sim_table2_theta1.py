@@ -25,7 +25,10 @@ With ``--variant`` (default) the same trials run on the calibrated variant
 ``HandParameters(base_radius=b)``, b fitted as in studies/calibration.py (protocol
 "table1+one-table2"); the prototype (75 mm) is unchanged.
 
-    python studies/sim_table2_theta1.py [--out DIR] [--trials 5] [--no-variant] [--material ...] [--json]
+With ``--pad slide`` (or ``ball``) the fingertips are graspopt.sim.clearance_pad's pads on a
+joint with clearance instead of the welded capsule (files ``sim_table2_theta1_<pad>.*``).
+
+    python studies/sim_table2_theta1.py [--out DIR] [--trials 5] [--no-variant] [--material ...] [--pad ...] [--json]
 """
 
 from __future__ import annotations
@@ -55,7 +58,9 @@ from graspopt.planning.calibration import SOFTNESS_ORDER, fit_base_radius
 from graspopt.planning.continuation import continuation_domain
 from graspopt.planning.domain import analytic_domain
 from graspopt.planning.start import initial_grasp
+from graspopt.sim.clearance_pad import PAD_VARIANTS
 from graspopt.sim.experiments import theta1_drop
+from graspopt.sim.model import SimSettings
 from graspopt.units import table
 
 
@@ -71,10 +76,11 @@ def force_before_drop(trial, window: float = math.radians(2.0)) -> float | None:
     return float(np.median(near)) if near else None
 
 
-def sweep(hand, names: list[str], n: int) -> dict:  # noqa: ANN001
-    """n perturbed θ1 trials per material and direction on ``hand``."""
+def sweep(hand, names: list[str], n: int, pad: str = "capsule") -> dict:  # noqa: ANN001
+    """n perturbed θ1 trials per material and direction on ``hand``, with the pad variant ``pad``."""
+    s = SimSettings(pad=pad)
     return {
-        (m, d): [theta1_drop(m, d, seed=1000 * (d > 0) + k, hand=hand) for k in range(n)]
+        (m, d): [theta1_drop(m, d, seed=1000 * (d > 0) + k, hand=hand, settings=s) for k in range(n)]
         for m in names
         for d in (-1, 1)
     }
@@ -154,20 +160,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--trials", type=int, default=5)
     parser.add_argument("--material", nargs="+", default=[m.name for m in materials()])
     parser.add_argument("--no-variant", action="store_true", help="skip the calibrated base-distance variant")
+    parser.add_argument("--pad", default="capsule", choices=PAD_VARIANTS, help="pad variant (sim.clearance_pad)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON on the last line")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     hand = load_hand()
     names = list(args.material)
-    trials = sweep(hand, names, args.trials)
+    trials = sweep(hand, names, args.trials, args.pad)
+    stem = "sim_table2_theta1" + ("" if args.pad == "capsule" else f"_{args.pad}")
     hands = {"prototype": (PROTOTYPE.base_radius, trials)}
     if not args.no_variant:
         mu = {m: resolve_contact(m).friction_coefficient for m in SOFTNESS_ORDER}
         b = fit_base_radius(mu, ["ecoflex-00-50"], resolution=1e-4)  # protocol "table1+one-table2"
         variant = load_hand(PROTOTYPE.with_(base_radius=b, name="calibrated_prototype"))
-        hands["calibrated"] = (b, sweep(variant, names, args.trials))
-    with open(args.out / "sim_table2_theta1.csv", "w", newline="") as fh:
+        hands["calibrated"] = (b, sweep(variant, names, args.trials, args.pad))
+    with open(args.out / f"{stem}.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(
             ["hand", "base_radius_m", "material", "direction", "seed", "dropped", "theta1_at_drop_rad"]
@@ -186,8 +194,8 @@ def main(argv: list[str] | None = None) -> int:
         rows = summarise(h, names, ts_all)
         summary[label] = {"base_radius_mm": 1e3 * b, "rows": rows}
         print_table(
-            f"\n{label} (base distance {1e3 * b:.1f} mm): θ1 of finger A at the drop, mean of {args.trials} "
-            "perturbed trials per direction [deg]",
+            f"\n{label} (base distance {1e3 * b:.1f} mm, {args.pad} pad): θ1 of finger A at the drop, "
+            f"mean of {args.trials} perturbed trials per direction [deg]",
             rows,
         )
     for label, data in summary.items():
@@ -202,11 +210,12 @@ def main(argv: list[str] | None = None) -> int:
             "(≈ 1: the grip was lost; the continuation, object held, ends at the cone exit instead)"
         )
     _figure(
-        args.out / "sim_table2_theta1.png",
+        args.out / f"{stem}.png",
         names,
         {r["material"]: r["mujoco_deg"] for r in summary["prototype"]["rows"]},
     )
-    print(f"wrote {args.out / 'sim_table2_theta1.csv'} and .png; {time.perf_counter() - t0:.1f} s")
+    print(f"wrote {args.out / stem}.csv and .png; {time.perf_counter() - t0:.1f} s")
+    summary["pad"] = args.pad
     if args.json:
         print(json.dumps(summary))
     return 0

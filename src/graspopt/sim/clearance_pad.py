@@ -30,22 +30,33 @@ the capsule pad geom on the body it returns; nothing else of the model changes):
   the cone by up to α instead of moving the force line. Stiffness ``k_t R²`` (the same
   surface stiffness seen from the centre), critically damped for the pad's inertia.
 
-Which one reproduces the model: the data of ``studies/sim_agreement.py`` (every variant on
-the same seeded grasps, see the README's physics-agreement table and the closing notes).
-One fact to read them with: on the harness's tangent grasps the 16-line verdict does not
-depend on r (the chord c_B − c_A = R_o (n_A − n_B) is already the bisector of n_A and −n_B,
-and no line makes a smaller worst angle with both), so the variants are compared on how
-each pad's extra freedom moves the *physics* off the rigid cone boundary 2λ. The slide pad
-changes the geometry (a pad translated by s turns the contact normal on the sphere by
-≈ s / (R + R_o)); the ball pad does not (a sphere turned about its centre is the same
-sphere), it only adds a bounded tangential compliance — which is the clearance model's
-statement: the contact may move within r on the fingertip, the fingertip and its cone do
-not turn.
+Which one reproduces the model — the **slide** pad, the translational reading. Measured by
+``studies/sim_agreement.py`` (every variant on the same 600 seeded grasps, README's
+physics-agreement table): capsule 98.5 %, slide 99.8 %, ball 67.5 % agreement with the
+16-line test. Why, in the model's own terms:
+
+- The slide pad does what sec. II says: the contact moves by up to r on the fingertip while
+  the fingertip and its cone stay put (the pad translates, it does not turn). Its one
+  disagreement is 0.18° inside a cone edge; 8 of the capsule's 9 near-edge escapes stay held
+  with it, also at the capsule's 1 mm threshold (the pad's travel takes the tangential
+  motion, the contact itself sticks).
+- The ball pad does not: its tangential force rests on a light rotational degree of
+  freedom. Free (no stiffness) it is a frictionless pad and every grasp escapes (12 of 12
+  seeds tried); with the Mindlin stiffness above, 195 of the 483 grasps the model holds
+  escape, at margins up to 18° inside the cones, and none of the failing ones stays. A capsule
+  on a ball joint is worse: off its joint's axial position the normal force tips it (a
+  cylinder turned about a transverse axis turns its normal), which is why the ball pad is
+  the URDF's sphere. Kept as an option, for the record, not as the paper's model.
+
+One fact to read the numbers with: on the harness's tangent grasps the 16-line verdict does
+not depend on r (the chord c_B − c_A = R_o (n_A − n_B) is already the bisector of n_A and
+−n_B, and no line makes a smaller worst angle with both), so the variants are compared on how
+each pad's freedom moves the *physics* off the rigid cone boundary 2λ.
 
 Pad mass: the capsule's volume at the material's datasheet density (specific gravity × 1000
 kg/m³; 1070 kg/m³, Ecoflex's specific gravity 1.07 from Smooth-On's datasheet, when the
-material has none). It sets only the pad's natural frequency (≈ 50–100 Hz, resolved by the
-1 ms timestep), never a static equilibrium.
+material has none). It sets only the pad's natural frequency (the slide pad's ≈ 50–100 Hz, resolved by
+the 1 ms timestep), never a static equilibrium.
 """
 
 from __future__ import annotations
@@ -59,7 +70,7 @@ from ..errors import InvalidInput
 
 __all__ = ["PAD_VARIANTS", "PadJoint", "pad_holder", "pad_joint", "tangential_stiffness"]
 
-#: The pad variants of :attr:`graspopt.sim.model.SimSettings.pad` (module docstring).
+#: The pad variants of :attr:`graspopt.sim.model.SimSettings.pad` (module docstring); "slide" is the paper's model.
 PAD_VARIANTS = ("capsule", "slide", "ball")
 #: Density of a material without a datasheet [kg/m³] (Smooth-On Ecoflex 00-30, specific gravity 1.07).
 _DEFAULT_DENSITY = 1070.0

@@ -71,9 +71,10 @@ class SimSettings:
             squeeze; None: :data:`graspopt.contact.materials.DEFAULT_GRIP_FORCE`.
         pad: How the pad hangs on the distal link, one of
             :data:`graspopt.sim.clearance_pad.PAD_VARIANTS`: ``"capsule"`` welded (default),
-            ``"slide"`` on two tangential slides limited to ±r, ``"ball"`` on a ball joint of
-            range r/R at its centre of curvature (the paper's spherical joint with clearance;
-            sim.clearance_pad says which reproduces the model and why).
+            ``"slide"`` on two tangential slides limited to ±r (the paper's spherical joint with
+            clearance, translational reading: the variant that reproduces the 16-line test),
+            ``"ball"`` a spherical pad on a ball joint of range r/R at its centre (the angular
+            reading, which does not); sim.clearance_pad gives the measurements and why.
     """
 
     timestep: float = DEFAULT_TIMESTEP
