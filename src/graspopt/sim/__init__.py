@@ -5,6 +5,7 @@ independent physics: its object body's pose is the measurement, never our kinema
 
     contact      fingertip material (E, ν, μ) -> MuJoCo solref / solimp / friction, condim 6
     model        the hand's URDF (graspopt.model.generator) -> MjSpec: servos, capsule pads, object
+    clearance_pad  the paper's fingertip: a pad on a joint with clearance r (SimSettings.pad)
     run          execute a plan (squeeze, settle, follow, hold) and measure the object
     experiments  the paper's drop experiments: θ1 (Table II) and φ (Fig. 9)
     perturb      seeded trial perturbations: servo error, μ scatter, COM offset (Table III)
