@@ -105,6 +105,18 @@ def _report(pad: str, cases: list, args: argparse.Namespace) -> dict:
     return summary
 
 
+def readme_table(pads: dict) -> str:
+    """The confusion counts of every pad variant and material as one markdown table."""
+    head = "| pad | material | n | holds / stayed | holds / escaped | fails / stayed | fails / escaped | agreement |"
+    rows = [head, "|---|---|---|---|---|---|---|---|---|"]
+    for pad, v in pads.items():
+        for m, c in v["materials"].items():
+            keys = ("n", "holds_stayed", "holds_escaped", "fails_stayed", "fails_escaped")
+            counts = " | ".join(str(c[k]) for k in keys)
+            rows.append(f"| {pad} | {m} | {counts} | {100 * c['agreement']:.1f} % |")
+    return "\n".join(rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=200, help="random grasps per material")
@@ -121,6 +133,8 @@ def main(argv: list[str] | None = None) -> int:
     # Kept at the top level for the default variant's readers (README, smoke test).
     summary.update(summary["pads"][args.pad[0]])
     summary["pad"] = args.pad[0]
+    print("\nall variants (the README's physics-agreement table)")
+    print(readme_table(summary["pads"]))
     print(f"\n{time.perf_counter() - t0:.1f} s")
     if args.json:
         print(json.dumps(summary))

@@ -132,6 +132,7 @@ def test_sim_agreement_counts_both_ways(capsys) -> None:
     summary = json.loads(out.strip().splitlines()[-1])
     assert set(summary["pads"]) == {"capsule", "slide"} and summary["pad"] == "capsule"
     assert summary["pads"]["slide"]["materials"]["all"]["n"] == 6
+    assert "| slide | dragon-skin-30 | 6 |" in out  # the README's table, printed
     s = summary["materials"]["all"]
     assert code == 0 and s["n"] == 6
     assert s["holds_stayed"] + s["holds_escaped"] + s["fails_stayed"] + s["fails_escaped"] == 6
