@@ -28,6 +28,7 @@ constants; the two paths agree to round-off (~1e-16), checked in
 
 from __future__ import annotations
 
+import threading
 import weakref
 from dataclasses import dataclass
 
@@ -61,53 +62,52 @@ class _FingerTip:
     terms: tuple[tuple[tuple[int, float], ...], ...]  # per column, its non-zero entries (j, value)
 
 
-@dataclass(frozen=True, eq=False)
-class _HandCache:
-    data: pin.Data  # for the single-configuration path (like Hand's own, not thread-safe)
-    tips: dict[str, _FingerTip]
-
-
-_CACHE: weakref.WeakKeyDictionary[Hand, _HandCache] = weakref.WeakKeyDictionary()
-
-
-def _hand_cache(hand: Hand) -> _HandCache:
-    found = _CACHE.get(hand)
-    if found is None:
-        found = _CACHE[hand] = _HandCache(hand.model.createData(), {})
-    return found
+#: Per hand, per finger: the constants of its contact frame. Read without a lock; an entry is
+#: built under :data:`_LOCK` (two threads would build equal ones, but the dict is not theirs to race).
+_CACHE: weakref.WeakKeyDictionary[Hand, dict[str, _FingerTip]] = weakref.WeakKeyDictionary()
+_LOCK = threading.Lock()
 
 
 def _tip(hand: Hand, name: str) -> _FingerTip:
-    cache = _hand_cache(hand).tips
-    if name not in cache:
-        model = hand.model
-        f = hand.finger(name)
-        j = f.distal_joint
-        jname = model.names[j]
-        contact = model.frames[f.contact_frame_id]
-        if contact.parentJoint != j:  # cannot happen for a discovered finger: the tip's joint is its last
-            raise UnsupportedFingerStructure(f.name, jname, f"does not carry the contact frame {f.contact_frame!r}")
-        joint_frame = next(i for i, fr in enumerate(model.frames) if fr.parentJoint == j and fr.name == model.names[j])
-        t = np.array(contact.placement.translation, dtype=float)
-        length = float(np.linalg.norm(t))
-        if length < _MIN_DISTAL_LENGTH:
-            raise UnsupportedFingerStructure(f.name, jname, "coincides with the contact frame")
-        d = t / length
-        n = f.closing_sign * np.cross(joint_axis(model, j), d)
-        sin = float(np.linalg.norm(n))
-        if sin < 1e-9:
-            raise UnsupportedFingerStructure(
-                f.name,
-                jname,
-                "turns about the distal link itself (its axis is parallel to joint -> contact), "
-                "so the pad normal a x d is undefined",
-            )
-        n = n / sin
-        local = np.stack([t, d, n, np.cross(n, d)], axis=1)
-        local.setflags(write=False)
-        terms = tuple(tuple((j, float(local[j, k])) for j in range(3) if local[j, k] != 0.0) for k in range(4))
-        cache[name] = _FingerTip(j, frame_chain(model, joint_frame), local, terms)
-    return cache[name]
+    found = _CACHE.get(hand)
+    tip = None if found is None else found.get(name)
+    if tip is not None:
+        return tip
+    with _LOCK:
+        cache = _CACHE.setdefault(hand, {})
+        if name not in cache:
+            cache[name] = _build_tip(hand, name)
+        return cache[name]
+
+
+def _build_tip(hand: Hand, name: str) -> _FingerTip:
+    model = hand.model
+    f = hand.finger(name)
+    j = f.distal_joint
+    jname = model.names[j]
+    contact = model.frames[f.contact_frame_id]
+    if contact.parentJoint != j:  # cannot happen for a discovered finger: the tip's joint is its last
+        raise UnsupportedFingerStructure(f.name, jname, f"does not carry the contact frame {f.contact_frame!r}")
+    joint_frame = next(i for i, fr in enumerate(model.frames) if fr.parentJoint == j and fr.name == model.names[j])
+    t = np.array(contact.placement.translation, dtype=float)
+    length = float(np.linalg.norm(t))
+    if length < _MIN_DISTAL_LENGTH:
+        raise UnsupportedFingerStructure(f.name, jname, "coincides with the contact frame")
+    d = t / length
+    n = f.closing_sign * np.cross(joint_axis(model, j), d)
+    sin = float(np.linalg.norm(n))
+    if sin < 1e-9:
+        raise UnsupportedFingerStructure(
+            f.name,
+            jname,
+            "turns about the distal link itself (its axis is parallel to joint -> contact), "
+            "so the pad normal a x d is undefined",
+        )
+    n = n / sin
+    local = np.stack([t, d, n, np.cross(n, d)], axis=1)
+    local.setflags(write=False)
+    terms = tuple(tuple((j, float(local[j, k])) for j in range(3) if local[j, k] != 0.0) for k in range(4))
+    return _FingerTip(j, frame_chain(model, joint_frame), local, terms)
 
 
 def _frames_columns(tip: _FingerTip, q: np.ndarray) -> np.ndarray:
@@ -151,7 +151,7 @@ def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None
     tips = [_tip(hand, name) for name in names]
     out = {}
     if qq.ndim == 1:
-        data = _hand_cache(hand).data
+        data = hand.data()  # this thread's: joint placements only, read right below
         pin.forwardKinematics(hand.model, data, qq)
         for name, tip in zip(names, tips, strict=True):
             placement = data.oMi[tip.joint_id]

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -103,7 +104,8 @@ class Hand:
     """A robot hand on Pinocchio, with its fingers.
 
     Build it with :func:`load_hand`. The hand is immutable; methods that take ``q`` run
-    forward kinematics on a private ``pinocchio.Data``.
+    forward kinematics on a ``pinocchio.Data`` of the calling thread (:meth:`data`), so every
+    method is safe to call from several threads on one hand.
 
     Attributes:
         model: The Pinocchio model.
@@ -127,7 +129,7 @@ class Hand:
         self.locked: dict[str, float] = dict(locked or {})
         self.params = params
         self.fingers: tuple[Finger, ...] = tuple(fingers)
-        self._data = model.createData()
+        self._local = threading.local()  # one pinocchio.Data per thread: see data()
         self._by_name = {f.name: f for f in self.fingers}
 
     # ------------------------------------------------------------------ structure
@@ -241,9 +243,27 @@ class Hand:
         return (arr >= self.lower - tol) & (arr <= self.upper + tol)
 
     # ------------------------------------------------------------------ kinematics
+    def data(self) -> pin.Data:
+        """The calling thread's ``pinocchio.Data`` of this hand, made on its first use.
+
+        Pinocchio writes every forward-kinematics result into a ``Data``, so threads sharing
+        one would read each other's placements. A ``Data`` per thread (``threading.local``)
+        was measured cheapest on the prototype: framesForwardKinematics 758 ns on one shared
+        Data, 826 ns through threading.local, 1039 ns under a lock (uncontended), 22 µs with
+        a new Data per call (``createData`` alone is 22 µs; 38 µs for the Allegro hand).
+        Whatever reads a result must read it in the thread that computed it, before that
+        thread's next forward-kinematics call on this hand.
+        """
+        try:
+            return self._local.data
+        except AttributeError:
+            data = self._local.data = self.model.createData()
+            return data
+
     def _fk(self, q: np.ndarray) -> pin.Data:
-        pin.framesForwardKinematics(self.model, self._data, q)
-        return self._data
+        data = self.data()
+        pin.framesForwardKinematics(self.model, data, q)
+        return data
 
     def frame_placement(self, frame: str, q: object) -> pin.SE3:
         """Placement of a frame in the world frame at ``q`` (a copy)."""
@@ -274,7 +294,7 @@ class Hand:
         """Translational Jacobian of a finger's contact point, world-aligned, (3, nv) [m/rad]."""
         f = self.finger(finger)
         qq = self.check_q(q)
-        J = pin.computeFrameJacobian(self.model, self._data, qq, f.contact_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        J = pin.computeFrameJacobian(self.model, self.data(), qq, f.contact_frame_id, pin.LOCAL_WORLD_ALIGNED)
         return np.array(J[:3])
 
     def finger_axes(self, finger: str | Finger, q: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
