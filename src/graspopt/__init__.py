@@ -18,31 +18,62 @@ re-exported here. SI units everywhere (m, rad, N); millimetres and degrees only 
 command line and in study tables (:mod:`graspopt.units`).
 """
 
-from .contact.equilibrium import GraspEquilibrium, equilibrium
-from .contact.materials import Material, SoftContact, get_material, register_material, resolve_contact
-from .contact.wrench import WrenchEquilibrium, gravity_wrench, wrench_equilibrium
-from .errors import (
-    FrameNotFound,
-    GraspoptError,
-    HandModelError,
-    InvalidInput,
-    OutsideJointLimits,
-    SolverFailed,
-    UnknownMaterial,
-    UnreachableTarget,
-    UnsupportedFingerStructure,
-)
-from .model.generator import PROTOTYPE, HandParameters, hand_urdf, write_hand_urdf
-from .model.grasp import Grasp, beta
-from .model.hand import Finger, Hand, load_hand
-from .model.objects import Cube, Displacement, Sphere
-from .planning.calibration import Calibration, calibrate_friction
-from .planning.continuation import ContinuationDomain, continuation_domain
-from .planning.domain import Theta1Domain, analytic_domain
-from .planning.planner import Plan, PlanStep, plan
-from .planning.start import initial_grasp
-from .solvers.closed_form import ClosedFormBatch, ClosedFormResult, FingerSolution, closed_form, closed_form_batch
-from .solvers.crossval import cross_validate
+from __future__ import annotations
+
+import importlib
+
+#: Public name -> the module that defines it. Imported on first access (PEP 562), so that
+#: ``import graspopt`` and ``graspopt --help`` load neither Pinocchio nor CasADi nor yourdfpy;
+#: ``from graspopt import X`` and ``graspopt.X`` work as with eager imports.
+_EXPORTS = {
+    "GraspEquilibrium": ".contact.equilibrium",
+    "equilibrium": ".contact.equilibrium",
+    "Material": ".contact.materials",
+    "SoftContact": ".contact.materials",
+    "get_material": ".contact.materials",
+    "register_material": ".contact.materials",
+    "resolve_contact": ".contact.materials",
+    "WrenchEquilibrium": ".contact.wrench",
+    "gravity_wrench": ".contact.wrench",
+    "wrench_equilibrium": ".contact.wrench",
+    "FrameNotFound": ".errors",
+    "GraspoptError": ".errors",
+    "HandModelError": ".errors",
+    "InvalidInput": ".errors",
+    "OutsideJointLimits": ".errors",
+    "SolverFailed": ".errors",
+    "UnknownMaterial": ".errors",
+    "UnreachableTarget": ".errors",
+    "UnsupportedFingerStructure": ".errors",
+    "PROTOTYPE": ".model.generator",
+    "HandParameters": ".model.generator",
+    "hand_urdf": ".model.generator",
+    "write_hand_urdf": ".model.generator",
+    "Grasp": ".model.grasp",
+    "beta": ".model.grasp",
+    "Finger": ".model.hand",
+    "Hand": ".model.hand",
+    "load_hand": ".model.hand",
+    "Cube": ".model.objects",
+    "Displacement": ".model.objects",
+    "Sphere": ".model.objects",
+    "Calibration": ".planning.calibration",
+    "calibrate_friction": ".planning.calibration",
+    "ContinuationDomain": ".planning.continuation",
+    "continuation_domain": ".planning.continuation",
+    "Theta1Domain": ".planning.domain",
+    "analytic_domain": ".planning.domain",
+    "Plan": ".planning.planner",
+    "PlanStep": ".planning.planner",
+    "plan": ".planning.planner",
+    "initial_grasp": ".planning.start",
+    "ClosedFormBatch": ".solvers.closed_form",
+    "ClosedFormResult": ".solvers.closed_form",
+    "FingerSolution": ".solvers.closed_form",
+    "closed_form": ".solvers.closed_form",
+    "closed_form_batch": ".solvers.closed_form",
+    "cross_validate": ".solvers.crossval",
+}
 
 __version__ = "0.1.0"
 
@@ -95,3 +126,17 @@ __all__ = [
     "resolve_contact",
     "write_hand_urdf",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """A public name, imported from its module on first access and then kept here."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'graspopt' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS))

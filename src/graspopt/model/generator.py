@@ -28,10 +28,12 @@ import string
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import yourdfpy
-from lxml import etree  # yourdfpy's own XML backend
+
+if TYPE_CHECKING:  # imported where a URDF is generated: yourdfpy brings trimesh and scipy (0.5 s)
+    import yourdfpy
 
 from .. import checks
 from ..errors import InvalidInput
@@ -181,6 +183,8 @@ def _origin(xyz: tuple[float, float, float], yaw: float = 0.0, exact: bool = Fal
 
 def _cylinder_link(name: str, length: float, p: HandParameters, rgba: tuple[float, ...]) -> yourdfpy.Link:
     """A link drawn as a cylinder along +z from its joint, with that solid's inertia."""
+    import yourdfpy
+
     r = p.link_radius
     mass = p.density * math.pi * r * r * length
     ixx = mass * (3 * r * r + length * length) / 12.0
@@ -201,6 +205,8 @@ def _fingertip_link(name: str, p: HandParameters, at: float = 0.0) -> yourdfpy.L
 
     ``at``: height of the contact point along the link's z [m] (0: the link's origin).
     """
+    import yourdfpy
+
     r = p.fingertip_radius
     mass = p.density * 4.0 / 3.0 * math.pi * r**3
     i = 2.0 / 5.0 * mass * r * r
@@ -217,6 +223,8 @@ def _fingertip_link(name: str, p: HandParameters, at: float = 0.0) -> yourdfpy.L
 
 
 def _robot(p: HandParameters) -> yourdfpy.Robot:
+    import yourdfpy
+
     palm_size = (2.0 * p.base_radius + 0.03, 0.06, 0.01)
     palm_geom = yourdfpy.Geometry(box=yourdfpy.Box(size=np.array(palm_size)))
     palm_mass = p.density * palm_size[0] * palm_size[1] * palm_size[2]
@@ -342,6 +350,9 @@ def _mimic_joints(robot: yourdfpy.Robot) -> list[yourdfpy.Joint]:
 def hand_urdf(params: HandParameters = PROTOTYPE) -> str:
     """The URDF text of the hand described by ``params``."""
     checks.instance("params", params, HandParameters, "graspopt.HandParameters")
+    import yourdfpy
+    from lxml import etree  # yourdfpy's own XML backend
+
     urdf = yourdfpy.URDF(robot=_robot(params), build_scene_graph=False, load_meshes=False)
     root = urdf.write_xml()
     if params.mimic_distal is not None:  # yourdfpy 0.0.5x parses <mimic> but does not write it
