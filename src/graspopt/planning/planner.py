@@ -322,9 +322,9 @@ def plan(
     domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers if hand.is_paper_structured(f)}
     nlp = None
     if chosen == "casadi":
-        from ..solvers.nlp import StepProblem  # the optimiser is built once per hand and grasp
+        from ..solvers.nlp import cache  # the optimiser is built once per hand, grasp and contact
 
-        nlp = StepProblem(hand, grasp, contact)
+        nlp = cache.borrow(hand, grasp, contact)
     q = grasp.q.copy()
     solved: list[PlanStep] = []
     failed, reason, partial, lost = None, None, None, False
@@ -380,6 +380,8 @@ def plan(
             why = "no line lies in both friction cones" if eq.wrench is None else "no forces in the cones hold the load"
             reason = f"equilibrium lost at step {k}: {why} (margin {math.degrees(float(eq.margin)):.3f} deg)"
             break
+    if nlp is not None:
+        cache.give_back(nlp)
     return Plan(
         grasp=grasp,
         displacement=displacement,
