@@ -250,7 +250,11 @@ def _evaluate(
 
     Works on the flattened batch in blocks of :data:`_BLOCK` grasps, components first
     (``(3, 16, m)`` arrays, so numpy's inner loops run along the batch); no loop per grasp.
+    One grasp (batch shape ``()``) goes to :func:`_evaluate_one` (back here to name a short line).
     """
+    one = _evaluate_one(frame_a, frame_b, lam, radius) if shape == () else None
+    if one is not None:
+        return one
     ca, t1a, t2a, na = (_columns(x, shape) for x in (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal))
     cb, t1b, t2b, nb = (_columns(x, shape) for x in (frame_b.point, frame_b.tangent1, frame_b.tangent2, frame_b.normal))
     lam_f = np.ascontiguousarray(np.broadcast_to(lam, shape)).reshape(-1)
@@ -312,6 +316,60 @@ def _evaluate(
     )
 
 
+def _evaluate_one(
+    frame_a: ContactFrame, frame_b: ContactFrame, lam: np.ndarray, radius: np.ndarray
+) -> PairEquilibrium | None:
+    """The 16-line test of one grasp: :func:`_evaluate`'s operations in its order, on ``(16,)`` rows.
+
+    The batch kernel's per-call set-up (broadcasts, blocks, transposes: about 100 numpy calls)
+    is most of the cost of one grasp; this takes about 40, fingers A and B side by side. Every
+    number (element by element) is computed by the
+    same floating-point operations as there, so the two agree bit for bit
+    (``tests/contact/test_single_paths.py``). None when a line is too short or not finite.
+    """
+    lam_f = np.reshape(lam, 1)
+    r = np.reshape(radius, 1)
+    kappa2 = np.cos(lam_f) ** 2  # cos² λ
+    # A and B side by side (axis 1 below), the normals as columns: half the numpy calls
+    c = np.array([frame_a.point, frame_b.point])
+    t2 = np.array([frame_a.tangent2, frame_b.tangent2])
+    normals = np.array([frame_a.normal, frame_b.normal]).T  # (3, 2)
+    rt1 = r * np.array([frame_a.tangent1, frame_b.tangent1])
+    rt2 = r * t2
+    lo = c - rt1
+    hi = c + rt1
+    corners = np.array([lo - rt2, lo + rt2, hi - rt2, hi + rt2])  # (corner, finger, 3): _corner_columns' order
+    corners.setflags(write=False)
+    pa, pb = corners[:, 0], corners[:, 1]
+    d = (pb[None, :, :] - pa[:, None, :]).reshape(16, 3).T  # (3, 16): line k = 4 i + j
+    len2 = d[0] * d[0]
+    len2 += d[1] * d[1]
+    len2 += d[2] * d[2]
+    if not ((len2 >= MIN_LINE_LENGTH**2) & np.isfinite(len2)).all():
+        return None
+    qa, qb = _cos2(d[:, None, :], normals[:, :, None], len2)  # (2, 16): A's row, B's row
+    in_a = qa >= kappa2
+    in_b = qb >= kappa2
+    worst = np.minimum(qa, qb)
+    bi = int(np.argmax(worst))
+    h = worst[bi : bi + 1] >= kappa2
+    angles = _angle(d[:, bi : bi + 1], normals)  # (2,): the best line's angle to n_A, to n_B
+    mg = lam_f - np.maximum(angles[:1], angles[1:])
+    return PairEquilibrium(
+        points_a=pa,
+        points_b=pb,
+        normal_a=frame_a.normal,
+        normal_b=frame_b.normal,
+        friction_angle=lam_f.reshape(()),
+        in_cone_a=in_a,
+        in_cone_b=in_b,
+        holding=in_a & in_b,
+        margin=_sign_consistent(mg, h).reshape(()),
+        holds=h.reshape(()),
+        best_line=np.array(bi, dtype=np.intp),
+    )
+
+
 def _check_frame(name: str, frame: object) -> ContactFrame:
     if not isinstance(frame, ContactFrame):
         raise InvalidInput(f"expected {name} as a graspopt.contact.frames.ContactFrame, got {type(frame).__name__}")
@@ -356,6 +414,8 @@ def pair_equilibrium(
     fb = _check_frame("frame_b", frame_b)
     lam = friction_angle(friction_coefficient)
     r = as_batch_scalar("clearance radius", clearance_radius, positive=False, unit="m")
+    if fa.point.ndim == 1 and fb.point.ndim == 1 and lam.ndim == 0 and r.ndim == 0:
+        return _evaluate(fa, fb, lam, r, ())  # one grasp: nothing to broadcast
     shape = _batch_shape(
         "frame_a, frame_b, friction coefficient and clearance radius",
         [fa.batch_shape, fb.batch_shape, lam.shape, r.shape],

@@ -34,6 +34,7 @@ which is the order of :meth:`graspopt.contact.affine.AffineForm.corners` for the
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -93,6 +94,8 @@ def as_batch_scalar(name: str, value: ArrayLike, *, positive: bool, unit: str) -
     Raises:
         InvalidInput: On a non-real, non-finite or out-of-range entry.
     """
+    if type(value) is float and (value > 0.0 if positive else value >= 0.0) and value < math.inf:
+        return np.asarray(value)  # a valid plain float: the checks below in one comparison
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:

@@ -29,6 +29,7 @@ __all__ = [
     "Grasp",
     "assemble_grasp",
     "beta",
+    "beta_of_tip",
     "check_grasp",
     "check_hand",
     "grasping_finger",
@@ -57,18 +58,25 @@ def beta(hand: Hand, finger: str | Finger, q: object, com: object) -> float:
     """
     check_hand(hand)
     f = hand.finger(finger)
-    c = hand.contact_points(q)[f.name]
+    return beta_of_tip(hand.tip_geometry(q, [f])[f.name], com, f.name)
+
+
+def beta_of_tip(tip: tuple[np.ndarray, np.ndarray, np.ndarray], com: object, finger: str = "") -> float:
+    """β [rad] of a fingertip ``(c, d, n)`` (:meth:`Hand.tip_geometry`) for a centre of mass ``com`` [m].
+
+    Raises:
+        InvalidInput: as :func:`beta` (``finger`` names the fingertip in the message).
+    """
+    c, d, n = tip
     m = checks.array("com", com, "a point (3,) [m]")
     if m.shape != (3,) or not np.isfinite(m).all():
         raise InvalidInput(f"com: expected 3 finite values [m], got {com!r}")
     u = m - c
     if float(np.linalg.norm(u)) < COINCIDENT_COM:
         raise InvalidInput(
-            f"com: expected a centre of mass away from finger {f.name!r}'s contact, got one "
+            f"com: expected a centre of mass away from finger {finger!r}'s contact, got one "
             f"{float(np.linalg.norm(u)):.3g} m from it; β (the angle of the contact-to-COM vector) is undefined"
         )
-    d = hand.distal_direction(f, q)
-    n = hand.pad_normal(f, q)
     return math.atan2(-float(n @ u), float(d @ u))
 
 

@@ -312,7 +312,9 @@ class Hand:
     def distal_direction(self, finger: str | Finger, q: object) -> np.ndarray:
         """Unit direction of the distal link (last joint -> contact point), world frame."""
         f = self.finger(finger)
-        data = self._fk(self.check_q(q))
+        return self._distal(self._fk(self.check_q(q)), f)
+
+    def _distal(self, data: pin.Data, f: Finger) -> np.ndarray:
         d = data.oMf[f.contact_frame_id].translation - data.oMi[f.distal_joint].translation
         n = float(np.linalg.norm(d))
         if n < 1e-9:
@@ -343,10 +345,32 @@ class Hand:
         """
         f = self.finger(finger)
         data = self._fk(self.check_q(q))
+        return self._normal(data, f, self._distal(data, f))
+
+    def _normal(self, data: pin.Data, f: Finger, d: np.ndarray) -> np.ndarray:
         j = f.distal_joint
-        a = f.closing_sign * (data.oMi[j].rotation @ joint_axis(self.model, j))
-        n = np.cross(a, self.distal_direction(f, q))
+        a0, a1, a2 = (f.closing_sign * (data.oMi[j].rotation @ joint_axis(self.model, j))).tolist()
+        d0, d1, d2 = d.tolist()
+        # a × d as np.cross computes it (each component one product minus another), without its overhead
+        n = np.array([a1 * d2 - a2 * d1, a2 * d0 - a0 * d2, a0 * d1 - a1 * d0])
         return n / np.linalg.norm(n)
+
+    def tip_geometry(
+        self, q: object, fingers: Sequence[str | Finger] | None = None
+    ) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """Per finger, ``(c, d, n)`` at ``q`` from one forward-kinematics pass, world frame.
+
+        ``c`` the contact point [m], ``d`` the distal direction and ``n`` the pad normal: the
+        numbers :meth:`contact_points`, :meth:`distal_direction` and :meth:`pad_normal` give
+        (each of which runs a pass of its own), for a single configuration ``(nq,)``.
+        """
+        data = self._fk(self.check_q(q))
+        out = {}
+        for name in fingers if fingers is not None else self.fingers:
+            f = self.finger(name)
+            d = self._distal(data, f)
+            out[f.name] = (np.array(data.oMf[f.contact_frame_id].translation), d, self._normal(data, f, d))
+        return out
 
     def __repr__(self) -> str:
         src = self.urdf.name if self.urdf else "<string>"

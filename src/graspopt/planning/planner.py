@@ -25,7 +25,7 @@ from .. import checks
 from ..contact.equilibrium import GraspEquilibrium, equilibrium
 from ..contact.materials import Material, SoftContact, resolve_contact
 from ..errors import GraspoptError, InvalidInput
-from ..model.grasp import Grasp, beta, check_grasp, distal_angle_keeping_beta
+from ..model.grasp import Grasp, beta_of_tip, check_grasp, distal_angle_keeping_beta
 from ..model.hand import Hand
 from ..model.objects import Displacement
 from ..solvers.closed_form import closed_form
@@ -345,7 +345,7 @@ def plan(
         except GraspoptError as exc:
             failed, reason, partial = k, str(exc), None
             break
-        contacts = hand.contact_points(q_new)
+        tips = hand.tip_geometry(q_new, grasp.fingers)  # one FK pass: contacts and β from the same frames
         solved.append(
             PlanStep(
                 index=k,
@@ -353,10 +353,10 @@ def plan(
                 q=q_new,
                 com=com,
                 targets=MappingProxyType(targets),
-                contacts=MappingProxyType({f: contacts[f] for f in grasp.fingers}),
+                contacts=MappingProxyType({f: tips[f][0] for f in grasp.fingers}),
                 beta_error=MappingProxyType(
                     {
-                        f: math.remainder(beta(hand, f, q_new, com) - grasp.betas[f], 2.0 * math.pi)
+                        f: math.remainder(beta_of_tip(tips[f], com, f) - grasp.betas[f], 2.0 * math.pi)
                         for f in grasp.fingers
                     }
                 ),

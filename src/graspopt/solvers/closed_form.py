@@ -256,6 +256,8 @@ class _Solver:
             for lo, hi in zip(self.lower, self.upper, strict=True)
         ]
         self.middle_f = [float(v) for v in self.middle]
+        self.lower_x = [float(v) for v in self.lower]  # exact limits (no slack) as floats: clipping q_near
+        self.upper_x = [float(v) for v in self.upper]
         self.base_f = [float(v) for v in self.p_base]
         self.axes_f = [[float(v) for v in row] for row in self.axes_world]
         self.local_terms = [[(i, a) for i, a in enumerate(row) if a != 0.0] for row in self.axes_f]
@@ -777,7 +779,8 @@ def closed_form(
         qn = q_near if is_float_array else checks.array("q_near", q_near, f"a configuration ({s.nq} values [rad])")
         if qn.shape != (s.nq,) or not _finite(qn.tolist()):
             _check_q_near(hand, s, qn, None)  # raises the documented InvalidInput
-        centre = [min(max(v, lo), hi) for v, lo, hi in zip(qn[s.q_cols].tolist(), s.lower, s.upper, strict=True)]
+        # Plain floats: clipping against numpy scalars made the whole kernel run on np.float64.
+        centre = [min(max(v, lo), hi) for v, lo, hi in zip(qn[s.q_cols].tolist(), s.lower_x, s.upper_x, strict=True)]
     x, y, z = s.local(target)
     solutions: list[FingerSolution] = []
     costs: list[float] = []
