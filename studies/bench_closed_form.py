@@ -13,7 +13,10 @@ Prints, for one finger (default: the prototype's finger A):
   distal angle ω), ``pin.computeFrameJacobian`` (which runs the forward kinematics) per
   evaluation, adaptive damping, started from the middle of the joint ranges (and restarted
   from random configurations when it stalls) and run until the task error is below 1e-10;
-- the ratio of the iterative time per solution to the batch time per solution.
+- the ratio of the iterative time per solution to the batch time per solution;
+- the machine's floor for the batch: ns per target of the 11 transcendental passes the kernel
+  needs (3 ``np.sqrt``, 7 ``np.arctan2``, 1 ``np.tan``), vectorised by numpy on arrays of the
+  solver's chunk size, and ``ratio_to_floor`` = batch / floor (issue 12's goal: <= 3).
 
 Targets: ``--n-unique`` (default 20 000) configurations drawn uniformly within the joint limits
 (seed ``--seed``) give, through Pinocchio FK, contact points and distal angles; the batch tiles
@@ -40,7 +43,7 @@ import pinocchio as pin
 
 import graspopt
 from graspopt.model.hand import Hand, load_hand
-from graspopt.solvers.closed_form import closed_form, closed_form_batch
+from graspopt.solvers.closed_form import _CHUNK, closed_form, closed_form_batch
 
 #: The IK baseline's stopping rule: max |task error| (m for the position, rad for ω).
 IK_TOLERANCE = 1e-10
@@ -158,6 +161,25 @@ class DampedLeastSquaresIK:
         return q, total, False
 
 
+def transcendental_floor_ns(n: int, repeat: int, seed: int) -> float:
+    """ns per target of the kernel's 11 transcendental passes, numpy-vectorised, chunk by chunk."""
+    rng = np.random.default_rng(seed)
+    m = min(n, _CHUNK)
+    a, b = rng.uniform(0.1, 1.0, m), rng.uniform(-1.0, 1.0, m)
+    out = np.empty(m)
+    chunks = -(-n // m)
+
+    def passes() -> None:
+        for _ in range(chunks):
+            for _ in range(3):
+                np.sqrt(a, out=out)
+            for _ in range(7):
+                np.arctan2(b, a, out=out)
+            np.tan(b, out=out)
+
+    return best_time(passes, repeat) / (chunks * m) * 1e9
+
+
 def run(args: argparse.Namespace) -> dict[str, object]:
     hand = load_hand(args.hand)
     finger = args.finger or hand.fingers[0].name
@@ -178,6 +200,7 @@ def run(args: argparse.Namespace) -> dict[str, object]:
         closed_form_batch(hand, finger, P, W, q_near=Q, branches=True)
 
     t_batch = best_time(batch, args.repeat)
+    floor_ns = transcendental_floor_ns(args.n, args.repeat, args.seed)
     t_batch_bq = best_time(batch_with_branch_q, args.repeat)
     out = result["out"]
     reachable = float(np.mean(out.reachable))
@@ -215,6 +238,8 @@ def run(args: argparse.Namespace) -> dict[str, object]:
         "repeat": args.repeat,
         "batch_ns_per_solution": batch_ns,
         "batch_ns_per_solution_with_branch_q": t_batch_bq / args.n * 1e9,
+        "floor_ns_per_target": floor_ns,
+        "ratio_to_floor": batch_ns / floor_ns,
         "batch_reachable_fraction": reachable,
         "batch_max_joint_error_rad": recovered,
         "single_call_us": single_us,
@@ -240,6 +265,10 @@ def table(fig: dict[str, object]) -> str:
             f"{fig['batch_ns_per_solution']:.1f} ns / solution",
         ),
         ("  same, every branch's joints returned", f"{fig['batch_ns_per_solution_with_branch_q']:.1f} ns / solution"),
+        (
+            "  floor: 11 transcendental passes (numpy)",
+            f"{fig['floor_ns_per_target']:.1f} ns / target; batch / floor = {fig['ratio_to_floor']:.2f} (goal <= 3)",
+        ),
         (
             "  reachable / max joint error",
             f"{100 * fig['batch_reachable_fraction']:.1f} % / {fig['batch_max_joint_error_rad']:.1e} rad",

@@ -139,6 +139,7 @@ def run(n: int, repeat: int, baseline_n: int, spread: float, seed: int, material
         "baseline_n": m,
         "us_per_grasp_baseline_pinocchio_loop": t_loop / m * us if m else math.nan,
         "us_per_grasp_baseline_single_calls": t_single / m * us if m else math.nan,
+        "single_call_us": t_single / m * us if m else math.nan,  # equilibrium(hand, q, material), one q
         "speedup_vs_pinocchio_loop": (t_loop / m) / (t_with / n) if m else math.nan,
         "speedup_vs_single_calls": (t_single / m) / (t_with / n) if m else math.nan,
         "baseline_agrees": agree,
@@ -188,6 +189,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{res['us_per_grasp_baseline_single_calls']:8.3f} µs/grasp "
         f"(batch is {res['speedup_vs_single_calls']:.0f}x faster)"
     )
+    print(f"  single configuration, equilibrium(hand, q, material): {res['single_call_us']:8.3f} µs/call (goal <= 5)")
     print(
         f"  baseline agrees with the batch: {res['baseline_agrees']} "
         f"(max margin difference {res['baseline_max_margin_difference_rad']:.2e} rad)"

@@ -4,11 +4,17 @@
   and with CasADi (initial grasps computed once per object, outside the timing);
 - the median time of one θ1-continuation boundary at 0.01° (finger A, upper end, main
   domain), with the default re-solves (SQP, IPOPT where SQP fails), IPOPT only and SQP only;
+- one plan step, two fingers (prototype, task d's motion, ecoflex-00-30), closed form and
+  CasADi warm (the problem built once and reused): the time of a plan of 2k steps minus that of
+  k steps, over k (the set-up each plan pays once cancels), median of ``--repeat`` interleaved
+  pairs: ``plan_step_closed_form_us`` (solve + FK + β + equilibrium + record) and
+  ``plan_step_casadi_us``;
 - baseline in the same process: one Pinocchio forward-kinematics pass per planned step and
   finger (what merely *checking* the plans costs), so the ratio holds on a noisy machine.
 
 Goals (issue 5 §5): all tasks <= 1 s with the closed form, <= 5 s with CasADi; one boundary
-<= 20 ms.
+<= 20 ms. Issue 12: a closed-form step <= 50 µs, a CasADi step <= 0.3 ms, the tasks with CasADi
+<= 0.6 s.
 
     python studies/bench_plan.py [--repeat 3] [--json]
 """
@@ -25,7 +31,9 @@ import pinocchio as pin
 
 from graspopt.contact.materials import materials, resolve_contact
 from graspopt.model.hand import load_hand
+from graspopt.model.objects import Displacement
 from graspopt.planning.continuation import _Tracker, continuation_boundary
+from graspopt.planning.planner import plan
 from graspopt.planning.start import initial_grasp
 from graspopt.planning.tasks import PAPER_OBJECTS, TASKS, run_task
 
@@ -40,6 +48,22 @@ def _plan_all(hand, grasps, solver: str) -> tuple[float, int, bool]:  # noqa: AN
     return elapsed, sum(len(r.plan.steps) for r in results), all(r.plan.ok for r in results)
 
 
+def plan_step_us(hand, grasp, solver: str, k: int, repeat: int) -> float:  # noqa: ANN001
+    """µs per step: (plan of 2k steps − plan of k steps) / k, median of interleaved pairs."""
+    motion = Displacement(translation=(0.0, 0.0, 0.010), rotation_vector=(0.0, 0.26, 0.0))  # task d
+    plan(hand, grasp, motion, "ecoflex-00-30", solver=solver, steps=k)  # warm: imports, the NLP built
+    per_step = []
+    for _ in range(repeat):
+        times = []
+        for n in (2 * k, k):
+            t0 = time.perf_counter()
+            p = plan(hand, grasp, motion, "ecoflex-00-30", solver=solver, steps=n)
+            times.append(time.perf_counter() - t0)
+            assert p.ok, p.reason
+        per_step.append((times[0] - times[1]) / k)
+    return 1e6 * statistics.median(per_step)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3, help="repetitions; the best is reported")
@@ -52,6 +76,8 @@ def main(argv: list[str] | None = None) -> int:
     cf = [_plan_all(hand, grasps, "closed-form") for _ in range(args.repeat)]
     nl = [_plan_all(hand, grasps, "casadi") for _ in range(max(1, args.repeat - 1))]
     steps = cf[0][1]
+    step_cf_us = plan_step_us(hand, grasps["sphere"], "closed-form", 100, 2 * args.repeat + 1)
+    step_nl_us = plan_step_us(hand, grasps["sphere"], "casadi", 20, args.repeat + 1)
 
     # Baseline: one Pinocchio FK pass per planned step (both fingers), same process.
     data = hand.model.createData()
@@ -80,6 +106,8 @@ def main(argv: list[str] | None = None) -> int:
         "tasks_all_ok_closed_form": all(ok for _, _, ok in cf),
         "tasks_all_ok_casadi": all(ok for _, _, ok in nl),
         "planned_steps": steps,
+        "plan_step_closed_form_us": step_cf_us,
+        "plan_step_casadi_us": step_nl_us,
         "baseline_fk_per_step_s": fk_s,
         "continuation_boundary_ms": boundary_ms["auto"],
         "continuation_boundary_ms_auto": boundary_ms["auto"],
@@ -90,6 +118,10 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"24 paper tasks ({steps} steps): closed form {summary['tasks_closed_form_s']:.3f} s (goal <= 1 s), "
         f"CasADi {summary['tasks_casadi_s']:.3f} s (goal <= 5 s)"
+    )
+    print(
+        f"one plan step, two fingers: closed form {step_cf_us:.1f} us (goal <= 50 us), "
+        f"CasADi warm {step_nl_us:.1f} us (goal <= 300 us)"
     )
     print(
         f"baseline: one Pinocchio FK pass per step = {fk_s * 1e3:.2f} ms "

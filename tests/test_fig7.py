@@ -146,6 +146,7 @@ def test_bench_smoke(capsys) -> None:  # noqa: ANN001
         "us_per_grasp_without_fk",
         "us_per_grasp_contact_frames",
         "us_per_grasp_baseline_pinocchio_loop",
+        "single_call_us",
     ):
         assert res[key] > 0.0
     assert res["n"] == 300 and res["baseline_n"] == 20

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import runpy
 import sys
 from pathlib import Path
@@ -56,6 +57,8 @@ def test_bench_plan_prints_its_figures(capsys) -> None:
     assert code == 0 and summary["tasks_all_ok_closed_form"] and summary["tasks_all_ok_casadi"]
     for key in ("tasks_closed_form_s", "tasks_casadi_s", "continuation_boundary_ms"):
         assert summary[key] > 0
+    for key in ("plan_step_closed_form_us", "plan_step_casadi_us"):  # a difference of two timings
+        assert math.isfinite(summary[key]), key
 
 
 @pytest.mark.parametrize(

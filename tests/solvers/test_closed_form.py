@@ -624,6 +624,13 @@ def test_benchmark_script_smoke(capsys: pytest.CaptureFixture[str]) -> None:
     bench["main"](["--n", "2000", "--n-single", "50", "--n-iterative", "5", "--repeat", "1", "--json"])
     out = capsys.readouterr().out.strip().splitlines()
     figures = json.loads(out[-1])
-    for key in ("batch_ns_per_solution", "single_call_us", "iterative_ik_us_per_solution", "ratio_vs_iterative"):
+    for key in (
+        "batch_ns_per_solution",
+        "single_call_us",
+        "iterative_ik_us_per_solution",
+        "ratio_vs_iterative",
+        "floor_ns_per_target",
+        "ratio_to_floor",
+    ):
         assert math.isfinite(figures[key]) and figures[key] > 0, key
     assert figures["n"] == 2000 and figures["iterative_converged"] == 5
