@@ -316,7 +316,7 @@ class Hand:
 
     def _distal(self, data: pin.Data, f: Finger) -> np.ndarray:
         d = data.oMf[f.contact_frame_id].translation - data.oMi[f.distal_joint].translation
-        n = float(np.linalg.norm(d))
+        n = math.sqrt(d.dot(d))  # what np.linalg.norm computes for a vector, without its overhead
         if n < 1e-9:
             raise UnsupportedFingerStructure(
                 f.name, self.model.names[f.distal_joint], "coincides with the contact frame (zero-length distal link)"
@@ -349,11 +349,16 @@ class Hand:
 
     def _normal(self, data: pin.Data, f: Finger, d: np.ndarray) -> np.ndarray:
         j = f.distal_joint
-        a0, a1, a2 = (f.closing_sign * (data.oMi[j].rotation @ joint_axis(self.model, j))).tolist()
+        a0, a1, a2 = (f.closing_sign * (data.oMi[j].rotation @ self._last_axes[j])).tolist()
         d0, d1, d2 = d.tolist()
         # a × d as np.cross computes it (each component one product minus another), without its overhead
         n = np.array([a1 * d2 - a2 * d1, a2 * d0 - a0 * d2, a0 * d1 - a1 * d0])
-        return n / np.linalg.norm(n)
+        return n / math.sqrt(n.dot(n))
+
+    @cached_property
+    def _last_axes(self) -> dict[int, np.ndarray]:
+        """Each finger's last joint axis in its own frame (:func:`~graspopt.model.structure.joint_axis`)."""
+        return {f.distal_joint: joint_axis(self.model, f.distal_joint) for f in self.fingers}
 
     def tip_geometry(
         self, q: object, fingers: Sequence[str | Finger] | None = None

@@ -95,6 +95,17 @@ class FingerSolution:
     elbow: int
     within_limits: bool
 
+    @classmethod
+    def _trusted(
+        cls, finger: str, joint_names: tuple[str, ...], q: np.ndarray, reach: int, elbow: int, within_limits: bool
+    ) -> FingerSolution:
+        """Build from values the solver made (no frozen-dataclass ``__init__``: 5x faster)."""
+        obj = object.__new__(cls)
+        obj.__dict__.update(
+            finger=finger, joint_names=joint_names, q=q, reach=reach, elbow=elbow, within_limits=within_limits
+        )
+        return obj
+
     def apply(self, hand: Hand, q: object) -> np.ndarray:
         """Return a copy of the hand configuration ``q`` with this finger's joints set."""
         out = hand.check_q(q).copy()
@@ -804,7 +815,7 @@ def closed_form(
         )
         qb = [c0 + d0, c1 + d1, c2 + d2, c3 + d3]
         inside = lo0 <= qb[0] <= hi0 and lo1 <= qb[1] <= hi1 and lo2 <= qb[2] <= hi2 and lo3 <= qb[3] <= hi3
-        solutions.append(FingerSolution(s.finger.name, s.finger.joint_names, np.array(qb), rs, es, inside))
+        solutions.append(FingerSolution._trusted(s.finger.name, s.finger.joint_names, np.array(qb), rs, es, inside))
         costs.append((qb[0] - c0) ** 2 + (qb[1] - c1) ** 2 + (qb[2] - c2) ** 2 + (qb[3] - c3) ** 2)
     if not solutions:
         raise UnreachableTarget(s.finger.name, p, distance, f"distal angle {om:.6f} rad")
