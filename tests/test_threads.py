@@ -116,3 +116,35 @@ def test_the_test_can_fail_with_one_shared_data(monkeypatch: pytest.MonkeyPatch)
     finally:
         sys.setswitchinterval(old)
     assert wrong.is_set(), "a shared Data gave no wrong answer in 5 s: the threaded test above could not fail"
+
+
+def test_closed_form_plans_from_many_threads_equal_the_serial_plan() -> None:
+    """Before the fix a plan could report a false ``equilibrium-lost`` with another thread running."""
+    hand = go.load_hand("prototype")
+    grasp = go.initial_grasp(hand, go.Sphere())
+    motion = go.Displacement(translation=(0.0, 0.0, 0.004), rotation_vector=(0.0, 0.05, 0.0))
+    ref = go.plan(hand, grasp, motion, "ecoflex-00-30", solver="closed-form")
+    assert ref.ok
+    wrong: list[str] = []
+
+    def work(t: int) -> None:
+        for _ in range(8):
+            p = go.plan(hand, grasp, motion, "ecoflex-00-30", solver="closed-form")
+            same = p.status == ref.status and all(
+                np.array_equal(a.q, b.q) and float(a.equilibrium.margin) == float(b.equilibrium.margin)
+                for a, b in zip(p.steps, ref.steps, strict=True)
+            )
+            if not same:
+                wrong.append(f"thread {t}: {p.status} {p.reason}")
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)
+    try:
+        threads = [threading.Thread(target=work, args=(t,)) for t in range(4)]
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+    finally:
+        sys.setswitchinterval(old)
+    assert not wrong, wrong
