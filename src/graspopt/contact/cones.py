@@ -46,6 +46,7 @@ pins both facts.
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
 from functools import cached_property
@@ -316,54 +317,78 @@ def _evaluate(
     )
 
 
+def _corners_of(frame: ContactFrame, r: float) -> list[tuple[float, float, float]]:
+    """One fingertip's four interval points as floats, as :func:`_corner_columns` computes them."""
+    (c0, c1, c2), (a0, a1, a2), (b0, b1, b2) = frame.point.tolist(), frame.tangent1.tolist(), frame.tangent2.tolist()
+    u0, u1, u2 = r * a0, r * a1, r * a2  # r t1
+    v0, v1, v2 = r * b0, r * b1, r * b2  # r t2
+    l0, l1, l2 = c0 - u0, c1 - u1, c2 - u2
+    h0, h1, h2 = c0 + u0, c1 + u1, c2 + u2
+    return [
+        (l0 - v0, l1 - v1, l2 - v2),
+        (l0 + v0, l1 + v1, l2 + v2),
+        (h0 - v0, h1 - v1, h2 - v2),
+        (h0 + v0, h1 + v1, h2 + v2),
+    ]
+
+
 def _evaluate_one(
     frame_a: ContactFrame, frame_b: ContactFrame, lam: np.ndarray, radius: np.ndarray
 ) -> PairEquilibrium | None:
-    """The 16-line test of one grasp: :func:`_evaluate`'s operations in its order, on ``(16,)`` rows.
+    """The 16-line test of one grasp in plain floats: :func:`_evaluate`'s operations in its order.
 
-    The batch kernel's per-call set-up (broadcasts, blocks, transposes: about 100 numpy calls)
-    is most of the cost of one grasp; this takes about 40, fingers A and B side by side. Every
-    number (element by element) is computed by the
-    same floating-point operations as there, so the two agree bit for bit
-    (``tests/contact/test_single_paths.py``). None when a line is too short or not finite.
+    For one grasp the batch kernel's cost is its per-call set-up (broadcasts, blocks,
+    transposes: about 100 numpy calls of about a microsecond each); the 16 lines in Python floats
+    take a seventh of that. Each number is the same IEEE operation on the same operands in the
+    same order as there (sums left to right, squares as products; the one transcendental,
+    atan2, is numpy's as there), so the two agree bit for bit
+    (``tests/test_fast_paths.py``). None when a line is too short or not finite: the batch
+    kernel then names it.
     """
     lam_f = np.reshape(lam, 1)
-    r = np.reshape(radius, 1)
-    kappa2 = np.cos(lam_f) ** 2  # cos² λ
-    # A and B side by side (axis 1 below), the normals as columns: half the numpy calls
-    c = np.array([frame_a.point, frame_b.point])
-    t2 = np.array([frame_a.tangent2, frame_b.tangent2])
-    normals = np.array([frame_a.normal, frame_b.normal]).T  # (3, 2)
-    rt1 = r * np.array([frame_a.tangent1, frame_b.tangent1])
-    rt2 = r * t2
-    lo = c - rt1
-    hi = c + rt1
-    corners = np.array([lo - rt2, lo + rt2, hi - rt2, hi + rt2])  # (corner, finger, 3): _corner_columns' order
-    corners.setflags(write=False)
-    pa, pb = corners[:, 0], corners[:, 1]
-    d = (pb[None, :, :] - pa[:, None, :]).reshape(16, 3).T  # (3, 16): line k = 4 i + j
-    len2 = d[0] * d[0]
-    len2 += d[1] * d[1]
-    len2 += d[2] * d[2]
-    if not ((len2 >= MIN_LINE_LENGTH**2) & np.isfinite(len2)).all():
-        return None
-    qa, qb = _cos2(d[:, None, :], normals[:, :, None], len2)  # (2, 16): A's row, B's row
-    in_a = qa >= kappa2
-    in_b = qb >= kappa2
-    worst = np.minimum(qa, qb)
-    bi = int(np.argmax(worst))
-    h = worst[bi : bi + 1] >= kappa2
-    angles = _angle(d[:, bi : bi + 1], normals)  # (2,): the best line's angle to n_A, to n_B
+    kappa2 = np.cos(lam_f) ** 2  # cos² λ, as the batch kernel computes it
+    k2 = float(kappa2[0])
+    r = float(radius)
+    pa, pb = _corners_of(frame_a, r), _corners_of(frame_b, r)
+    na0, na1, na2 = frame_a.normal.tolist()
+    nb0, nb1, nb2 = frame_b.normal.tolist()
+    shortest = MIN_LINE_LENGTH**2
+    in_a, in_b = [], []
+    best, bi, db = -1.0, 0, (0.0, 0.0, 0.0)
+    for x0, x1, x2 in pa:  # line k = 4 i + j
+        for y0, y1, y2 in pb:
+            d0, d1, d2 = y0 - x0, y1 - x1, y2 - x2
+            len2 = d0 * d0 + d1 * d1 + d2 * d2
+            if not (shortest <= len2 < math.inf):
+                return None
+            qa = d0 * na0 + d1 * na1 + d2 * na2
+            qa = qa * qa / len2
+            qb = d0 * nb0 + d1 * nb1 + d2 * nb2
+            qb = qb * qb / len2
+            in_a.append(qa >= k2)
+            in_b.append(qb >= k2)
+            worst = qa if qa < qb else qb  # cos² of the larger angle
+            if worst > best:  # the first of equal maxima, as np.argmax
+                best, bi, db = worst, len(in_a) - 1, (d0, d1, d2)
+    h = np.array([best >= k2])
+    d0, d1, d2 = db
+    sines, cosines = [], []
+    for n0, n1, n2 in ((na0, na1, na2), (nb0, nb1, nb2)):  # _angle of the best line
+        e0, e1, e2 = d1 * n2 - d2 * n1, d2 * n0 - d0 * n2, d0 * n1 - d1 * n0
+        sines.append(math.sqrt(e0 * e0 + e1 * e1 + e2 * e2))
+        cosines.append(abs(d0 * n0 + d1 * n1 + d2 * n2))
+    angles = np.arctan2(sines, cosines)
     mg = lam_f - np.maximum(angles[:1], angles[1:])
+    in_cone_a, in_cone_b = np.array(in_a), np.array(in_b)
     return PairEquilibrium(
-        points_a=pa,
-        points_b=pb,
+        points_a=np.array(pa),
+        points_b=np.array(pb),
         normal_a=frame_a.normal,
         normal_b=frame_b.normal,
         friction_angle=lam_f.reshape(()),
-        in_cone_a=in_a,
-        in_cone_b=in_b,
-        holding=in_a & in_b,
+        in_cone_a=in_cone_a,
+        in_cone_b=in_cone_b,
+        holding=in_cone_a & in_cone_b,
         margin=_sign_consistent(mg, h).reshape(()),
         holds=h.reshape(()),
         best_line=np.array(bi, dtype=np.intp),
