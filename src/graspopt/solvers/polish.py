@@ -19,8 +19,6 @@ success (:class:`~graspopt.errors.SolverFailed`). Pinocchio ``Data`` is one per 
 from __future__ import annotations
 
 import math
-import threading
-import weakref
 
 import numpy as np
 import pinocchio as pin
@@ -47,23 +45,6 @@ MAX_NEWTON_STEPS = 8
 #: what Newton needs (it only slows convergence, never moves the fixed point).
 _H = 1e-7
 
-_LOCAL: weakref.WeakKeyDictionary[Hand, threading.local] = weakref.WeakKeyDictionary()
-_LOCAL_LOCK = threading.Lock()
-
-
-def _data(hand: Hand) -> pin.Data:
-    """This thread's Pinocchio Data for ``hand``."""
-    local = _LOCAL.get(hand)
-    if local is None:
-        with _LOCAL_LOCK:
-            local = _LOCAL.get(hand)
-            if local is None:
-                local = _LOCAL[hand] = threading.local()
-    data = getattr(local, "data", None)
-    if data is None:
-        data = local.data = hand.model.createData()
-    return data
-
 
 def _task(hand: Hand, finger: Finger, pf: PaperFinger, q: np.ndarray, data: pin.Data) -> tuple[np.ndarray, float]:
     """Contact point [m] and distal angle ω [rad] of ``finger`` at the hand configuration ``q``."""
@@ -76,7 +57,7 @@ def _task(hand: Hand, finger: Finger, pf: PaperFinger, q: np.ndarray, data: pin.
 
 def fk_residual(hand: Hand, finger: Finger, q: np.ndarray, point: np.ndarray) -> float:
     """Distance [m] from ``point`` to the finger's contact point at the hand configuration ``q`` (Pinocchio FK)."""
-    data = _data(hand)
+    data = hand.data()  # this thread's (graspopt.model.hand.Hand.data)
     pin.forwardKinematics(hand.model, data, q)
     # updateFramePlacement returns the placement: reading data.oMf[i] copies a proxy (4 us here).
     c = pin.updateFramePlacement(hand.model, data, finger.contact_frame_id).translation
@@ -100,7 +81,7 @@ def polish(
         ``(q, residual, steps)``: the polished configuration, its contact point's distance
         from ``point`` [m], and the Newton steps taken.
     """
-    data = _data(hand)
+    data = hand.data()  # this thread's (graspopt.model.hand.Hand.data)
     idx = list(finger.q_indices)
     x = np.array(q, dtype=float)
 
