@@ -89,7 +89,7 @@ def test_equilibrium_of_one_configuration_is_its_batch_row(hand: go.Hand, start:
         batch = go.equilibrium(hand, Q, material)
         for i, q in enumerate(Q):
             one = go.equilibrium(hand, q, material)
-            assert one.holds.shape == () and one.margin.shape == ()
+            assert isinstance(one.holds, bool) and isinstance(one.margin, float)
             assert bool(one.holds) == bool(batch.holds[i])
             assert float(one.margin) == float(batch.margin[i])
             _assert_same(one.pair, batch.pair.select(i))
