@@ -16,6 +16,7 @@ Hierarchy::
     ├── UnreachableTarget                       a contact target outside the workspace
     ├── OutsideJointLimits                      every solution violates a joint limit
     ├── SolverFailed                            an optimisation did not converge / is infeasible
+    ├── GraspNotFound                           no grasp of the object exists for the hand / fingers
     └── MissingDependency (also an ImportError) an optional extra (e.g. ``sim``) is not installed
 """
 
@@ -25,6 +26,7 @@ from collections.abc import Iterable, Sequence
 
 __all__ = [
     "FrameNotFound",
+    "GraspNotFound",
     "GraspoptError",
     "HandModelError",
     "InvalidInput",
@@ -158,6 +160,25 @@ class SolverFailed(GraspoptError):
         self.result = result
         which = f"; violated: {', '.join(self.violated)}" if self.violated else ""
         super().__init__(f"solver ended with status {status!r}{which}")
+
+
+class GraspNotFound(GraspoptError):
+    """Grasp synthesis found no grasp: the object cannot be held by these fingers.
+
+    Attributes:
+        fingers: The fingers (or pairs, joined with ``+``) that were tried.
+        residual: The smallest constraint violation reached over every start [m or rad
+            as named in the message]; ``inf`` when no start could be made.
+        hint: What to change (object size, fingers, locked joints, margins).
+    """
+
+    def __init__(self, fingers: Sequence[str], residual: float, reason: str, hint: str) -> None:
+        self.fingers = tuple(fingers)
+        self.residual = float(residual)
+        self.hint = hint
+        super().__init__(
+            f"no grasp found with {', '.join(self.fingers)}: {reason} (best residual {self.residual:.3g}); {hint}"
+        )
 
 
 class MissingDependency(GraspoptError, ImportError):

@@ -110,6 +110,9 @@ class Grasp:
         fingers: Names of the fingers in contact.
         contacts: Finger -> contact point, world frame [m] (FK of ``q``).
         betas: Finger -> β at ``q`` [rad].
+        synthesis: How the grasp was found when grasp synthesis made it (a
+            :class:`graspopt.planning.synthesis.SynthesisReport`: the measure, the pair
+            chosen and why), else None.
     """
 
     hand: Hand
@@ -118,6 +121,7 @@ class Grasp:
     fingers: tuple[str, ...]
     contacts: Mapping[str, np.ndarray]
     betas: Mapping[str, float]
+    synthesis: object | None = None
 
     @property
     def com(self) -> np.ndarray:

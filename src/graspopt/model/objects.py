@@ -98,20 +98,31 @@ class Sphere(GraspedObject):
 
 @dataclass(frozen=True, kw_only=True)
 class Cube(GraspedObject):
-    """A cube of edge ``size`` [m] (at most :data:`MAX_OBJECT_SIZE`), faces parallel to the world axes at the start."""
+    """A cube of edge ``size`` [m] (at most :data:`MAX_OBJECT_SIZE`).
+
+    ``rotation`` maps the cube's axes to the world frame at the start (default: faces parallel
+    to the world axes, the paper's cube); grasp synthesis may turn it.
+    """
 
     size: float = 0.070  # the paper's 70 mm cube (sec. IV-B)
+    rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "size", _size("size", self.size))
         object.__setattr__(self, "com", _vector3("com", self.com))
+        rot = np.asarray(self.rotation, dtype=float)
+        if rot.shape != (3, 3) or not np.isfinite(rot).all():
+            raise InvalidInput(f"rotation: expected a finite 3x3 rotation matrix, got {self.rotation!r}")
+        if not (np.allclose(rot.T @ rot, np.eye(3), atol=1e-9) and np.linalg.det(rot) > 0):
+            raise InvalidInput(f"rotation: expected a rotation matrix (orthonormal, det +1), got {rot.tolist()}")
+        object.__setattr__(self, "rotation", rot)
 
     @property
     def half_width(self) -> float:  # noqa: D102
         return 0.5 * self.size
 
     def surface_distance(self, points: object) -> np.ndarray:  # noqa: D102
-        d = np.abs(_points("points", points) - self.com) - 0.5 * self.size
+        d = np.abs((_points("points", points) - self.com) @ self.rotation) - 0.5 * self.size
         outside = np.linalg.norm(np.maximum(d, 0.0), axis=-1)
         return outside + np.minimum(np.max(d, axis=-1), 0.0)
 

@@ -1,0 +1,40 @@
+"""Grasp synthesis: a start for any hand, found by optimisation (issue 10 §2).
+
+``synthesize_grasp(hand, obj, material)`` returns a two-finger :class:`~graspopt.Grasp` of a
+sphere or a cube (placed and turned) for hands that have no paper's start. It solves one CasADi NLP
+(:mod:`~graspopt.planning.synthesis.problem`: the grasping fingers' joints and the object's
+position) from seeded starts (:mod:`~graspopt.planning.synthesis.starts`: sampled poses that
+nearly pinch the object) and keeps the grasp with the largest measure
+(:class:`SynthesisWeights`): equilibrium margin, distance to the joint limits, contact-Jacobian
+conditioning. Every accepted grasp is checked by independent paths: Pinocchio FK puts each
+contact on the surface to :data:`~graspopt.planning.synthesis.synthesize.ACCEPT_TOLERANCE`,
+and :func:`graspopt.equilibrium` (the 16-line test) holds with the asked margin.
+
+Deterministic: the starts come from ``numpy.random.default_rng([seed, pair index])`` and
+IPOPT is deterministic, so the same arguments give the same grasp. ``fingers=None`` tries
+every pair (the ``max_pairs`` best sampled pinches are solved) and ``grasp.synthesis.why``
+says why the chosen one won. A grasp that cannot exist raises
+:class:`~graspopt.errors.GraspNotFound` with the best residual and what to change.
+
+Not here yet: three- and four-finger grasps (they need issue 11's n-finger equilibrium test).
+"""
+
+from .synthesize import (
+    CLEARANCE,
+    FACING_TOLERANCE,
+    LIMIT_MARGIN,
+    PairOutcome,
+    SynthesisReport,
+    SynthesisWeights,
+    synthesize_grasp,
+)
+
+__all__ = [
+    "CLEARANCE",
+    "FACING_TOLERANCE",
+    "LIMIT_MARGIN",
+    "PairOutcome",
+    "SynthesisReport",
+    "SynthesisWeights",
+    "synthesize_grasp",
+]

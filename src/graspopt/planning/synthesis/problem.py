@@ -1,0 +1,268 @@
+"""The grasp-synthesis NLP over the grasping fingers' joints and the object's position.
+
+Variables ``z = (x, m[, e])``: x the joint values of the grasping fingers (every other joint
+stays at the rest configuration given per solve), m the object's centre of mass in the world
+frame W [m], and for a cube the unit outward normal e of the face finger A touches (finger B
+touches the opposite face, −e). With, per finger f, its contact c_f, pad normal n_f and
+distal direction d_f (:mod:`graspopt.solvers.nlp.expressions`)::
+
+    max_z   w_m M + w_l L + w_c K                                       (the measure Q, below)
+    s.t.    c_f on the surface                                          sphere: |c_f − m| = R
+                                                                        cube:   (c_f − m)·e_f = h,
+                                                                                |(c_f − m)_i| <= h − e (i ⟂ e_f)
+            the pad faces the object: angle(n_f, inward normal) <= facing tolerance
+            the fingers' other joints and link midpoints outside the object by a clearance
+            (and the other fingers' joints and tips, the palm's origin, at the rest
+            configuration)
+            the contacts at least the object's half-width apart
+            some line of the 16-line test holds with margin >= m_min
+                                                  (:func:`graspopt.solvers.nlp.some_line.some_line_sx`)
+            lower + δ <= x <= upper − δ           (δ a fraction of each joint's range)
+
+e_f = ±e is the outward normal of the face finger f touches. The in-face offset is bounded by
+the disc inscribed in the face, so the cube's turn about e does not matter to the contacts;
+its other two axes are completed from e and a fixed helper axis (the world axis least aligned
+with e at the start), ``a = unit(helper × e)``, ``b = e × a``. The distal joint and link are
+not in the clearance set: with the pad facing the surface the distal link is tangent to a
+sphere, and lies in a cube's face plane (the paper's flat-pad cube grasp). A cube's "outside"
+is written as ``|p − m|_8 >= 3^{1/8} (h + clearance)`` in the cube's axes, which
+implies ``|p − m|_∞ >= h + clearance`` (the L8 norm is at most 3^{1/8} times the L∞ norm).
+
+The contacts are kept half the object's width apart because two clearance boxes that nearly
+touch make a near-zero corner-to-corner line whose direction is arbitrary — the 16-line test
+then "holds" for two pads pressing side by side on the object's top (seen on the Allegro's
+index and middle fingers before this constraint); a real pinch has its contacts about a width
+apart.
+
+**The measure Q** (each term in [0, 1], larger is better; weights
+:class:`~graspopt.planning.synthesis.SynthesisWeights`):
+
+- M, equilibrium margin: the smooth best-line value of ``some_line_sx`` at the full cone
+  (m = 0) divided by ``sin 2λ`` (≈ the margin in rad, ``d cos²θ/dθ = −sin 2θ``) and by λ;
+- L, distance to the joint limits: the mean over the fingers' joints of ``1 − ((x − mid)/half)²``;
+- K, contact-Jacobian conditioning: the mean over fingers of ``det(J Jᵀ) / (tr(J Jᵀ)/3)³``,
+  J the contact point's 3×n Jacobian in the finger's joints — the product of J's squared
+  singular values over their mean cubed: 1 for an isotropic finger, 0 at a singularity.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from collections.abc import Sequence
+
+import casadi as ca
+import numpy as np
+
+from ...contact.materials import SoftContact
+from ...model.chain import frame_chain
+from ...model.hand import Hand
+from ...model.symbolic import frame_placement_sx
+from ...solvers.nlp.expressions import _finger_sx, _joint_frame_id
+from ...solvers.nlp.some_line import some_line_sx
+
+__all__ = ["KINDS", "SynthesisNLP"]
+
+KINDS = ("sphere", "cube")
+
+_IPOPT = {
+    "ipopt.print_level": 0,
+    "ipopt.sb": "yes",
+    "ipopt.tol": 1e-9,
+    "ipopt.constr_viol_tol": 1e-11,
+    "ipopt.max_iter": 100,  # successful starts take 15-110 iterations on the Allegro
+    "ipopt.mu_strategy": "adaptive",
+    "print_time": False,
+    "show_eval_warnings": False,
+}
+
+#: 3^{1/8}: the L8 norm is at most this times the L∞ norm in three dimensions.
+_L8_FACTOR = 3.0 ** (1.0 / 8.0)
+
+
+class SynthesisNLP:
+    """The synthesis NLP of one finger set and object kind, built once, solved per start.
+
+    Args:
+        hand: The hand.
+        fingers: The grasping fingers (two, for the 16-line test).
+        kind: ``"sphere"`` or ``"cube"``.
+        contact: The soft contact (r [m] of the clearance boxes).
+        n_fixed: Number of fixed points (other fingers, palm) that must stay outside the object.
+
+    Attributes:
+        row_names: A name per constraint row (for the residual reports).
+    """
+
+    def __init__(self, hand: Hand, fingers: Sequence[str], kind: str, contact: SoftContact, n_fixed: int) -> None:
+        self.hand = hand
+        self.fingers = tuple(fingers)
+        self.kind = kind
+        self.lock = threading.Lock()  # one CasADi solver instance: one solve at a time
+        model = hand.model
+        objs = [hand.finger(f) for f in self.fingers]
+        self.q_indices = [i for fo in objs for i in fo.q_indices]
+        nx = len(self.q_indices)
+        x = ca.SX.sym("x", nx)
+        m = ca.SX.sym("m", 3)
+        q_rest = ca.SX.sym("q_rest", hand.nq)
+        thr = ca.SX.sym("cos2_threshold")  # cos²(λ − m_min)
+        c2lam = ca.SX.sym("cos2_lambda")
+        s2lam = ca.SX.sym("sin2lam_times_lambda")  # sin(2λ) λ
+        size = ca.SX.sym("size")  # R (sphere) or h (cube) [m]
+        edge = ca.SX.sym("edge")  # a cube contact's least distance to a face edge [m]
+        cos_face = ca.SX.sym("cos_facing")
+        clear = ca.SX.sym("clearance")
+        helper = ca.SX.sym("helper", 3)  # a unit vector away from the cube's face normal
+        fixed = ca.SX.sym("fixed", 3 * n_fixed)
+        weights = ca.SX.sym("weights", 3)
+        lo, hi = hand.lower[self.q_indices], hand.upper[self.q_indices]
+        pos = {i: k for k, i in enumerate(self.q_indices)}
+        qs = ca.vertcat(*[x[pos[i]] if i in pos else q_rest[i] for i in range(hand.nq)])
+        geo = [_finger_sx(hand, fo, qs) for fo in objs]
+
+        rows: list[ca.SX] = []
+        lbg: list[float] = []
+        ubg: list[float] = []
+        names: list[str] = []
+
+        def add(name: str, expr: ca.SX, lower: float, upper: float = math.inf) -> None:
+            rows.append(expr)
+            lbg.append(lower)
+            ubg.append(upper)
+            names.append(name)
+
+        if kind == "cube":
+            e = ca.SX.sym("e", 3)  # the outward normal of finger A's face; B touches the opposite one
+            a = ca.cross(helper, e)
+            a = a / ca.norm_2(a)
+            axes = ca.horzcat(e, a, ca.cross(e, a))  # the cube's axes in W
+            add("unit[e]", ca.dot(e, e) - 1.0, 0.0, 0.0)
+
+        def outside(p: ca.SX) -> ca.SX:
+            v = p - m
+            if kind == "sphere":
+                return (ca.dot(v, v) - (size + clear) ** 2) / size**2
+            local = ca.mtimes(axes.T, v)
+            return ca.sum1((local / (_L8_FACTOR * (size + clear))) ** 8) - 1.0
+
+        offset = 0
+        conditioning = []
+        for k, (f, fo, g) in enumerate(zip(self.fingers, objs, geo, strict=True)):
+            v = g.c - m
+            if kind == "sphere":
+                add(f"surface[{f}]", (ca.norm_2(v) - size) / size, 0.0, 0.0)
+                add(f"facing[{f}]", -ca.dot(g.n, v) / ca.norm_2(v) - cos_face, 0.0)
+            else:
+                ef = e if k == 0 else -e
+                depth = ca.dot(v, ef)
+                add(f"surface[{f}]", (depth - size) / size, 0.0, 0.0)
+                tangential = v - depth * ef
+                add(f"face[{f}]", ((size - edge) ** 2 - ca.dot(tangential, tangential)) / size**2, 0.0)
+                add(f"facing[{f}]", -ca.dot(g.n, ef) - cos_face, 0.0)
+            points = [
+                frame_placement_sx(frame_chain(model, _joint_frame_id(model, j)), qs).position for j in fo.joint_ids
+            ]
+            for a, (j, pt) in enumerate(zip(fo.joint_names[:-1], points[:-1], strict=True)):
+                add(f"clear[{j}]", outside(pt), 0.0)
+                add(f"clear[{j}..]", outside(0.5 * (pt + points[a + 1])), 0.0)  # the link's midpoint
+            n = len(fo.q_indices)
+            jac = ca.jacobian(g.c, x[offset : offset + n])
+            jjt = ca.mtimes(jac, jac.T)
+            conditioning.append(ca.det(jjt) / (ca.trace(jjt) / 3.0) ** 3)
+            offset += n
+        for i in range(n_fixed):
+            add(f"clear[fixed {i}]", outside(fixed[3 * i : 3 * i + 3]), 0.0)
+        pairs = [(geo[a], geo[b]) for a in range(len(geo)) for b in range(a + 1, len(geo))]
+        for ga, gb in pairs:  # the half-width apart: no two box corners nearly meet (module doc)
+            w = gb.c - ga.c
+            add("apart", (ca.dot(w, w) - size**2) / size**2, 0.0)
+        eq = some_line_sx(pairs, contact.clearance_radius, thr)
+        add("equilibrium", eq, 0.0)
+
+        mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+        limits = ca.sum1(1.0 - ((x - ca.DM(mid)) / ca.DM(half)) ** 2) / nx
+        margin = (eq + thr - c2lam) / s2lam
+        cond = ca.sum1(ca.vertcat(*conditioning)) / len(conditioning)
+        measure = weights[0] * margin + weights[1] * limits + weights[2] * cond
+        z = ca.vertcat(x, m, e) if kind == "cube" else ca.vertcat(x, m)
+        #: Object variables after the joints: m (3), and for a cube its face normal e (3).
+        self.n_object = 6 if kind == "cube" else 3
+        p = ca.vertcat(q_rest, thr, c2lam, s2lam, size, edge, cos_face, clear, helper, fixed, weights)
+        g_all = ca.vertcat(*rows)
+        self.row_names = tuple(names)
+        self._lbg, self._ubg = np.array(lbg), np.array(ubg)
+        self.lower, self.upper = lo, hi
+        self._solver = ca.nlpsol("graspopt_synthesis", "ipopt", {"x": z, "p": p, "f": -measure, "g": g_all}, _IPOPT)
+        self._report = ca.Function("synthesis_report", [z, p], [g_all, ca.vertcat(margin, limits, cond, measure)])
+        self.n_fixed = n_fixed
+
+    def parameters(
+        self,
+        q_rest: np.ndarray,
+        contact: SoftContact,
+        min_margin: float,
+        size: float,
+        edge: float,
+        facing_tolerance: float,
+        clearance: float,
+        helper: np.ndarray,
+        fixed: np.ndarray,
+        weights: Sequence[float],
+    ) -> np.ndarray:
+        """The parameter vector of a solve (SI units; ``helper`` (3,), ``fixed`` (K, 3))."""
+        lam = contact.friction_angle
+        return np.concatenate(
+            [
+                q_rest,
+                [
+                    math.cos(lam - min_margin) ** 2,
+                    math.cos(lam) ** 2,
+                    math.sin(2.0 * lam) * lam,
+                    size,
+                    edge,
+                    math.cos(facing_tolerance),
+                    clearance,
+                ],
+                np.asarray(helper, dtype=float).reshape(-1),
+                np.asarray(fixed, dtype=float).reshape(-1),
+                np.asarray(weights, dtype=float),
+            ]
+        )
+
+    def solve(self, z0: np.ndarray, p: np.ndarray, limit_margin: float) -> tuple[np.ndarray, bool]:
+        """One IPOPT run from ``z0`` = (x, m[, e]); returns the last iterate and IPOPT's success."""
+        delta = limit_margin * (self.upper - self.lower)
+        nx, no = len(self.q_indices), self.n_object
+        lbx = np.concatenate([self.lower + delta, [-math.inf] * no])
+        ubx = np.concatenate([self.upper - delta, [math.inf] * no])
+        z0 = np.concatenate([np.clip(z0[:nx], lbx[:nx], ubx[:nx]), z0[nx:]])
+        with self.lock:
+            try:
+                out = self._solver(x0=z0, p=p, lbx=lbx, ubx=ubx, lbg=self._lbg, ubg=self._ubg)
+            except RuntimeError:  # an evaluation error (NaN) at a start: no answer from it
+                return z0, False
+            ok = bool(self._solver.stats().get("success", False))
+        z = np.array(out["x"]).reshape(-1)
+        if not np.isfinite(z).all():
+            return z0, False
+        return z, ok
+
+    def cube_axes(self, z: np.ndarray, helper: np.ndarray) -> np.ndarray:
+        """The cube's axes in W (columns e, a, b) of a solution, as the NLP builds them."""
+        e = np.asarray(z[len(self.q_indices) + 3 :], dtype=float)
+        e = e / np.linalg.norm(e)
+        a = np.cross(helper, e)
+        a = a / np.linalg.norm(a)
+        return np.stack([e, a, np.cross(e, a)], axis=1)
+
+    def violations(self, z: np.ndarray, p: np.ndarray, limit_margin: float) -> tuple[np.ndarray, np.ndarray]:
+        """Per constraint row (then per joint bound) its violation >= 0, and (M, L, K, Q)."""
+        g, terms = self._report(z, p)
+        g = np.array(g).reshape(-1)
+        g = np.where(np.isfinite(g), g, -math.inf)
+        viol = np.maximum(np.maximum(self._lbg - g, g - self._ubg), 0.0)
+        delta = limit_margin * (self.upper - self.lower)
+        x = z[: len(self.q_indices)]
+        bounds = np.maximum(np.maximum(self.lower + delta - x, x - self.upper + delta), 0.0)
+        return np.concatenate([viol, bounds]), np.array(terms).reshape(-1)

@@ -1,0 +1,409 @@
+"""``synthesize_grasp``: multi-start search over finger pairs, the report of what was chosen and why."""
+
+from __future__ import annotations
+
+import itertools
+import math
+import threading
+import time
+import weakref
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ...contact.equilibrium import equilibrium
+from ...contact.fingertips import contact_frames
+from ...contact.materials import Material, SoftContact, resolve_contact
+from ...errors import GraspNotFound, GraspoptError, HandModelError, InvalidInput
+from ...model.grasp import Grasp, assemble_grasp, distinct_fingers
+from ...model.hand import Hand
+from ...model.objects import Cube, GraspedObject, Sphere
+from .problem import SynthesisNLP
+from .starts import OPPOSED, pair_starts
+
+__all__ = [
+    "CLEARANCE",
+    "FACING_TOLERANCE",
+    "LIMIT_MARGIN",
+    "PairOutcome",
+    "SynthesisReport",
+    "SynthesisWeights",
+    "synthesize_grasp",
+]
+
+#: Largest angle between a pad normal and the object's inward surface normal [rad]. Chosen:
+#: 10°, a third of the softest material's friction angle (λ ≈ 28°-34°), so a facing error alone
+#: never empties the cones; the measure pushes the pads further into alignment.
+FACING_TOLERANCE = math.radians(10.0)
+
+#: Fraction of each joint's range kept free at both ends [-]. Chosen: 5 %, about 5° on the
+#: Allegro's and the prototype's 100°-140° ranges, so a grasp can move either way.
+LIMIT_MARGIN = 0.05
+
+#: Least distance of a finger's joints and link midpoints (and the other fingers' joints and
+#: tips) from the object's surface [m]. Chosen: 2 mm, the order of a link's half-thickness
+#: beyond its axis that the joint points do not model (links 8-10 mm in radius are partly
+#: covered by the pads), small against the 50-70 mm objects.
+CLEARANCE = 0.002
+
+#: The object's half-width must be at least this many clearance radii r: the contact patch
+#: (Hertz radius r) must be small against the object for the soft-contact model to hold, and
+#: the contacts' clearance boxes (half-diagonal √2 r) must fit on it apart from each other.
+MIN_SIZE_IN_CLEARANCE_RADII = 3.0
+
+#: A synthesised grasp is accepted when every constraint row of the NLP is met to this
+#: (scaled rows: ~m/m, rad-like) and every contact lies on the surface to this [m].
+ACCEPT_TOLERANCE = 1e-8
+
+
+@dataclass(frozen=True)
+class SynthesisWeights:
+    """The weights of the synthesis measure ``Q = margin·M + limits·L + conditioning·K``.
+
+    M (equilibrium margin / λ), L (distance to the joint limits) and K (contact-Jacobian
+    conditioning) each lie in [0, 1] (:mod:`graspopt.planning.synthesis.problem`). The
+    defaults put the equilibrium margin first — it is what a motion consumes — and the room
+    to move the joints second.
+    """
+
+    margin: float = 1.0
+    limits: float = 0.5
+    conditioning: float = 0.25
+
+    def __post_init__(self) -> None:
+        for k in ("margin", "limits", "conditioning"):
+            v = getattr(self, k)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise InvalidInput(f"weights.{k}: expected a finite value >= 0, got {v!r}")
+
+    def as_tuple(self) -> tuple[float, float, float]:
+        """(margin, limits, conditioning)."""
+        return (float(self.margin), float(self.limits), float(self.conditioning))
+
+
+@dataclass(frozen=True)
+class PairOutcome:
+    """What the search found for one finger pair.
+
+    Attributes:
+        fingers: The pair.
+        found: Whether a grasp was found.
+        measure: Its measure Q (None if none found).
+        margin: Its equilibrium margin by :func:`graspopt.equilibrium` [rad] (None if none).
+        residual: The smallest largest-constraint violation over its starts (0 when found).
+        starts: Starts solved (0 when the pair was not solved).
+        reason: One line: why it was (not) chosen.
+    """
+
+    fingers: tuple[str, str]
+    found: bool
+    measure: float | None
+    margin: float | None
+    residual: float
+    starts: int
+    reason: str
+
+
+@dataclass(frozen=True)
+class SynthesisReport:
+    """How a synthesised grasp was found (``Grasp.synthesis``).
+
+    Attributes:
+        fingers: The chosen pair.
+        measure: Its measure Q (:class:`SynthesisWeights`).
+        margin: Its equilibrium margin by :func:`graspopt.equilibrium` [rad].
+        limits: L, its mean distance to the joint limits in [0, 1].
+        conditioning: K, its mean contact-Jacobian conditioning in [0, 1].
+        weights: The weights used.
+        seed: The seed of the starts.
+        seconds: Wall time of the synthesis [s].
+        pairs: Every pair considered, best first.
+        why: One line: why this pair.
+    """
+
+    fingers: tuple[str, ...]
+    measure: float
+    margin: float
+    limits: float
+    conditioning: float
+    weights: SynthesisWeights
+    seed: int
+    seconds: float
+    pairs: tuple[PairOutcome, ...] = field(default=())
+    why: str = ""
+
+
+_CACHE: weakref.WeakKeyDictionary[Hand, dict] = weakref.WeakKeyDictionary()
+_CACHE_LOCK = threading.Lock()
+
+
+def _problem(hand: Hand, fingers: tuple[str, str], kind: str, contact: SoftContact, n_fixed: int) -> SynthesisNLP:
+    key = (fingers, kind, float(contact.clearance_radius), n_fixed)
+    with _CACHE_LOCK:
+        per_hand = _CACHE.setdefault(hand, {})
+        if key not in per_hand:
+            per_hand[key] = SynthesisNLP(hand, fingers, kind, contact, n_fixed)
+        return per_hand[key]
+
+
+def _fixed_points(hand: Hand, fingers: Sequence[str], q_rest: np.ndarray) -> np.ndarray:
+    """The other fingers' joints and tips at the rest configuration, and the palm's origin [m]."""
+    points = [np.zeros(3)]
+    tips = hand.contact_points(q_rest)
+    for f in hand.fingers:
+        if f.name in fingers:
+            continue
+        points.extend(hand.frame_placement(hand.model.names[j], q_rest).translation for j in f.joint_ids)
+        points.append(tips[f.name])
+    return np.array(points)
+
+
+def _check(hand: Hand, obj: object, fingers: Sequence[str] | None, seed: object, min_margin: float, contact):  # noqa: ANN001, ANN202
+    if not isinstance(obj, (Sphere, Cube)):
+        raise InvalidInput(f"obj: expected a graspopt.Sphere or graspopt.Cube, got {type(obj).__name__}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InvalidInput(f"seed: expected an integer >= 0, got {seed!r}")
+    if len(hand.fingers) < 2:
+        raise HandModelError(
+            f"grasp synthesis needs a hand with two fingers or more; this one has {[f.name for f in hand.fingers]} "
+            "(name the fingertips with load_hand(..., tips=...))"
+        )
+    lam = contact.friction_angle
+    if not (math.isfinite(min_margin) and 0.0 <= min_margin < lam):
+        raise InvalidInput(
+            f"min_margin: expected a value in [0, {lam:.6f}) rad (the friction angle), got {min_margin!r}"
+        )
+    names = distinct_fingers(hand, fingers) if fingers is not None else None
+    if names is not None and len(names) != 2:
+        raise InvalidInput(
+            f"fingers: grasp synthesis takes two fingers (the 16-line equilibrium test is a two-finger test), "
+            f"got {len(names)} ({', '.join(names)})"
+        )
+    for f in names or [f.name for f in hand.fingers]:
+        try:
+            contact_frames(hand, hand.neutral(), (f,))
+        except HandModelError as exc:
+            raise HandModelError(f"grasp synthesis cannot use finger {f!r}: {exc}") from exc
+    return names
+
+
+def synthesize_grasp(
+    hand: Hand,
+    obj: GraspedObject,
+    material: str | Material | SoftContact,
+    *,
+    fingers: Sequence[str] | None = None,
+    seed: int = 0,
+    starts: int = 6,
+    samples: int = 400,
+    max_pairs: int = 3,
+    min_margin: float = 0.0,
+    weights: SynthesisWeights | None = None,
+    facing_tolerance: float = FACING_TOLERANCE,
+    limit_margin: float = LIMIT_MARGIN,
+    clearance: float = CLEARANCE,
+    rest: object = None,
+) -> Grasp:
+    """A two-finger grasp of ``obj`` found by optimisation (:mod:`graspopt.planning.synthesis`).
+
+    Args:
+        hand: The hand.
+        obj: A :class:`~graspopt.Sphere` or :class:`~graspopt.Cube` (its ``com`` and a cube's
+            ``rotation`` are ignored: the synthesis places and turns it).
+        material: Fingertip material (name or :class:`Material`) or a resolved contact.
+        fingers: The two grasping fingers, or None to try every pair and keep the best.
+        seed: Seed of the sampled starts (the result is a function of it).
+        starts: Starts solved per pair.
+        samples: Poses sampled per finger for the starts.
+        max_pairs: With ``fingers=None``, how many pairs (best sampled pinch first) are solved.
+        min_margin: Least equilibrium margin of the grasp [rad].
+        weights: The measure's weights (:class:`SynthesisWeights`).
+        facing_tolerance: Largest angle between pad normal and inward surface normal [rad].
+        limit_margin: Fraction of each joint's range kept free at both ends.
+        clearance: Least distance of the other finger points from the surface [m].
+        rest: The configuration of the joints that do not grasp [rad] (default: each joint at
+            the value in its limits nearest 0, the URDF's zero pose where it can).
+
+    Returns:
+        The :class:`~graspopt.Grasp`, with ``grasp.synthesis`` the :class:`SynthesisReport`.
+
+    Raises:
+        GraspNotFound: no start reached a grasp (the message names the best residual and what
+            to change: the object's size against what the pair spans, or other fingers).
+        HandModelError: a hand with fewer than two fingers, or a finger without a pad normal.
+        InvalidInput: bad arguments (object type, fingers, seed, margins).
+    """
+    t0 = time.perf_counter()
+    contact = resolve_contact(material)
+    weights = SynthesisWeights() if weights is None else weights
+    if not isinstance(weights, SynthesisWeights):
+        raise InvalidInput(f"weights: expected a SynthesisWeights, got {type(weights).__name__}")
+    for name, v, lo, hi in (
+        ("facing_tolerance", facing_tolerance, 0.0, math.pi / 2),
+        ("limit_margin", limit_margin, 0.0, 0.5),
+        ("clearance", clearance, 0.0, math.inf),
+    ):
+        if not (isinstance(v, (int, float)) and lo <= v < hi):
+            raise InvalidInput(f"{name}: expected a value in [{lo:g}, {hi:g}), got {v!r}")
+    for name, v in (("starts", starts), ("samples", samples), ("max_pairs", max_pairs)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+            raise InvalidInput(f"{name}: expected an integer >= 1, got {v!r}")
+    names = _check(hand, obj, fingers, seed, float(min_margin), contact)
+    q_rest = np.clip(0.0, hand.lower, hand.upper) if rest is None else hand.check_q(rest)
+    kind = "sphere" if isinstance(obj, Sphere) else "cube"
+    size = obj.diameter if isinstance(obj, Sphere) else obj.size
+    half = 0.5 * size
+    edge = max(contact.clearance_radius, 0.1 * half)
+    pairs = [names] if names is not None else list(itertools.combinations([f.name for f in hand.fingers], 2))
+    if half < MIN_SIZE_IN_CLEARANCE_RADII * contact.clearance_radius:
+        least = 2e3 * MIN_SIZE_IN_CLEARANCE_RADII * contact.clearance_radius
+        raise GraspNotFound(
+            ["+".join(p) for p in pairs],
+            math.inf,
+            f"the {obj.label} is too small for {contact.material.name}'s contact patch "
+            f"(clearance radius {1e3 * contact.clearance_radius:.2f} mm)",
+            f"make the object at least {least:.1f} mm wide, or use a harder material",
+        )
+    seeded = []
+    for k, pair in enumerate(pairs):
+        rng = np.random.default_rng([int(seed), k])
+        seeded.append((pair, pair_starts(hand, pair, kind, size, q_rest, limit_margin, samples, starts, rng)))
+    seeded.sort(key=lambda ps: ps[1].scores[0])
+    outcomes: list[PairOutcome] = []
+    best: tuple | None = None
+    best_residual = math.inf
+    for rank, (pair, ps) in enumerate(seeded):
+        if ps.max_distance < size:
+            why_not = f"not solved: contacts never {1e3 * size:g} mm apart (at most {1e3 * ps.max_distance:.0f})"
+            outcomes.append(PairOutcome(pair, False, None, None, math.inf, 0, why_not))
+            continue
+        if rank >= max_pairs:
+            why_not = f"not solved: its best sampled pinch ranks {rank + 1}"
+            outcomes.append(PairOutcome(pair, False, None, None, math.inf, 0, why_not))
+            continue
+        fixed = _fixed_points(hand, pair, q_rest)
+        nlp = _problem(hand, pair, kind, contact, len(fixed))
+        found = None
+        residual = math.inf
+        nx = len(nlp.q_indices)
+        for z0 in ps.z0:
+            helper = _helper(z0[nx + 3 :]) if kind == "cube" else np.zeros(3)
+            geometry = (half, edge, facing_tolerance, clearance, helper, fixed)
+            p = nlp.parameters(q_rest, contact, float(min_margin), *geometry, weights.as_tuple())
+            z, _ = nlp.solve(z0, p, limit_margin)
+            viol, _terms = nlp.violations(z, p, limit_margin)
+            worst = float(viol.max(initial=0.0))
+            residual = min(residual, worst)
+            if worst > ACCEPT_TOLERANCE:
+                continue
+            q = q_rest.copy()
+            q[nlp.q_indices] = z[:nx]
+            placed = obj.moved_to(z[nx : nx + 3])
+            if kind == "cube":
+                placed = replace(placed, rotation=nlp.cube_axes(z, helper))
+            scored = _score(hand, placed, q, pair, contact, weights, float(min_margin), nlp)
+            if scored is not None and (found is None or scored[0] > found[0]):
+                found = (scored[0], q, placed, scored[1])
+        best_residual = min(best_residual, residual)
+        if found is None:
+            outcomes.append(PairOutcome(pair, False, None, None, residual, len(ps.z0), "no start reached a grasp"))
+            continue
+        measure, q, placed, terms = found
+        outcomes.append(PairOutcome(pair, True, measure, terms[0], 0.0, len(ps.z0), ""))
+        if best is None or measure > best[0]:
+            best = (measure, q, placed, pair, terms)
+    if best is None:
+        raise _not_found(pairs, seeded, obj, size, best_residual)
+    measure, q, placed, pair, terms = best
+    ranked = sorted(outcomes, key=lambda o: -(o.measure if o.measure is not None else -math.inf))
+    ranked = [
+        replace(o, reason="chosen: the largest measure")
+        if o.fingers == pair
+        else replace(o, reason=o.reason or f"measure {o.measure:.4f}")
+        for o in ranked
+    ]
+    others = [o for o in ranked if o.found and o.fingers != pair]
+    why = (
+        f"{'+'.join(pair)}: measure {measure:.4f} (margin {math.degrees(terms[0]):.2f} deg, "
+        f"limits {terms[1]:.3f}, conditioning {terms[2]:.3f})"
+    )
+    if others:
+        why += "; next " + ", ".join(f"{'+'.join(o.fingers)} {o.measure:.4f}" for o in others)
+    elif len(pairs) > 1:
+        why += "; the only pair that holds the object"
+    report = SynthesisReport(
+        fingers=pair,
+        measure=measure,
+        margin=terms[0],
+        limits=terms[1],
+        conditioning=terms[2],
+        weights=weights,
+        seed=int(seed),
+        seconds=time.perf_counter() - t0,
+        pairs=tuple(ranked),
+        why=why,
+    )
+    grasp = assemble_grasp(hand, placed, q, pair)
+    return replace(grasp, synthesis=report)
+
+
+def _helper(e: np.ndarray) -> np.ndarray:
+    """The world axis least aligned with ``e`` (the NLP completes the cube's axes with it)."""
+    out = np.zeros(3)
+    out[int(np.argmin(np.abs(e)))] = 1.0
+    return out
+
+
+def _score(hand, moved, q, pair, contact, weights, min_margin, nlp):  # noqa: ANN001, ANN202
+    """The measure by independent numeric paths (FK, 16-line test), or None if it fails them."""
+    c = hand.contact_points(q)
+    if max(abs(float(moved.surface_distance(c[f]))) for f in pair) > ACCEPT_TOLERANCE:
+        return None
+    try:
+        eq = equilibrium(hand, q, contact, fingers=pair)
+    except GraspoptError:
+        return None
+    margin = float(eq.margin)
+    if not (bool(eq.holds) and margin >= min_margin):
+        return None
+    idx = nlp.q_indices
+    lo, hi = hand.lower[idx], hand.upper[idx]
+    limits = float(np.mean(1.0 - ((q[idx] - 0.5 * (lo + hi)) / (0.5 * (hi - lo))) ** 2))
+    cond = []
+    for f in pair:
+        fo = hand.finger(f)
+        cols = [int(hand.model.joints[j].idx_v) for j in fo.joint_ids]
+        jac = hand.contact_jacobian(f, q)[:, cols]
+        jjt = jac @ jac.T
+        cond.append(float(np.linalg.det(jjt) / (np.trace(jjt) / 3.0) ** 3))
+    conditioning = float(np.mean(cond))
+    w = weights.as_tuple()
+    measure = w[0] * margin / contact.friction_angle + w[1] * limits + w[2] * conditioning
+    return measure, (margin, limits, conditioning)
+
+
+def _not_found(pairs, seeded, obj, size, residual) -> GraspNotFound:  # noqa: ANN001
+    names = ["+".join(p) for p in pairs]
+    spans = [ps.opposed_distances for _, ps in seeded if ps.opposed_distances is not None]
+    if not spans:
+        return GraspNotFound(
+            names,
+            residual,
+            f"no sampled pose of {' or '.join(names)} puts two pads facing each other within "
+            f"{math.degrees(OPPOSED):.0f} deg",
+            "these fingers cannot oppose: choose fingers that face each other (e.g. a thumb and another finger)",
+        )
+    lo, hi = min(s[0] for s in spans), max(s[1] for s in spans)
+    if size > hi:
+        hint = f"the object is too big: make it smaller than {1e3 * hi:.0f} mm"
+    elif size < lo:
+        hint = f"the object is too small: make it larger than {1e3 * lo:.0f} mm"
+    else:
+        hint = "try other fingers, another seed, more starts, or a smaller min_margin / clearance"
+    return GraspNotFound(
+        names,
+        residual,
+        f"the {obj.label} against facing-pad spans of {1e3 * lo:.0f}-{1e3 * hi:.0f} mm between the contacts",
+        hint,
+    )
