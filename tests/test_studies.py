@@ -140,3 +140,14 @@ def test_sim_agreement_counts_both_ways(capsys) -> None:
     assert code == 0 and s["n"] == 6
     assert s["holds_stayed"] + s["holds_escaped"] + s["fails_stayed"] + s["fails_escaped"] == 6
     assert s["holds_stayed"] > 0 and s["fails_escaped"] > 0  # both outcomes drawn (seeds 50000..50005)
+
+
+def test_any_hand_study_smoke(capsys) -> None:
+    """One hand, two motions: the study runs, checks its plans by FK and prints JSON."""
+    code, out = run_study("any_hand.py", ["--hands", "prototype", "--motions", "2", "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    (row,) = data["hands"]
+    assert row["synthesis"]["ok"] and len(row["motions"]) == 2
+    assert all(m["completes"] and m["max_contact_error"] <= 1e-6 for m in row["motions"])
+    assert data["overall_completion_rate"] == 1.0

@@ -132,7 +132,7 @@ def _outside_distance(hand, finger: str, target: np.ndarray) -> float:
 def test_unreachable_displacement_ends_the_plan_without_raising(hand, starts) -> None:
     g = starts["sphere"]
     d = Displacement(translation=(0.200, 0.0, 0.0))
-    p = plan(hand, g, d, "ecoflex-00-30", steps=40)  # 5 mm a step
+    p = plan(hand, g, d, "ecoflex-00-30", steps=40, redundancy="fixed-beta", adaptive=False)  # 5 mm a step
     assert p.status == "failed" and not p.ok
     assert p.failed_step is not None and 1 < p.failed_step <= 40
     assert len(p.steps) == p.failed_step - 1
@@ -146,9 +146,27 @@ def test_unreachable_displacement_ends_the_plan_without_raising(hand, starts) ->
     assert distance_mm > 0
 
 
+def test_adaptive_steps_and_the_min_beta_fallback_reach_further_and_report_it(hand, starts) -> None:
+    g = starts["sphere"]
+    d = Displacement(translation=(0.200, 0.0, 0.0))
+    fixed = plan(hand, g, d, "ecoflex-00-30", steps=40, redundancy="fixed-beta", adaptive=False)
+    adaptive = plan(hand, g, d, "ecoflex-00-30", steps=40)
+    assert adaptive.status == "failed" and "of the nominal step" in adaptive.reason
+    assert adaptive.fraction_reached > fixed.fraction_reached == fixed.steps[-1].fraction
+    fractions = [s.fraction for s in adaptive.steps]
+    assert fractions == sorted(fractions) and any(abs(f * 40 - round(f * 40)) > 1e-9 for f in fractions)  # halved
+    for s in adaptive.steps:  # contacts on their targets (Pinocchio FK), β deviation reported per step
+        _, targets = moved(g, d, s.fraction)
+        fk = hand.contact_points(s.q)
+        assert max(np.linalg.norm(fk[f] - targets[f]) for f in g.fingers) <= 1e-9
+        if s.redundancy == "fixed-beta":
+            assert max(abs(v) for v in s.beta_error.values()) <= 1e-9
+    assert {s.redundancy for s in adaptive.steps} >= {"fixed-beta"}
+
+
 def test_failure_at_the_first_step_keeps_the_initial_configuration(hand, starts) -> None:
     g = starts["cube"]
-    p = plan(hand, g, Displacement(translation=(0.0, 0.0, 0.3)), "dragon-skin-30", steps=1)
+    p = plan(hand, g, Displacement(translation=(0.0, 0.0, 0.3)), "dragon-skin-30", steps=1, adaptive=False)
     assert p.status == "failed" and p.failed_step == 1 and p.steps == ()
     assert p.reason
     np.testing.assert_array_equal(p.final_q, g.q)

@@ -161,11 +161,22 @@ def test_user_q_on_allegro_index_and_thumb(allegro) -> None:
 
 def test_paper_start_on_allegro_is_refused(allegro) -> None:
     with pytest.raises(UnsupportedFingerStructure, match=r"finger 'middle'.*does not face finger 'index'"):
-        initial_grasp(allegro, Sphere(), fingers=("index", "middle"))
+        initial_grasp(allegro, Sphere(), fingers=("index", "middle"), synthesis=False)
     with pytest.raises(UnsupportedFingerStructure, match=r"finger 'thumb'"):
-        initial_grasp(allegro, Sphere(), fingers=("index", "thumb"))
+        initial_grasp(allegro, Sphere(), fingers=("index", "thumb"), synthesis=False)
     with pytest.raises(InvalidInput, match=r"the paper's start needs two fingers, got 4 .*give q"):
-        initial_grasp(allegro, Sphere())
+        initial_grasp(allegro, Sphere(), synthesis=False)
+
+
+def test_without_the_papers_start_the_grasp_is_synthesised_and_the_prototype_keeps_its_start(allegro, hand) -> None:
+    from graspopt.planning.synthesis import synthesize_grasp
+
+    g = initial_grasp(allegro, Sphere(diameter=0.060), fingers=("index", "thumb"), material="dragon-skin-30")
+    direct = synthesize_grasp(allegro, Sphere(diameter=0.060), "dragon-skin-30", fingers=("index", "thumb"))
+    assert g.synthesis is not None and np.array_equal(g.q, direct.q) and np.array_equal(g.com, direct.com)
+    paper = initial_grasp(hand, Sphere(), synthesis=False)
+    kept = initial_grasp(hand, Sphere(), material="dragon-skin-30")
+    assert kept.synthesis is None and np.array_equal(kept.q, paper.q) and np.array_equal(kept.com, paper.com)
 
 
 def test_distal_angle_keeping_beta_on_both_reach_branches(hand) -> None:

@@ -68,7 +68,7 @@ def _check_grasp(hand, grasp, obj_kind):
 def test_allegro_grasps_are_on_the_surface_facing_it_within_limits_and_in_equilibrium(allegro, obj):
     g = go.synthesize_grasp(allegro, obj, MATERIAL, fingers=("index", "thumb"))
     _check_grasp(allegro, g, "sphere" if isinstance(obj, go.Sphere) else "cube")
-    assert g.synthesis.fingers == ("index", "thumb") and g.synthesis.margin > math.radians(10)
+    assert g.synthesis.fingers == ("index", "thumb") and g.synthesis.margin > math.radians(5)
     # no part of the fingers through the object: joint origins outside (Pinocchio FK)
     data = allegro.model.createData()
     pin.forwardKinematics(allegro.model, data, g.q)

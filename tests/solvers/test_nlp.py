@@ -49,7 +49,7 @@ def start(proto):
 
 @pytest.fixture(scope="module")
 def problems(proto, start, contact):
-    return {s: StepProblem(proto, start, contact, solver=s) for s in SOLVERS}
+    return {s: StepProblem(proto, start, contact, solver=s, equilibrium="initial-lines") for s in SOLVERS}
 
 
 def _unit(v):
@@ -226,7 +226,7 @@ def test_cones_become_active_when_beta_is_free(proto, start, contact, solver):
     narrow cone, the constrained one stops on its edge."""
     lam = math.radians(5.35)  # just above the widest initial line angle (5.30°)
     free = StepProblem(proto, start, contact, solver=solver, fix_beta=False, cones=False)
-    bound = StepProblem(proto, start, contact, solver=solver, fix_beta=False)
+    bound = StepProblem(proto, start, contact, solver=solver, fix_beta=False, equilibrium="initial-lines")
     for disp in (Displacement(rotation_vector=(0, math.radians(2), 0)), Displacement(translation=(0.002, 0, 0))):
         targets = {f: disp.apply(start.contacts[f], start.com) for f in start.fingers}
         com = start.com + disp.translation

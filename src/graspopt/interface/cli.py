@@ -231,12 +231,57 @@ def _grasp(args: argparse.Namespace, hand, obj):  # noqa: ANN001, ANN202
     """The paper's start, or the user's configuration (``--q`` [deg], ``--com`` [mm])."""
     from ..planning.start import initial_grasp
 
-    if args.q is None:
-        return initial_grasp(hand, obj, fingers=args.fingers)
+    if args.q is None:  # the paper's start, or a synthesised grasp on any other hand
+        return initial_grasp(hand, obj, fingers=args.fingers, material=args.material)
     if args.com is None:
         raise InvalidInput("--q needs --com X Y Z [mm]: where the object's centre of mass is")
     q = from_deg(np.asarray(args.q, dtype=float))
     return initial_grasp(hand, obj.moved_to(from_mm(np.asarray(args.com, dtype=float))), q=q, fingers=args.fingers)
+
+
+def _cmd_grasp(args: argparse.Namespace) -> int:
+    """Synthesise a grasp: q (with joint names), COM, contacts, margin and θ1 domains."""
+    from ..model.hand import load_hand
+    from ..model.objects import parse_object
+    from ..planning.domain import analytic_domain
+    from ..planning.synthesis import synthesize_grasp
+    from ..units import table
+
+    hand = load_hand(args.hand)
+    g = synthesize_grasp(hand, parse_object(args.object), args.material, fingers=args.fingers, seed=args.seed)
+    rep = g.synthesis
+    domains = {f: analytic_domain(hand, g, args.material, f) for f in g.fingers if hand.is_paper_structured(f)}
+    if args.json:
+        out = {
+            "urdf": str(hand.urdf) if hand.urdf else None,
+            "joint_names": list(hand.joint_names),
+            "q": g.q.tolist(),
+            "fingers": list(g.fingers),
+            "object": {"label": g.obj.label, "com": g.com.tolist()},
+            "contacts": {f: g.contacts[f].tolist() for f in g.fingers},
+            "material": args.material,
+            "margin": rep.margin,
+            "measure": rep.measure,
+            "why": rep.why,
+            "seconds": rep.seconds,
+            "theta1_domain": {
+                f: {"sub": None if d.sub is None else list(d.sub), "main": None if d.main is None else list(d.main)}
+                for f, d in domains.items()
+            },
+        }
+        print(json.dumps(out))
+        return 0
+    print(f"{hand.urdf.name if hand.urdf else 'hand'}: {g.obj.label}, {args.material}: {rep.why} ({rep.seconds:.2f} s)")
+    print(f"com [mm]: {', '.join(f'{mm(v):.4f}' for v in g.com)}   margin: {deg(rep.margin):.2f} deg")
+    print(table(["joint", "q [deg]"], [[n, f"{deg(v):.6f}"] for n, v in zip(hand.joint_names, g.q, strict=True)]))
+    print(table(["finger", "contact [mm]"], [[f, ", ".join(f"{mm(v):.4f}" for v in g.contacts[f])] for f in g.fingers]))
+
+    def span(b: tuple[float, float] | None) -> str:
+        return "empty" if b is None else f"[{deg(b[0]):.2f}, {deg(b[1]):.2f}] deg"
+
+    for f, d in domains.items():
+        print(f"theta1 domain of {f}: sub {span(d.sub)}, main {span(d.main)}")
+    return 0
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
@@ -453,6 +498,12 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--object", default="sphere:70", help="sphere:MM | cube:MM (default sphere:70)")
         _json_arg(p)
 
+    p = sub.add_parser("grasp", help="synthesise a two-finger grasp of an object (any hand)")
+    grasp_args(p)
+    p.add_argument("--fingers", nargs=2, default=None, metavar=("A", "B"), help="the two fingers (default: best pair)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the starts (default 0)")
+    p.set_defaults(func=_cmd_grasp)
+
     p = sub.add_parser("plan", help="plan a displacement of the grasped object")
     grasp_args(p)
     p.add_argument(
@@ -469,7 +520,7 @@ def build_parser() -> argparse.ArgumentParser:
         nargs="+",
         type=float,
         metavar="DEG",
-        help="initial hand configuration [deg] (default: the paper's start)",
+        help="initial hand configuration [deg] (default: the paper's start, else a synthesised grasp)",
     )
     p.add_argument("--com", nargs=3, type=float, metavar=("X", "Y", "Z"), help="object's centre of mass with --q [mm]")
     p.add_argument("--fingers", nargs="+", default=None, help="grasping fingers (default: all)")

@@ -51,6 +51,8 @@ def plan_json(p: Plan) -> dict:
         "failed_step": p.failed_step,
         "reason": p.reason,
         "n_steps": p.n_steps,
+        "fraction_reached": p.fraction_reached,
+        "redundancy": p.redundancy,
         "seconds": p.seconds,
         "theta1_domain": {
             f: {"sub": list(d.sub) if d.sub else None, "main": list(d.main) if d.main else None}
@@ -65,6 +67,7 @@ def plan_json(p: Plan) -> dict:
                 "targets": {f: _vec(v) for f, v in s.targets.items()},
                 "contacts": {f: _vec(v) for f, v in s.contacts.items()},
                 "beta_error": dict(s.beta_error),
+                "redundancy": s.redundancy,
                 "branch": {f: (list(b) if b else None) for f, b in s.branch.items()},
                 "theta1_in_domain": dict(s.theta1_in_domain),
                 "equilibrium": {"holds": bool(s.equilibrium.holds), "margin": float(s.equilibrium.margin)},

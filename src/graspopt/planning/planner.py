@@ -48,6 +48,12 @@ __all__ = [
 DEFAULT_STEP_LENGTH = 0.001
 DEFAULT_STEP_ANGLE = math.radians(1.0)
 SOLVERS = ("auto", "closed-form", "casadi")
+REDUNDANCY = ("auto", "fixed-beta", "min-beta-change")
+
+#: A step that fails is retried at half its size, at most this many times in a row before the
+#: plan ends (adaptive steps): down to 1/16 of the default 1 mm / 1° step. After a success the
+#: step doubles back towards its nominal size.
+MAX_HALVINGS = 4
 
 #: Most steps one plan may have: 100 m of 1 mm steps, or 278 turns of 1° steps — far beyond
 #: an in-hand motion (at most ``MAX_TRANSLATION`` = 1 m), and about 90 s of closed-form
@@ -95,6 +101,8 @@ class PlanStep:
         equilibrium: The grasp equilibrium at ``q``.
         theta1_in_domain: Finger -> whether θ1 stays in the analytic sub domain (keeps the
             initial grasp equilibrium), for paper-structured fingers.
+        redundancy: The rule that solved the step: ``"fixed-beta"`` (closed form or NLP) or
+            ``"min-beta-change"`` (NLP; ``beta_error`` says how far β moved).
     """
 
     index: int
@@ -107,6 +115,7 @@ class PlanStep:
     branch: Mapping[str, tuple[int, int] | None]
     equilibrium: GraspEquilibrium
     theta1_in_domain: Mapping[str, bool]
+    redundancy: str = "fixed-beta"
 
     def __repr__(self) -> str:
         eq = self.equilibrium
@@ -141,6 +150,9 @@ class Plan:
         best_partial: The best configuration found for the failed step, or None.
         domains: Finger -> analytic θ1 domain of the initial grasp.
         seconds: Wall time of the planning [s].
+        fraction_reached: Fraction of the displacement the last solved step reached, in [0, 1]
+            (1 when ``status == "ok"``).
+        redundancy: The redundancy rule asked for (:func:`plan`).
     """
 
     grasp: Grasp
@@ -155,6 +167,8 @@ class Plan:
     best_partial: np.ndarray | None
     domains: Mapping[str, Theta1Domain]
     seconds: float
+    fraction_reached: float = 0.0
+    redundancy: str = "auto"
 
     @property
     def ok(self) -> bool:
@@ -284,6 +298,9 @@ def plan(
     solver: str = "auto",
     steps: int | None = None,
     wrench: str | object | None = None,
+    redundancy: str = "auto",
+    min_margin: float = 0.0,
+    adaptive: bool = True,
 ) -> Plan:
     """Plan the joint motion that carries the grasped object along ``displacement``.
 
@@ -300,6 +317,19 @@ def plan(
         wrench: The load every step's equilibrium is checked against: None (the paper's
             squeeze), ``"gravity"`` (the object's weight at the step's centre of mass) or a
             ``(6,)`` wrench [N, N m] (:func:`graspopt.contact.equilibrium.equilibrium`).
+            A step that fails is retried at half its size, up to :data:`MAX_HALVINGS` times in a
+            row (adaptive steps); after a success the step size doubles back to the nominal one.
+        redundancy: ``"fixed-beta"`` (the paper's rule: β kept exactly), ``"min-beta-change"``
+            (the CasADi step keeps β as close as the finger allows;
+            :mod:`graspopt.solvers.nlp.step`) or ``"auto"`` (default): fixed β when every
+            grasping finger has four joints or more, with min-beta-change as the fallback of a
+            step whose fixed-β solution fails (a joint limit, the workspace's edge);
+            min-beta-change from the start when a finger has fewer than four joints. Each step
+            says which rule solved it and its β deviation (``PlanStep.beta_error``).
+        min_margin: Least equilibrium margin the CasADi step keeps [rad] (the paper's "some
+            line holds" with that margin; :mod:`graspopt.solvers.nlp.step`).
+        adaptive: Retry a failed step at half size (default). ``False``: the first failure
+            ends the plan (fixed steps).
 
     Returns:
         A :class:`Plan`; a step that cannot be solved ends it with ``status == "failed"``, a
@@ -320,31 +350,73 @@ def plan(
     n = _check_steps(steps, displacement, len(grasp.fingers), hand.nq)
     _check_controllable(grasp, displacement)
     domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers if hand.is_paper_structured(f)}
-    nlp = None
-    if chosen == "casadi":
-        from ..solvers.nlp import cache  # the optimiser is built once per hand, grasp and contact
+    if redundancy not in REDUNDANCY:
+        raise InvalidInput(f"redundancy: expected one of {', '.join(REDUNDANCY)}, got {redundancy!r}")
+    problems: dict[str, object] = {}
 
-        nlp = cache.borrow(hand, grasp, contact)
+    def problem(rule: str):  # noqa: ANN202 - the optimiser, built once per plan and rule
+        if rule not in problems:
+            from ..solvers.nlp import cache  # built once per hand, grasp, contact and rule
+
+            # min-beta-change without restarts: β in the objective picks the branch, and a failing
+            # solve costs a sixth (6 starts to 1; studies/any_hand.py completes the same motions)
+            options = {"redundancy": rule, "min_margin": float(min_margin)}
+            if rule != "fixed-beta":
+                options["restart"] = False
+            problems[rule] = cache.borrow(hand, grasp, contact, **options)
+        return problems[rule]
+
+    short = [f for f in grasp.fingers if len(hand.finger(f).joint_names) < 4]
+    first = "min-beta-change" if redundancy == "min-beta-change" or (redundancy == "auto" and short) else "fixed-beta"
+    fallback = redundancy == "auto" and first == "fixed-beta"
+
+    def solve_step(targets, com, q):  # noqa: ANN001, ANN202 - (q, branches, rule) or (None, why, best q)
+        why, best = "", None
+        if chosen == "closed-form" and first == "fixed-beta":
+            try:
+                q_new, branches = _closed_form_step(hand, grasp, targets, com, q)
+                return q_new, branches, "fixed-beta"
+            except GraspoptError as exc:
+                why = str(exc)
+        else:
+            result = problem(first).solve(targets, com, q)
+            if result.success:
+                return result.q, dict.fromkeys(grasp.fingers), first
+            why, best = result.message, result.q
+        if fallback:  # fixed β met a limit (or the workspace's edge): keep β as close as the finger allows
+            result = problem("min-beta-change").solve(targets, com, q)
+            if result.success:
+                return result.q, dict.fromkeys(grasp.fingers), "min-beta-change"
+            why = f"{why}; with min-beta-change: {result.message}"
+        return None, why, best
+
     q = grasp.q.copy()
     solved: list[PlanStep] = []
     failed, reason, partial, lost = None, None, None, False
-    for k in range(1, n + 1):
-        s = k / n
+    nominal = 1.0 / n
+    size, reached, halvings = nominal, 0.0, 0
+    while reached < 1.0:
+        s = min(1.0, reached + size)
+        if 1.0 - s < 1e-12:
+            s = 1.0
+        k = len(solved) + 1
         step = displacement.fraction(s)
         com = grasp.com + step.translation
         targets = {f: step.apply(grasp.contacts[f], grasp.com) for f in grasp.fingers}
-        try:
-            if nlp is None:
-                q_new, branches = _closed_form_step(hand, grasp, targets, com, q)
-            else:
-                result = nlp.solve(targets, com, q)
-                if not result.success:
-                    failed, reason, partial = k, result.message, result.q
-                    break
-                q_new, branches = result.q, dict.fromkeys(grasp.fingers)
-        except GraspoptError as exc:
-            failed, reason, partial = k, str(exc), None
+        q_new, branches, rule = solve_step(targets, com, q)
+        if q_new is None:
+            if adaptive and halvings < MAX_HALVINGS:
+                size, halvings = 0.5 * size, halvings + 1
+                continue
+            failed, partial, reason = k, rule, branches
+            if adaptive:
+                reason += (
+                    f" (the step from {100 * reached:.2f} % of the motion failed at every size down to "
+                    f"1/{2**MAX_HALVINGS} of the nominal step)"
+                )
             break
+        halvings = 0
+        size = min(nominal, 2.0 * size)
         tips = hand.tip_geometry(q_new, grasp.fingers)  # one FK pass: contacts and β from the same frames
         solved.append(
             PlanStep(
@@ -370,9 +442,11 @@ def plan(
                         for f, d in domains.items()
                     }
                 ),
+                redundancy=rule,
             )
         )
         q = q_new
+        reached = s
         eq = solved[-1].equilibrium
         if not bool(eq.holds):
             # The object would drop here: later steps would plan a motion nobody can execute.
@@ -380,8 +454,11 @@ def plan(
             why = "no line lies in both friction cones" if eq.wrench is None else "no forces in the cones hold the load"
             reason = f"equilibrium lost at step {k}: {why} (margin {math.degrees(float(eq.margin)):.3f} deg)"
             break
-    if nlp is not None:
-        cache.give_back(nlp)
+    if problems:
+        from ..solvers.nlp import cache
+
+        for nlp in problems.values():
+            cache.give_back(nlp)
     return Plan(
         grasp=grasp,
         displacement=displacement,
@@ -395,4 +472,6 @@ def plan(
         best_partial=partial,
         domains=MappingProxyType(domains),
         seconds=time.perf_counter() - t0,
+        fraction_reached=solved[-1].fraction if solved else 0.0,
+        redundancy=redundancy,
     )

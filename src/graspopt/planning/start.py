@@ -13,14 +13,38 @@ from collections.abc import Sequence
 import numpy as np
 
 from .. import checks
+from ..contact.materials import Material, SoftContact
 from ..errors import GraspoptError, InvalidInput, UnsupportedFingerStructure
 from ..model.grasp import Grasp, assemble_grasp, check_hand, distinct_fingers, grasp_from_configuration
 from ..model.hand import Hand
 from ..model.objects import GraspedObject, Sphere
 from ..model.structure import AXIS_ANGLE_TOLERANCE
 from ..solvers.closed_form import closed_form
+from .synthesis import synthesize_grasp
 
-__all__ = ["initial_grasp"]
+__all__ = ["DEFAULT_MATERIAL", "initial_grasp"]
+
+#: The material a synthesised start assumes when none is given: the CLI's default, the softest
+#: built-in material (its friction angle and clearance radius enter the equilibrium constraint).
+DEFAULT_MATERIAL = "ecoflex-00-30"
+
+
+def _opposed(hand: Hand, names: Sequence[str]) -> bool:
+    """Whether the paper's start exists: two paper-structured fingers facing each other."""
+    if len(names) != 2 or not all(hand.is_paper_structured(f) for f in names):
+        return False
+    pa, pb = (hand.paper_finger(f) for f in names)
+    fronts = [pf.base_rotation @ pf.e_x for pf in (pa, pb)]
+    ups = [pf.base_rotation @ pf.e_z for pf in (pa, pb)]
+    gap = pb.base_translation - pa.base_translation
+    span = float(np.linalg.norm(gap))
+    tol = AXIS_ANGLE_TOLERANCE  # unit vectors: the angle between them, to first order
+    return bool(
+        span > 0
+        and np.allclose(fronts[0], gap / span, atol=tol)
+        and np.allclose(fronts[1], -gap / span, atol=tol)
+        and np.allclose(ups[0], ups[1], atol=tol)
+    )
 
 
 def initial_grasp(
@@ -31,10 +55,12 @@ def initial_grasp(
     fingers: Sequence[str] | None = None,
     height: float | None = None,
     contact_tolerance: float = 1e-6,
+    material: str | Material | SoftContact | None = None,
+    synthesis: bool = True,
 ) -> Grasp:
     """The grasp the manipulation starts from.
 
-    Two ways:
+    Three ways:
 
     - ``q`` given: the user's configuration; ``obj.com`` must be where the object's centre
       of mass is. Each contact must lie on the object's surface to ``contact_tolerance`` [m].
@@ -46,6 +72,11 @@ def initial_grasp(
       is used: it maximises the smaller of (a) each joint's distance to its limits and (b)
       each wrist's distance to the edges of its L2–L3 annulus, both as fractions of their
       ranges — so the object can move the most in every direction.
+    - ``q`` not given and no paper's start (fingers without the paper's structure, not facing
+      each other, or not two of them — any real hand): grasp synthesis,
+      :func:`graspopt.planning.synthesis.synthesize_grasp` with ``material`` (default
+      :data:`DEFAULT_MATERIAL`) and ``fingers`` (None: the best pair). The prototype keeps the
+      paper's start.
 
     Args:
         hand: The hand.
@@ -55,32 +86,31 @@ def initial_grasp(
         fingers: The fingers in contact (default: all fingers of the hand).
         height: COM height above the finger bases for the paper's start [m].
         contact_tolerance: Accepted distance of a user-given contact from the surface [m].
+        material: The fingertip material a synthesised start is made for.
+        synthesis: Fall back to grasp synthesis where the paper's start does not exist
+            (``False``: raise as before).
 
     Raises:
         UnsupportedFingerStructure: the paper's start asked of fingers that do not have the
             paper's structure or do not face each other.
         InvalidInput: a contact off the object's surface, a finger named twice, bad shapes.
         UnreachableTarget / OutsideJointLimits: the paper's start is out of reach.
+        GraspNotFound: grasp synthesis found no grasp (its message says what to change).
     """
     check_hand(hand)
     obj = Sphere() if obj is None else checks.instance("obj", obj, GraspedObject, "a graspopt.Sphere or graspopt.Cube")
     names = distinct_fingers(hand, fingers)
     if q is not None:
         return grasp_from_configuration(hand, obj, q, names, contact_tolerance=contact_tolerance)
+    if synthesis and not _opposed(hand, names):
+        chosen = material if material is not None else DEFAULT_MATERIAL
+        return synthesize_grasp(hand, obj, chosen, fingers=None if fingers is None else names)
     if len(names) != 2:
         raise InvalidInput(f"the paper's start needs two fingers, got {len(names)} ({', '.join(names)}); give q")
     pa, pb = (hand.paper_finger(f) for f in names)
     fronts = [pf.base_rotation @ pf.e_x for pf in (pa, pb)]
     ups = [pf.base_rotation @ pf.e_z for pf in (pa, pb)]
-    gap = pb.base_translation - pa.base_translation
-    span = float(np.linalg.norm(gap))
-    tol = AXIS_ANGLE_TOLERANCE  # unit vectors: the angle between them, to first order
-    if not (
-        span > 0
-        and np.allclose(fronts[0], gap / span, atol=tol)
-        and np.allclose(fronts[1], -gap / span, atol=tol)
-        and np.allclose(ups[0], ups[1], atol=tol)
-    ):
+    if not _opposed(hand, names):
         raise UnsupportedFingerStructure(
             names[1],
             hand.finger(names[1]).joint_names[0],

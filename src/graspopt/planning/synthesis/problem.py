@@ -12,8 +12,7 @@ distal direction d_f (:mod:`graspopt.solvers.nlp.expressions`)::
                                                                                 |(c_f − m)_i| <= h − e (i ⟂ e_f)
             the pad faces the object: angle(n_f, inward normal) <= facing tolerance
             the fingers' other joints and link midpoints outside the object by a clearance
-            (and the other fingers' joints and tips, the palm's origin, at the rest
-            configuration)
+            (and the palm's origin and the other fingers' bases)
             the contacts at least the object's half-width apart
             some line of the 16-line test holds with margin >= m_min
                                                   (:func:`graspopt.solvers.nlp.some_line.some_line_sx`)
@@ -39,10 +38,16 @@ apart.
 
 - M, equilibrium margin: the smooth best-line value of ``some_line_sx`` at the full cone
   (m = 0) divided by ``sin 2λ`` (≈ the margin in rad, ``d cos²θ/dθ = −sin 2θ``) and by λ;
-- L, distance to the joint limits: the mean over the fingers' joints of ``1 − ((x − mid)/half)²``;
-- K, contact-Jacobian conditioning: the mean over fingers of ``det(J Jᵀ) / (tr(J Jᵀ)/3)³``,
-  J the contact point's 3×n Jacobian in the finger's joints — the product of J's squared
-  singular values over their mean cubed: 1 for an isotropic finger, 0 at a singularity.
+- L, distance to the joint limits: a soft minimum over the fingers' joints of the room
+  ``v = 1 − ((x − mid)/half)²``, ``L = −log(mean e^{−k v}) / k`` with k = :data:`LIMIT_SHARPNESS`
+  (between the smallest v and their mean);
+- R, room to reach: the mean over fingers of ``1 − ρ²``, ρ the distance from the finger's
+  first joint to its contact over the finger's stretched length — 0 for a stretched finger,
+  which is at its workspace's outer edge (the Allegro thumb's synthesised pinch sat there
+  with the three terms above, and no motion away from the palm could start);
+- K, contact-Jacobian conditioning: the mean over fingers of ``det(J Jᵀ)^{1/3} / (tr(J Jᵀ)/3)``,
+  J the contact point's 3×n Jacobian in the finger's joints — the geometric over the
+  arithmetic mean of J's squared singular values: 1 for an isotropic finger, 0 at a singularity.
 """
 
 from __future__ import annotations
@@ -76,8 +81,25 @@ _IPOPT = {
     "show_eval_warnings": False,
 }
 
+#: Sharpness of the soft minimum over joints in the limits term L (module docstring). Chosen:
+#: 10 — a joint at its bound pulls L down by about a tenth even among eight joints at mid-range
+#: (the mean alone let the optimiser park distal joints on their bounds, where no motion is left).
+LIMIT_SHARPNESS = 10.0
+
 #: 3^{1/8}: the L8 norm is at most this times the L∞ norm in three dimensions.
 _L8_FACTOR = 3.0 ** (1.0 / 8.0)
+
+
+def _chain_length(hand: Hand, finger) -> float:  # noqa: ANN001
+    """The finger's full reach: its first joint to its contact along the links, stretched [m].
+
+    The distances between consecutive joint origins (and from the last joint to the contact)
+    are constant — each pair sits on one rigid link — so they are read at the neutral pose.
+    """
+    q = hand.neutral()
+    pts = [hand.frame_placement(hand.model.names[j], q).translation for j in finger.joint_ids]
+    pts.append(hand.contact_points(q)[finger.name])
+    return float(sum(np.linalg.norm(b - a) for a, b in zip(pts[:-1], pts[1:], strict=True)))
 
 
 class SynthesisNLP:
@@ -115,7 +137,7 @@ class SynthesisNLP:
         clear = ca.SX.sym("clearance")
         helper = ca.SX.sym("helper", 3)  # a unit vector away from the cube's face normal
         fixed = ca.SX.sym("fixed", 3 * n_fixed)
-        weights = ca.SX.sym("weights", 3)
+        weights = ca.SX.sym("weights", 4)
         lo, hi = hand.lower[self.q_indices], hand.upper[self.q_indices]
         pos = {i: k for k, i in enumerate(self.q_indices)}
         qs = ca.vertcat(*[x[pos[i]] if i in pos else q_rest[i] for i in range(hand.nq)])
@@ -148,6 +170,8 @@ class SynthesisNLP:
 
         offset = 0
         conditioning = []
+        reach = []
+        self._lengths: dict[str, float] = {}
         for k, (f, fo, g) in enumerate(zip(self.fingers, objs, geo, strict=True)):
             v = g.c - m
             if kind == "sphere":
@@ -169,7 +193,10 @@ class SynthesisNLP:
             n = len(fo.q_indices)
             jac = ca.jacobian(g.c, x[offset : offset + n])
             jjt = ca.mtimes(jac, jac.T)
-            conditioning.append(ca.det(jjt) / (ca.trace(jjt) / 3.0) ** 3)
+            conditioning.append(ca.fmax(ca.det(jjt), 1e-30) ** (1.0 / 3.0) / (ca.trace(jjt) / 3.0))
+            self._lengths[f] = _chain_length(hand, fo)
+            stretch = ca.norm_2(g.c - points[0]) / self._lengths[f]
+            reach.append(1.0 - stretch**2)
             offset += n
         for i in range(n_fixed):
             add(f"clear[fixed {i}]", outside(fixed[3 * i : 3 * i + 3]), 0.0)
@@ -181,10 +208,12 @@ class SynthesisNLP:
         add("equilibrium", eq, 0.0)
 
         mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
-        limits = ca.sum1(1.0 - ((x - ca.DM(mid)) / ca.DM(half)) ** 2) / nx
+        room = 1.0 - ((x - ca.DM(mid)) / ca.DM(half)) ** 2
+        limits = -ca.log(ca.sum1(ca.exp(-LIMIT_SHARPNESS * room)) / nx) / LIMIT_SHARPNESS
         margin = (eq + thr - c2lam) / s2lam
         cond = ca.sum1(ca.vertcat(*conditioning)) / len(conditioning)
-        measure = weights[0] * margin + weights[1] * limits + weights[2] * cond
+        room = ca.sum1(ca.vertcat(*reach)) / len(reach)
+        measure = weights[0] * margin + weights[1] * limits + weights[2] * cond + weights[3] * room
         z = ca.vertcat(x, m, e) if kind == "cube" else ca.vertcat(x, m)
         #: Object variables after the joints: m (3), and for a cube its face normal e (3).
         self.n_object = 6 if kind == "cube" else 3
@@ -194,7 +223,7 @@ class SynthesisNLP:
         self._lbg, self._ubg = np.array(lbg), np.array(ubg)
         self.lower, self.upper = lo, hi
         self._solver = ca.nlpsol("graspopt_synthesis", "ipopt", {"x": z, "p": p, "f": -measure, "g": g_all}, _IPOPT)
-        self._report = ca.Function("synthesis_report", [z, p], [g_all, ca.vertcat(margin, limits, cond, measure)])
+        self._report = ca.Function("synthesis_report", [z, p], [g_all, ca.vertcat(margin, limits, cond, room, measure)])
         self.n_fixed = n_fixed
 
     def parameters(
@@ -248,6 +277,15 @@ class SynthesisNLP:
             return z0, False
         return z, ok
 
+    def room(self, q: np.ndarray) -> float:
+        """R at a configuration, numerically (Pinocchio FK): the mean of ``1 − ρ²``."""
+        tips = self.hand.contact_points(q)
+        out = []
+        for f in self.fingers:
+            base = self.hand.frame_placement(self.hand.model.names[self.hand.finger(f).joint_ids[0]], q).translation
+            out.append(1.0 - (float(np.linalg.norm(tips[f] - base)) / self._lengths[f]) ** 2)
+        return float(np.mean(out))
+
     def cube_axes(self, z: np.ndarray, helper: np.ndarray) -> np.ndarray:
         """The cube's axes in W (columns e, a, b) of a solution, as the NLP builds them."""
         e = np.asarray(z[len(self.q_indices) + 3 :], dtype=float)
@@ -257,7 +295,7 @@ class SynthesisNLP:
         return np.stack([e, a, np.cross(e, a)], axis=1)
 
     def violations(self, z: np.ndarray, p: np.ndarray, limit_margin: float) -> tuple[np.ndarray, np.ndarray]:
-        """Per constraint row (then per joint bound) its violation >= 0, and (M, L, K, Q)."""
+        """Per constraint row (then per joint bound) its violation >= 0, and (M, L, K, R, Q)."""
         g, terms = self._report(z, p)
         g = np.array(g).reshape(-1)
         g = np.where(np.isfinite(g), g, -math.inf)

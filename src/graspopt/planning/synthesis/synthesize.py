@@ -19,7 +19,7 @@ from ...errors import GraspNotFound, GraspoptError, HandModelError, InvalidInput
 from ...model.grasp import Grasp, assemble_grasp, distinct_fingers
 from ...model.hand import Hand
 from ...model.objects import Cube, GraspedObject, Sphere
-from .problem import SynthesisNLP
+from .problem import LIMIT_SHARPNESS, SynthesisNLP
 from .starts import OPPOSED, pair_starts
 
 __all__ = [
@@ -41,8 +41,8 @@ FACING_TOLERANCE = math.radians(10.0)
 #: Allegro's and the prototype's 100°-140° ranges, so a grasp can move either way.
 LIMIT_MARGIN = 0.05
 
-#: Least distance of a finger's joints and link midpoints (and the other fingers' joints and
-#: tips) from the object's surface [m]. Chosen: 2 mm, the order of a link's half-thickness
+#: Least distance of a finger's joints and link midpoints (and the palm's points) from the
+#: object's surface [m]. Chosen: 2 mm, the order of a link's half-thickness
 #: beyond its axis that the joint points do not model (links 8-10 mm in radius are partly
 #: covered by the pads), small against the 50-70 mm objects.
 CLEARANCE = 0.002
@@ -59,27 +59,32 @@ ACCEPT_TOLERANCE = 1e-8
 
 @dataclass(frozen=True)
 class SynthesisWeights:
-    """The weights of the synthesis measure ``Q = margin·M + limits·L + conditioning·K``.
+    """The weights of the synthesis measure ``Q = margin·M + limits·L + conditioning·K + reach·R``.
 
-    M (equilibrium margin / λ), L (distance to the joint limits) and K (contact-Jacobian
-    conditioning) each lie in [0, 1] (:mod:`graspopt.planning.synthesis.problem`). The
-    defaults put the equilibrium margin first — it is what a motion consumes — and the room
-    to move the joints second.
+    M (equilibrium margin / λ), L (distance to the joint limits), K (contact-Jacobian
+    conditioning) and R (room to reach) each lie in [0, 1] (:mod:`graspopt.planning.synthesis.problem`). The
+    defaults weigh the first three equally and leave R out (``reach=0``; with reach = 1 the
+    Allegro's index-thumb pinch kept 1.3° of margin instead of 7.5° and still could not move
+    away from the palm): a grasp needs margin to keep (what a motion consumes), room in
+    every joint and a well-conditioned finger to move at all (with the mean of L and the
+    product-form K at weights 0.5 and 0.25 the optimiser parked the Allegro's distal joints on
+    their bounds next to a thumb singularity, and no 5 mm motion could start).
     """
 
     margin: float = 1.0
-    limits: float = 0.5
-    conditioning: float = 0.25
+    limits: float = 1.0
+    conditioning: float = 1.0
+    reach: float = 0.0
 
     def __post_init__(self) -> None:
-        for k in ("margin", "limits", "conditioning"):
+        for k in ("margin", "limits", "conditioning", "reach"):
             v = getattr(self, k)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise InvalidInput(f"weights.{k}: expected a finite value >= 0, got {v!r}")
 
-    def as_tuple(self) -> tuple[float, float, float]:
-        """(margin, limits, conditioning)."""
-        return (float(self.margin), float(self.limits), float(self.conditioning))
+    def as_tuple(self) -> tuple[float, float, float, float]:
+        """(margin, limits, conditioning, reach)."""
+        return (float(self.margin), float(self.limits), float(self.conditioning), float(self.reach))
 
 
 @dataclass(frozen=True)
@@ -115,6 +120,7 @@ class SynthesisReport:
         margin: Its equilibrium margin by :func:`graspopt.equilibrium` [rad].
         limits: L, its mean distance to the joint limits in [0, 1].
         conditioning: K, its mean contact-Jacobian conditioning in [0, 1].
+        reach: R, its mean room to reach in [0, 1].
         weights: The weights used.
         seed: The seed of the starts.
         seconds: Wall time of the synthesis [s].
@@ -127,6 +133,7 @@ class SynthesisReport:
     margin: float
     limits: float
     conditioning: float
+    reach: float
     weights: SynthesisWeights
     seed: int
     seconds: float
@@ -148,14 +155,16 @@ def _problem(hand: Hand, fingers: tuple[str, str], kind: str, contact: SoftConta
 
 
 def _fixed_points(hand: Hand, fingers: Sequence[str], q_rest: np.ndarray) -> np.ndarray:
-    """The other fingers' joints and tips at the rest configuration, and the palm's origin [m]."""
+    """The palm's points the object must clear: its origin and every other finger's base [m].
+
+    The other fingers' links are not in the set: they are free to fold out of the way (at the
+    straight rest pose the Allegro's middle finger stands where the index-thumb pinch holds the
+    object, and keeping clear of it pushed the grasp to the thumb's workspace edge).
+    """
     points = [np.zeros(3)]
-    tips = hand.contact_points(q_rest)
     for f in hand.fingers:
-        if f.name in fingers:
-            continue
-        points.extend(hand.frame_placement(hand.model.names[j], q_rest).translation for j in f.joint_ids)
-        points.append(tips[f.name])
+        if f.name not in fingers:
+            points.append(hand.frame_placement(hand.model.names[f.joint_ids[0]], q_rest).translation)
     return np.array(points)
 
 
@@ -326,7 +335,7 @@ def synthesize_grasp(
     others = [o for o in ranked if o.found and o.fingers != pair]
     why = (
         f"{'+'.join(pair)}: measure {measure:.4f} (margin {math.degrees(terms[0]):.2f} deg, "
-        f"limits {terms[1]:.3f}, conditioning {terms[2]:.3f})"
+        f"limits {terms[1]:.3f}, conditioning {terms[2]:.3f}, reach {terms[3]:.3f})"
     )
     if others:
         why += "; next " + ", ".join(f"{'+'.join(o.fingers)} {o.measure:.4f}" for o in others)
@@ -338,6 +347,7 @@ def synthesize_grasp(
         margin=terms[0],
         limits=terms[1],
         conditioning=terms[2],
+        reach=terms[3],
         weights=weights,
         seed=int(seed),
         seconds=time.perf_counter() - t0,
@@ -369,18 +379,20 @@ def _score(hand, moved, q, pair, contact, weights, min_margin, nlp):  # noqa: AN
         return None
     idx = nlp.q_indices
     lo, hi = hand.lower[idx], hand.upper[idx]
-    limits = float(np.mean(1.0 - ((q[idx] - 0.5 * (lo + hi)) / (0.5 * (hi - lo))) ** 2))
+    room = 1.0 - ((q[idx] - 0.5 * (lo + hi)) / (0.5 * (hi - lo))) ** 2
+    limits = float(-np.log(np.mean(np.exp(-LIMIT_SHARPNESS * room))) / LIMIT_SHARPNESS)
     cond = []
     for f in pair:
         fo = hand.finger(f)
         cols = [int(hand.model.joints[j].idx_v) for j in fo.joint_ids]
         jac = hand.contact_jacobian(f, q)[:, cols]
         jjt = jac @ jac.T
-        cond.append(float(np.linalg.det(jjt) / (np.trace(jjt) / 3.0) ** 3))
+        cond.append(float(max(np.linalg.det(jjt), 1e-30) ** (1.0 / 3.0) / (np.trace(jjt) / 3.0)))
     conditioning = float(np.mean(cond))
     w = weights.as_tuple()
-    measure = w[0] * margin / contact.friction_angle + w[1] * limits + w[2] * conditioning
-    return measure, (margin, limits, conditioning)
+    room = float(nlp.room(q))
+    measure = w[0] * margin / contact.friction_angle + w[1] * limits + w[2] * conditioning + w[3] * room
+    return measure, (margin, limits, conditioning, room)
 
 
 def _not_found(pairs, seeded, obj, size, residual) -> GraspNotFound:  # noqa: ANN001

@@ -192,11 +192,13 @@ class _Builder:
         # -O1: compiles in about a third of -O2's time and runs as fast on these small functions.
         return {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"], "verbose": False}}
 
-    def _finish(self, params: Sequence[ca.SX]) -> None:
+    def _finish(self, params: Sequence[ca.SX], extra_objective: ca.SX | None = None) -> None:
         x = self._x
         self._p = ca.vertcat(*params)
         xp = self._q_prev[self._qi]
         f = ca.sum1(ca.DM(self._w) * (x - xp) ** 2)
+        if extra_objective is not None:  # e.g. StepProblem's β change [rad²]
+            f = f + extra_objective
         g = ca.vertcat(*self._g_rows) if self._g_rows else ca.SX(0, 1)
         lbg, ubg = np.array(self._lbg), np.array(self._ubg)
         if self.solver == "ipopt":

@@ -1,21 +1,33 @@
 """The redundancy-resolution NLP of one displacement step (:class:`StepProblem`).
 
-**Friction cones.** At construction the 16-line test of :mod:`graspopt.contact.cones` is run at
-``grasp.q`` for every pair of grasping fingers; each line that holds there becomes two
-inequalities, one per end X ∈ {A, B}::
+**Equilibrium** (``equilibrium=``, issue 10 §3). The paper's condition: *some* line of the
+16-line test lies in both friction cones.
 
-    σ_X (w · n_X) / |w|  −  cos λ  ≥  0,       w = p_B,j − p_A,i
+- ``"some-line"`` (default): one smooth inequality over every line of every pair of grasping
+  fingers, ``g >= 0`` with g the smooth lower bound of
+  :func:`graspopt.solvers.nlp.some_line.some_line_sx` at ``cos²(λ − min_margin)``. It implies
+  the 16-line test with margin >= ``min_margin`` (so a step the NLP accepts is one
+  :func:`graspopt.equilibrium` accepts; ``tests/solvers/test_some_line.py``), and any line may
+  take over from the lines that held at the start. Its constraint row ``equilibrium`` reports
+  ``g / sin 2λ`` [rad, approximately the margin left beyond ``min_margin``, on the
+  conservative side by at most :func:`~graspopt.solvers.nlp.some_line.conservatism` / sin 2λ].
+- ``"initial-lines"`` (the former rule, kept for comparison): each line that holds at
+  ``grasp.q`` becomes two inequalities, one per end X ∈ {A, B}::
 
-with the interval points ``p = c ± r t1 ± r t2`` in :data:`graspopt.contact.frames.CORNER_SIGNS`
-order, and ``σ_X = sign(w · n_X)`` at the initial grasp. This is the smooth (square-free)
-form of the double-sided test ``|w · n_X| ≥ cos λ |w|``: a line that stays inside a
-double-sided cone along a continuous motion cannot change nappe (that would take it through
-90° > λ from the axis), so fixing the nappe loses no solution. The set of lines is fixed at
-construction (for the contact's μ); λ is a parameter of each solve. With β fixed these
-constraints are implied at the optimum for the paper's start, but they are explicit, so a
-step that would lose the initial grasp equilibrium is reported as infeasible, naming the
-line. With ``fix_beta=False`` the cones alone keep the grasp and resolve the redundancy
-together with the objective (the cones then become active).
+      σ_X (w · n_X) / |w|  −  cos λ  ≥  0,       w = p_B,j − p_A,i
+
+  with the interval points ``p = c ± r t1 ± r t2`` in :data:`graspopt.contact.frames.CORNER_SIGNS`
+  order, and ``σ_X = sign(w · n_X)`` at the initial grasp (a line that stays inside a
+  double-sided cone along a continuous motion cannot change nappe). Every one of them must
+  keep holding, which is more than equilibrium needs.
+
+**Redundancy** (``redundancy=``). ``"fixed-beta"`` (the paper's rule, default): β of each finger
+is an equality. ``"min-beta-change"``: no β equality; the objective adds
+``BETA_WEIGHT Σ_f (β_f − β_f,1)²`` to the joints' squared move, so β stays as close to its
+target as the finger allows — exactly fixed β where that is feasible (a four-joint finger has
+one free joint after its three position equations), the nearest β otherwise (three-joint
+fingers, a finger whose fixed-β solution leaves its joint limits). ``fix_beta=False`` (β neither
+fixed nor in the objective) remains.
 """
 
 from __future__ import annotations
@@ -40,6 +52,16 @@ from .checks import _bounds_pair, _finite, _per_finger, _vector3
 from .expressions import _beta_error_sx, _finger_numeric, _finger_sx
 from .program import _Program
 from .results import StepResult, _Extra
+from .some_line import some_line_sx
+
+#: The rules of :class:`StepProblem`'s two choices (module docstring).
+EQUILIBRIUM_RULES = ("some-line", "initial-lines")
+REDUNDANCY_RULES = ("fixed-beta", "min-beta-change")
+
+#: Weight of the squared β change against the joints' squared move [rad² per rad²] in
+#: ``"min-beta-change"``. Chosen: 100, so that 0.01 rad of β costs as much as a 0.1 rad joint
+#: move — β first, the nearest configuration among equal β second.
+BETA_WEIGHT = 100.0
 
 
 @dataclass(frozen=True)
@@ -64,8 +86,9 @@ class ConeLine:
 class StepProblem(_Program):
     """The redundancy-resolution NLP for one displacement step, built once and reused.
 
-    Constraint names in results: ``position[f]`` [m], ``beta[f]`` [rad],
-    ``cone[a-b:k]@x`` [rad] (line k of pair (a, b), at fingertip x), ``limit[joint]`` [rad]
+    Constraint names in results: ``position[f]`` [m], ``beta[f]`` [rad] (fixed β),
+    ``equilibrium`` [rad] (``"some-line"``) or ``cone[a-b:k]@x`` [rad] (``"initial-lines"``: line
+    k of pair (a, b), at fingertip x), ``limit[joint]`` [rad]
     and, when θ1 bounds are given, ``theta1[f]`` [rad].
 
     Args:
@@ -88,6 +111,10 @@ class StepProblem(_Program):
             (:data:`QP_SOLVERS`; all ship in the casadi wheel).
         restart: Re-seek a failed, far or near-fold answer from more starts
             (:mod:`graspopt.solvers.nlp.program`; :data:`RESTART_MOVE`, :data:`RESTART_FOLD`).
+        equilibrium: ``"some-line"`` (default) or ``"initial-lines"`` (module docstring).
+        redundancy: ``"fixed-beta"`` (default) or ``"min-beta-change"`` (module docstring).
+        min_margin: Least equilibrium margin a step keeps with ``"some-line"`` [rad], in
+            [0, λ).
 
     Raises:
         InvalidInput: An unknown solver or QP solver, bad weights or tolerance, a grasp or
@@ -98,8 +125,8 @@ class StepProblem(_Program):
         fingers: The grasping fingers.
         q_indices: Indices into q of the problem's variables, finger by finger.
         joint_names: Their joint names.
-        cone_lines: The lines held inside both cones (empty for one finger or when no line
-            holds at the initial grasp).
+        cone_lines: With ``"initial-lines"``, the lines held inside both cones (empty for one
+            finger, when no line holds at the initial grasp, or with ``"some-line"``).
         constraint_names: The names every result reports (before any ``theta1[f]`` rows).
     """
 
@@ -117,6 +144,9 @@ class StepProblem(_Program):
         jit: bool = False,
         qpsol: str = "daqp",
         restart: bool = True,
+        equilibrium: str = "some-line",
+        redundancy: str = "fixed-beta",
+        min_margin: float = 0.0,
     ) -> None:
         check_grasp(hand, grasp)  # a Grasp, of this hand
         if not isinstance(contact, SoftContact):
@@ -124,15 +154,29 @@ class StepProblem(_Program):
                 f"contact: expected a graspopt.contact.materials.SoftContact (see resolve_contact), got "
                 f"{type(contact).__name__}"
             )
+        if equilibrium not in EQUILIBRIUM_RULES:
+            raise InvalidInput(f"equilibrium: expected one of {', '.join(EQUILIBRIUM_RULES)}, got {equilibrium!r}")
+        if redundancy not in REDUNDANCY_RULES:
+            raise InvalidInput(f"redundancy: expected one of {', '.join(REDUNDANCY_RULES)}, got {redundancy!r}")
+        mm = _finite("min_margin", min_margin, " [rad]")
+        if not 0.0 <= mm < contact.friction_angle:
+            raise InvalidInput(
+                f"min_margin: expected a value in [0, {contact.friction_angle:.6f}) rad (the friction angle), "
+                f"got {min_margin!r}"
+            )
         super().__init__(hand, grasp.fingers, solver, weights, tolerance, jit, qpsol, restart)
         self.grasp = grasp
         self.contact = contact
-        self.fix_beta = bool(fix_beta)
+        self.equilibrium = equilibrium
+        self.redundancy = redundancy
+        self.min_margin = mm
+        self.fix_beta = bool(fix_beta) and redundancy == "fixed-beta"
         nf = len(self.fingers)
         targets = ca.SX.sym("targets", 3 * nf)
         com = ca.SX.sym("com", 3)
         betas = ca.SX.sym("betas", nf)
         lam = ca.SX.sym("lam")
+        thr = ca.SX.sym("cos2_threshold")  # cos²(λ − min_margin)
         geo = {f: _finger_sx(hand, fo, self._qs) for f, fo in zip(self.fingers, self._finger_objs, strict=True)}
         data = hand.model.createData()
         pin.framesForwardKinematics(hand.model, data, grasp.q)
@@ -148,7 +192,17 @@ class StepProblem(_Program):
             if self.fix_beta:
                 e = _beta_error_sx(geo[f], com, betas[k])
                 self._add(f"beta[{f}]", True, "rad", e, [0.0], [0.0], e, finger=f)
-        self.cone_lines: tuple[ConeLine, ...] = self._cone_lines(grasp, contact) if cones and nf >= 2 else ()
+        beta_change = []
+        if redundancy == "min-beta-change":
+            beta_change = [_beta_error_sx(geo[f], com, betas[k]) ** 2 for k, f in enumerate(self.fingers)]
+        initial = equilibrium == "initial-lines"
+        self.cone_lines: tuple[ConeLine, ...] = (
+            self._cone_lines(grasp, contact) if cones and nf >= 2 and initial else ()
+        )
+        if cones and nf >= 2 and not initial:
+            pairs = [(geo[a], geo[b]) for a, b in combinations(self.fingers, 2)]
+            g = some_line_sx(pairs, contact.clearance_radius, thr)
+            self._add("equilibrium", False, "rad", g, [0.0], [math.inf], g / ca.sin(2.0 * lam))
         r = contact.clearance_radius
         for ln in self.cone_lines:
             ga, gb = geo[ln.finger_a], geo[ln.finger_b]
@@ -168,7 +222,8 @@ class StepProblem(_Program):
                     [math.inf],
                     margin,
                 )
-        self._finish([targets, com, self._q_prev, betas, lam])
+        extra = BETA_WEIGHT * ca.sum1(ca.vertcat(*beta_change)) if beta_change else None
+        self._finish([targets, com, self._q_prev, betas, lam, thr], extra)
         # The state of a configuration (contacts, β) for the continuation start of a restart.
         state = []
         for f in self.fingers:
@@ -317,4 +372,5 @@ class StepProblem(_Program):
                     ubx[offset] = min(ubx[offset], hi)
                     extra.append((f"theta1[{fo.name}]", "inequality", offset))
                 offset += len(fo.q_indices)
-        return np.concatenate([tvec, m, qp, bvec, [lam]]), qp, lbx, ubx, extra
+        thr = math.cos(max(lam - self.min_margin, 0.0)) ** 2
+        return np.concatenate([tvec, m, qp, bvec, [lam, thr]]), qp, lbx, ubx, extra

@@ -1,0 +1,207 @@
+"""Study: any hand — a synthesised grasp and ten small motions, each checked by Pinocchio FK.
+
+Per hand: ``graspopt.synthesize_grasp`` (success, wall time, margin, the pair chosen), then ten
+motions of the grasped object planned with ``graspopt.plan`` (default redundancy "auto",
+adaptive steps): ±5 mm along x, y and z, and ±5° about the two axes perpendicular to the line
+through the contacts (two point contacts cannot impose a turn about that line). A motion
+*completes* when the plan reaches the end and every step passes three checks made here with
+Pinocchio and the 16-line test, not with the planner's own numbers:
+
+- FK of the step's joints puts every contact on the moved object: within 1e-6 m of the initial
+  contact carried by the object's rigid motion;
+- every joint within its limits (1e-9 rad);
+- the grasp holds: :func:`graspopt.equilibrium` at the step's joints.
+
+Goals (issue 10 §4): a grasp on every hand; >= 80 % of the motions complete on each; synthesis
+<= 2 s per grasp (wall time on a shared machine; the time of one Pinocchio FK pass is printed
+as the same-process baseline).
+
+    python studies/any_hand.py [--json] [--hands NAME ...] [--motions N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+import numpy as np
+import pinocchio as pin
+
+import graspopt as go
+from graspopt.model.generator import HandParameters
+from graspopt.units import table
+
+MATERIAL = "ecoflex-00-30"
+STEP = 0.005  # [m] the translations
+TURN = math.radians(5.0)  # [rad] the rotations
+CONTACT_TOL = 1e-6  # [m]
+
+#: The hands: name -> (load_hand source, object). Generated hands from the parameters.
+HANDS = {
+    "prototype": ("prototype", go.Sphere(diameter=0.060)),
+    "allegro-right": ("allegro-right", go.Sphere(diameter=0.060)),
+    "allegro-left": ("allegro-left", go.Sphere(diameter=0.060)),
+    "allegro-right-cube": ("allegro-right", go.Cube(size=0.050)),
+    "generated-3": (HandParameters(name="three", n_fingers=3), go.Sphere(diameter=0.060)),
+    "generated-long": (
+        HandParameters(name="long", base_radius=0.09, l2=0.06, l3=0.05, l4=0.035),
+        go.Sphere(diameter=0.070),
+    ),
+}
+
+
+def motions(grasp: go.Grasp) -> list[tuple[str, go.Displacement]]:
+    """The ten motions of the study for a grasp."""
+    a, b = (grasp.contacts[f] for f in grasp.fingers[:2])
+    line = (b - a) / np.linalg.norm(b - a)
+    helper = np.eye(3)[int(np.argmin(np.abs(line)))]
+    p1 = np.cross(line, helper)
+    p1 /= np.linalg.norm(p1)
+    p2 = np.cross(line, p1)
+    out = []
+    for i, axis in enumerate("xyz"):
+        for sign in (1, -1):
+            out.append(
+                (f"{'+' if sign > 0 else '-'}{axis} 5 mm", go.Displacement(translation=sign * STEP * np.eye(3)[i]))
+            )
+    for name, axis in (("p1", p1), ("p2", p2)):
+        for sign in (1, -1):
+            out.append(
+                (f"{'+' if sign > 0 else '-'}5 deg about {name}", go.Displacement(rotation_vector=sign * TURN * axis))
+            )
+    return out
+
+
+def check(hand: go.Hand, grasp: go.Grasp, disp: go.Displacement, p: go.Plan) -> tuple[bool, float]:
+    """Whether every step passes the FK, limit and equilibrium checks; the largest contact error."""
+    data = hand.model.createData()
+    worst = 0.0
+    ok = True
+    for s in p.steps:
+        pin.framesForwardKinematics(hand.model, data, s.q)
+        step = disp.fraction(s.fraction)
+        for f in grasp.fingers:
+            target = step.apply(grasp.contacts[f], grasp.com)
+            err = float(np.linalg.norm(data.oMf[hand.finger(f).contact_frame_id].translation - target))
+            worst = max(worst, err)
+            ok &= err <= CONTACT_TOL
+        ok &= bool(np.all((s.q >= hand.lower - 1e-9) & (s.q <= hand.upper + 1e-9)))
+        ok &= bool(go.equilibrium(hand, s.q, MATERIAL, fingers=grasp.fingers).holds)
+    return ok, worst
+
+
+def run(names: list[str], n_motions: int) -> dict:
+    """Run the study on the named hands (the first ``n_motions`` motions each)."""
+    rows = []
+    for name in names:
+        source, obj = HANDS[name]
+        hand = go.load_hand(source)
+        t0 = time.perf_counter()
+        try:
+            grasp = go.synthesize_grasp(hand, obj, MATERIAL)
+        except go.GraspoptError as exc:
+            rows.append({"hand": name, "object": obj.label, "synthesis": {"ok": False, "reason": str(exc)}})
+            continue
+        seconds = time.perf_counter() - t0
+        rep = grasp.synthesis
+        results = []
+        for label, disp in motions(grasp)[:n_motions]:
+            t1 = time.perf_counter()
+            p = go.plan(hand, grasp, disp, MATERIAL)
+            checked, worst = check(hand, grasp, disp, p)
+            results.append(
+                {
+                    "motion": label,
+                    "completes": bool(p.ok and checked),
+                    "status": p.status,
+                    "fraction_reached": p.fraction_reached,
+                    "steps": len(p.steps),
+                    "min_beta_change_steps": sum(s.redundancy == "min-beta-change" for s in p.steps),
+                    "max_beta_error": max((abs(v) for s in p.steps for v in s.beta_error.values()), default=0.0),
+                    "max_contact_error": worst,
+                    "min_margin": min((float(s.equilibrium.margin) for s in p.steps), default=float("nan")),
+                    "seconds": time.perf_counter() - t1,
+                    "reason": p.reason,
+                }
+            )
+        done = sum(r["completes"] for r in results)
+        rows.append(
+            {
+                "hand": name,
+                "object": obj.label,
+                "synthesis": {
+                    "ok": True,
+                    "seconds": seconds,
+                    "fingers": list(rep.fingers),
+                    "margin": rep.margin,
+                    "measure": rep.measure,
+                    "why": rep.why,
+                },
+                "motions": results,
+                "completion_rate": done / len(results) if results else 0.0,
+            }
+        )
+    total = [r for row in rows for r in row.get("motions", [])]
+    model = go.load_hand("prototype").model
+    data = model.createData()
+    q = pin.neutral(model)
+    t0 = time.perf_counter()
+    for _ in range(1000):
+        pin.framesForwardKinematics(model, data, q)
+    fk_us = (time.perf_counter() - t0) * 1e3
+    return {
+        "material": MATERIAL,
+        "hands": rows,
+        "overall_completion_rate": sum(r["completes"] for r in total) / len(total) if total else 0.0,
+        "baseline_fk_us": fk_us,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true")
+    parser.add_argument("--hands", nargs="+", default=list(HANDS), choices=list(HANDS))
+    parser.add_argument("--motions", type=int, default=10, help="motions per hand (the first N of the ten)")
+    args = parser.parse_args(argv)
+    out = run(args.hands, args.motions)
+    if args.json:
+        print(json.dumps(out))
+        return 0
+    rows = []
+    for h in out["hands"]:
+        syn = h["synthesis"]
+        if not syn["ok"]:
+            rows.append([h["hand"], h["object"], "no", "-", "-", "-", "-", syn["reason"][:60]])
+            continue
+        done = sum(r["completes"] for r in h["motions"])
+        failed = [r["motion"] for r in h["motions"] if not r["completes"]]
+        rows.append(
+            [
+                h["hand"],
+                h["object"],
+                "+".join(syn["fingers"]),
+                f"{syn['seconds']:.2f}",
+                f"{math.degrees(syn['margin']):.1f}",
+                f"{done}/{len(h['motions'])}",
+                f"{100 * h['completion_rate']:.0f} %",
+                ", ".join(failed) or "-",
+            ]
+        )
+    print(
+        table(
+            ["hand", "object", "grasp", "synthesis [s]", "margin [deg]", "motions complete", "rate", "incomplete"],
+            rows,
+        )
+    )
+    print(
+        f"\noverall completion: {100 * out['overall_completion_rate']:.0f} %  "
+        f"(baseline: 1 FK pass {out['baseline_fk_us']:.1f} us)"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
