@@ -282,3 +282,27 @@ def test_tasks_plot_dir_writes_one_png_per_task(capsys, tmp_path) -> None:
     pngs = sorted(tmp_path.glob("*.png"))
     assert len(pngs) == 1 and pngs[0].read_bytes()[:4] == b"\x89PNG"
     assert f"figures in {tmp_path}" in out
+
+
+# ----------------------------------------------------------------------------- grasp (synthesis)
+def test_grasp_json_gives_q_com_contacts_margin_and_fk_agrees(capsys, allegro) -> None:
+    data = run_json(capsys, "grasp", "--hand", "allegro-right", "--object", "sphere:60", "--fingers", "index", "thumb")
+    assert data["joint_names"] == list(allegro.joint_names) and len(data["q"]) == allegro.nq
+    assert data["fingers"] == ["index", "thumb"] and data["margin"] > 0 and is_vec(data["object"]["com"])
+    fk = allegro.contact_points(np.array(data["q"]))  # the printed q puts the contacts where printed
+    for f in data["fingers"]:
+        np.testing.assert_allclose(fk[f], data["contacts"][f], atol=1e-12)
+        assert abs(np.linalg.norm(fk[f] - np.array(data["object"]["com"])) - 0.030) <= 1e-8
+    assert set(data["theta1_domain"]) == {"index"}  # the closed-form finger
+
+
+def test_grasp_of_an_impossible_object_exits_1_with_what_to_change(capsys) -> None:
+    code, out, err = run(capsys, "grasp", "--hand", "allegro-right", "--object", "sphere:500")
+    assert code == 1 and out == ""
+    assert err.startswith("graspopt: error: no grasp found") and "too big: make it smaller than" in err
+
+
+def test_plan_without_q_synthesises_the_grasp_on_any_hand(capsys) -> None:
+    data = run_json(capsys, "plan", "--hand", "allegro-right", "--object", "sphere:60", "--translate", "0", "-2", "0")
+    assert data["status"] == "ok" and data["fraction_reached"] == 1.0 and data["solver"] == "casadi"
+    assert {s["redundancy"] for s in data["steps"]} <= {"fixed-beta", "min-beta-change"}

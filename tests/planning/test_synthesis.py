@@ -126,3 +126,24 @@ def test_a_hand_with_one_finger_is_refused_with_the_fix():
     hand = go.load_hand("prototype", tips={"A": "A_contact"})
     with pytest.raises(go.HandModelError, match="two fingers or more.*tips="):
         go.synthesize_grasp(hand, go.Sphere(diameter=0.06), MATERIAL)
+
+
+def test_a_finger_without_a_pad_normal_is_refused_naming_it():
+    from graspopt.model.generator import hand_urdf
+
+    text = hand_urdf()
+    i = text.index('<joint name="A_contact_joint"')
+    head, tail = text[:i], text[i:]
+    # the tip on the last joint's axis (y): the pad normal a x d is undefined
+    tail = tail.replace('<origin xyz="0.0 0.0 0.03"', '<origin xyz="0.0 0.03 0.0"', 1)
+    hand = go.load_hand(head + tail)
+    with pytest.raises(go.HandModelError, match="grasp synthesis cannot use finger 'A'.*distal link"):
+        go.synthesize_grasp(hand, go.Sphere(diameter=0.06), MATERIAL)
+
+
+def test_an_impossible_motion_is_a_plan_status_with_a_reason_never_nan(allegro):
+    g = go.synthesize_grasp(allegro, go.Sphere(diameter=0.060), MATERIAL, fingers=("index", "thumb"))
+    p = go.plan(allegro, g, go.Displacement(translation=(0.0, 0.0, 0.3)), MATERIAL, steps=3)
+    assert p.status == "failed" and p.reason and 0.0 <= p.fraction_reached < 1.0
+    assert all(np.isfinite(s.q).all() and math.isfinite(float(s.equilibrium.margin)) for s in p.steps)
+    assert p.best_partial is None or np.isfinite(p.best_partial).all()

@@ -41,3 +41,24 @@ def test_smooth_bound_implies_the_16_line_test_and_is_tight(request, name, pair)
             assert float(eq.margin) >= m - 1e-12
         seen[value >= 0] += 1
     assert seen[True] > 10 and seen[False] > 10  # both sides of the constraint were tested
+
+
+def test_step_problem_accepts_only_what_the_16_line_test_accepts(proto):
+    """StepProblem's 'equilibrium' row at random configurations against graspopt.equilibrium."""
+    from graspopt.planning.start import initial_grasp
+    from graspopt.solvers.nlp import StepProblem
+
+    contact = resolve_contact("ecoflex-00-30")
+    start = initial_grasp(proto)
+    prob = StepProblem(proto, start, contact, min_margin=math.radians(2.0))
+    rng = np.random.default_rng(3)
+    seen = {True: 0, False: 0}
+    for _ in range(200):
+        q = start.q + rng.normal(0.0, 0.25, proto.nq)
+        r = prob.evaluate(q, dict(start.contacts), start.com)
+        accepted = r.values["equilibrium"] >= 0.0
+        if accepted:
+            assert float(equilibrium(proto, q, contact).margin) >= math.radians(2.0) - 1e-12
+        seen[accepted] += 1
+    assert seen[True] > 10 and seen[False] > 10
+    assert not any(name.startswith("cone[") for name in prob.constraint_names)
