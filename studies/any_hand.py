@@ -26,6 +26,7 @@ import json
 import math
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -39,16 +40,39 @@ STEP = 0.005  # [m] the translations
 TURN = math.radians(5.0)  # [rad] the rotations
 CONTACT_TOL = 1e-6  # [m]
 
-#: The hands: name -> (load_hand source, object). Generated hands from the parameters.
+REPO = Path(__file__).resolve().parents[1]
+DATA = REPO / "tests" / "data"  # third-party URDFs vendored with their licences
+_L4 = HandParameters().l4
+
+#: The hands: name -> (load_hand source, load_hand keywords, object). Generated hands cover a
+#: wrist to lock, a mimic-coupled distal joint, three-joint fingers, a thumb opposing two fingers,
+#: a tip on the joint with an offset and axes rounded to 4 decimals (issue 10 §4).
 HANDS = {
-    "prototype": ("prototype", go.Sphere(diameter=0.060)),
-    "allegro-right": ("allegro-right", go.Sphere(diameter=0.060)),
-    "allegro-left": ("allegro-left", go.Sphere(diameter=0.060)),
-    "allegro-right-cube": ("allegro-right", go.Cube(size=0.050)),
-    "generated-3": (HandParameters(name="three", n_fingers=3), go.Sphere(diameter=0.060)),
+    "prototype": ("prototype", {}, go.Sphere(diameter=0.060)),
+    "allegro-right": ("allegro-right", {}, go.Sphere(diameter=0.060)),
+    "allegro-left": ("allegro-left", {}, go.Sphere(diameter=0.060)),
+    "allegro-right-cube": ("allegro-right", {}, go.Cube(size=0.050)),
+    "generated-3": (HandParameters(name="three", n_fingers=3), {}, go.Sphere(diameter=0.060)),
     "generated-long": (
         HandParameters(name="long", base_radius=0.09, l2=0.06, l3=0.05, l4=0.035),
+        {},
         go.Sphere(diameter=0.070),
+    ),
+    "gen-wrist": (HandParameters(name="wrist", wrist=True), {"lock": ["wrist"]}, go.Sphere(diameter=0.060)),
+    "gen-mimic": (HandParameters(name="mimic", mimic_distal=1.0), {}, go.Sphere(diameter=0.060)),
+    "gen-3-joint": (HandParameters(name="three_joint", finger_joints=3), {}, go.Sphere(diameter=0.060)),
+    "gen-thumb": (HandParameters(name="thumb", n_fingers=3, thumb=True), {}, go.Sphere(diameter=0.060)),
+    "gen-tip-on-joint": (
+        HandParameters(name="tip_on_joint", tip_on_joint=True),
+        {"tips": {f: (f"{f}_link4", (0.0, 0.0, _L4)) for f in "AB"}},
+        go.Sphere(diameter=0.060),
+    ),
+    "gen-rounded": (HandParameters(name="rounded", angle_decimals=4), {}, go.Sphere(diameter=0.060)),
+    "dexmate-f5d6": (DATA / "dexmate_f5d6" / "f5d6_right.urdf", {}, go.Sphere(diameter=0.050)),
+    "trifinger-pro": (
+        DATA / "trifinger_pro" / "trifingerpro.urdf",
+        {"tips": {f"f{k}": f"finger_tip_link_{k}" for k in (0, 120, 240)}},
+        go.Sphere(diameter=0.060),
     ),
 }
 
@@ -97,8 +121,12 @@ def run(names: list[str], n_motions: int) -> dict:
     """Run the study on the named hands (the first ``n_motions`` motions each)."""
     rows = []
     for name in names:
-        source, obj = HANDS[name]
-        hand = go.load_hand(source)
+        source, keywords, obj = HANDS[name]
+        try:
+            hand = go.load_hand(source, **keywords)
+        except go.GraspoptError as exc:
+            rows.append({"hand": name, "object": obj.label, "synthesis": {"ok": False, "reason": f"load: {exc}"}})
+            continue
         t0 = time.perf_counter()
         try:
             grasp = go.synthesize_grasp(hand, obj, MATERIAL)

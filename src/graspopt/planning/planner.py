@@ -184,7 +184,8 @@ class Plan:
     def q(self) -> np.ndarray:
         """The trajectory: the initial configuration, then every solved step's [rad].
 
-        Shape ``(len(steps) + 1, nq)``: ``(n_steps + 1, nq)`` for a plan that is ``"ok"``.
+        Shape ``(len(steps) + 1, nq)``: ``(n_steps + 1, nq)`` for a plan that is ``"ok"`` and never
+        halved a step (adaptive steps add the halves).
         """
         return np.vstack([self.grasp.q] + [s.q for s in self.steps])
 
