@@ -20,7 +20,6 @@ from ..model.hand import Hand
 from ..model.objects import GraspedObject, Sphere
 from ..model.structure import AXIS_ANGLE_TOLERANCE
 from ..solvers.closed_form import closed_form
-from .synthesis import synthesize_grasp
 
 __all__ = ["DEFAULT_MATERIAL", "initial_grasp"]
 
@@ -103,6 +102,8 @@ def initial_grasp(
     if q is not None:
         return grasp_from_configuration(hand, obj, q, names, contact_tolerance=contact_tolerance)
     if synthesis and not _opposed(hand, names):
+        from .synthesis import synthesize_grasp  # CasADi is loaded only where a start is synthesised
+
         chosen = material if material is not None else DEFAULT_MATERIAL
         return synthesize_grasp(hand, obj, chosen, fingers=None if fingers is None else names)
     if len(names) != 2:
