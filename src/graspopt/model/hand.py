@@ -37,6 +37,7 @@ from .locking import LockSpec, lock_values, narrow_mimic_limits, reduce_model
 from .structure import PaperFinger, analyse_paper_finger, joint_axis
 from .tips import DEFAULT_TIP_RADIUS, TipSpec, frame_by_name, resolve_tips, tip_radius
 from .urdf_checks import UrdfFacts, check_urdf_size, read_urdf
+from .urdf_rules import pinocchio_urdf
 
 __all__ = ["BUILTIN_HANDS", "Finger", "Hand", "load_hand"]
 
@@ -538,7 +539,7 @@ def _discover_fingers(
 def _build_model(xml: str, where: str) -> tuple[pin.Model, UrdfFacts]:
     facts = read_urdf(xml, where)
     try:
-        model = pin.buildModelFromXML(xml, mimic=True)
+        model = pin.buildModelFromXML(pinocchio_urdf(xml, where), mimic=True)  # urdfdom has nothing left to log
     except (RuntimeError, ValueError) as exc:
         raise HandModelError(f"{where}: Pinocchio cannot parse the URDF: {exc}") from exc
     for j in range(1, model.njoints):
