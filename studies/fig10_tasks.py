@@ -47,10 +47,11 @@ def main(argv: list[str] | None = None) -> int:
         tick()
     rows = task_rows(results)
     if not args.no_plots:
-        from graspopt.interface.plots import plot_task
+        from graspopt.interface.outputs import save_figure
+        from graspopt.interface.plots import plot_task, task_figure_name
 
         for r in results:
-            plot_task(r, out)
+            save_figure(plot_task(r).figure, out / task_figure_name(r))
     text = task_table(rows)
     (out / "table3.md").write_text(text + "\n")
     with open(out / "table3.csv", "w", newline="") as fh:

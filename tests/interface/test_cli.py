@@ -248,7 +248,7 @@ def test_hand_json(capsys, hand) -> None:
 
 def test_hand_generate(capsys, tmp_path) -> None:
     path = tmp_path / "three.urdf"
-    code, out, err = run(capsys, "hand", "--generate", str(path), "--fingers", "3", "--l2", "60")
+    code, out, err = run(capsys, "hand", "--generate", str(path), "--n-fingers", "3", "--l2", "60")
     assert code == 0, err
     assert out == f"wrote {path.resolve()} (3 fingers)\n"
     h = load_hand(path)
@@ -262,7 +262,7 @@ def test_hand_generate(capsys, tmp_path) -> None:
 
 
 def test_hand_generate_bad_parameters_exit_1(capsys, tmp_path) -> None:
-    code, _, err = run(capsys, "hand", "--generate", str(tmp_path / "x.urdf"), "--fingers", "1")
+    code, _, err = run(capsys, "hand", "--generate", str(tmp_path / "x.urdf"), "--n-fingers", "1")
     assert code == 1 and err.startswith("graspopt: error: n_fingers: expected an integer >= 2, got 1")
 
 

@@ -137,10 +137,11 @@ def test_parse_object_good(text, kind, size) -> None:
         ("ball:70", r"object: expected 'sphere:SIZE_MM' or 'cube:SIZE_MM', got 'ball:70'"),
         ("", r"object: expected 'sphere:SIZE_MM'"),
         ("sphere:abc", r"object: expected a size in mm after ':', got 'abc'"),
-        ("cube:-5", r"size: expected a finite value > 0 \[m\]"),
-        ("sphere:0", r"diameter: expected a finite value > 0 \[m\]"),
-        ("sphere:nan", r"diameter: expected a finite value > 0 \[m\]"),
-        ("sphere:inf", r"diameter: expected a finite value > 0 \[m\]"),
+        # sizes are typed in mm, so the message speaks mm
+        ("cube:-5", r"object: expected a finite size > 0 mm after ':', got '-5' in 'cube:-5'"),
+        ("sphere:0", r"object: expected a finite size > 0 mm after ':', got '0'"),
+        ("sphere:nan", r"object: expected a finite size > 0 mm after ':', got 'nan'"),
+        ("sphere:inf", r"object: expected a finite size > 0 mm after ':', got 'inf'"),
     ],
 )
 def test_parse_object_bad(text, match) -> None:

@@ -7,7 +7,6 @@ Errors print one line ``graspopt: error: ...`` and exit with status 1 (usage err
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from collections.abc import Sequence
@@ -17,11 +16,11 @@ import numpy as np
 from .. import __version__
 from ..errors import GraspoptError, InvalidInput
 from ..units import deg, from_deg, from_mm, mm
+from .options import Parser, add_start_args, length_mm, material_arg, material_label, positive_mm, rotation_deg, start_q
+from .outputs import FIGURE_FORMATS, output_dir, output_file, print_json, save_figure
 from .progress import progress_bar
 
 __all__ = ["main"]
-
-_AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
 def _hand_arg(p: argparse.ArgumentParser) -> None:
@@ -87,13 +86,31 @@ def _json_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units) instead of tables")
 
 
+def _solver_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--solver",
+        default="auto",
+        choices=("auto", "closed-form", "casadi"),
+        help="auto: the closed form where the finger allows it, else CasADi (default auto)",
+    )
+
+
+def _fingers_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--fingers", nargs="+", default=None, metavar="NAME", help="grasping fingers (default: all)")
+
+
+def _cones_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--cones", action="store_true", help="also draw the friction cones, the holding line and the margin")
+
+
 # ---------------------------------------------------------------------------------- commands
 def _cmd_hand(args: argparse.Namespace) -> int:
     from ..model.generator import PROTOTYPE, write_hand_urdf
 
     if args.generate:
+        out = output_file("--generate", args.generate, suffixes=("urdf", "xml"))
         changes = {
-            k: from_mm(v)
+            k: positive_mm(f"--{k.replace('_', '-')}", v)
             for k, v in (
                 ("base_radius", args.base_radius),
                 ("l1", args.l1),
@@ -104,8 +121,8 @@ def _cmd_hand(args: argparse.Namespace) -> int:
             )
             if v is not None
         }
-        params = PROTOTYPE.with_(n_fingers=args.fingers, name=args.name, **changes)
-        path = write_hand_urdf(args.generate, params)
+        params = PROTOTYPE.with_(n_fingers=args.n_fingers, name=args.name, **changes)
+        path = write_hand_urdf(out, params)
         print(f"wrote {path.resolve()} ({params.n_fingers} fingers)")
         return 0
     hand = _load(args)
@@ -133,17 +150,15 @@ def _cmd_hand(args: argparse.Namespace) -> int:
             }
         )
     if args.json:
-        print(
-            json.dumps(
-                {
-                    "urdf": str(hand.urdf) if hand.urdf else None,
-                    "nq": hand.nq,
-                    "joint_names": list(hand.joint_names),
-                    "locked": hand.locked,
-                    "q": [float(v) for v in q],
-                    "fingers": rows,
-                }
-            )
+        print_json(
+            {
+                "urdf": str(hand.urdf) if hand.urdf else None,
+                "nq": hand.nq,
+                "joint_names": list(hand.joint_names),
+                "locked": hand.locked,
+                "q": [float(v) for v in q],
+                "fingers": rows,
+            }
         )
         return 0
     from ..units import table
@@ -188,7 +203,7 @@ def _cmd_materials(args: argparse.Namespace) -> int:
             }
         )
     if args.json:
-        print(json.dumps({"materials": rows}))
+        print_json({"materials": rows})
         return 0
     from ..units import table
 
@@ -218,25 +233,17 @@ def _cmd_materials(args: argparse.Namespace) -> int:
 def _displacement(args: argparse.Namespace):  # noqa: ANN202
     from ..model.objects import Displacement
 
-    t = from_mm(np.asarray(args.translate, dtype=float))
-    rot = np.zeros(3)
-    for axis, angle in args.rotate or ():
-        if axis not in _AXES:
-            raise InvalidInput(f"--rotate: expected an axis x, y or z, got {axis!r}")
-        rot = rot + np.asarray(_AXES[axis]) * from_deg(float(angle))
-    return Displacement(translation=t, rotation_vector=rot)
+    return Displacement(translation=length_mm("--translate", args.translate), rotation_vector=rotation_deg(args.rotate))
 
 
 def _grasp(args: argparse.Namespace, hand, obj):  # noqa: ANN001, ANN202
     """The paper's start, or the user's configuration (``--q`` [deg], ``--com`` [mm])."""
     from ..planning.start import initial_grasp
 
-    if args.q is None:  # the paper's start, or a synthesised grasp on any other hand
+    q, com = start_q(args)
+    if q is None:  # the paper's start, or a synthesised grasp on any other hand
         return initial_grasp(hand, obj, fingers=args.fingers, material=args.material)
-    if args.com is None:
-        raise InvalidInput("--q needs --com X Y Z [mm]: where the object's centre of mass is")
-    q = from_deg(np.asarray(args.q, dtype=float))
-    return initial_grasp(hand, obj.moved_to(from_mm(np.asarray(args.com, dtype=float))), q=q, fingers=args.fingers)
+    return initial_grasp(hand, obj.moved_to(com), q=q, fingers=args.fingers)
 
 
 def _cmd_grasp(args: argparse.Namespace) -> int:
@@ -269,7 +276,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
                 for f, d in domains.items()
             },
         }
-        print(json.dumps(out))
+        print_json(out)
         return 0
     print(f"{hand.urdf.name if hand.urdf else 'hand'}: {g.obj.label}, {args.material}: {rep.why} ({rep.seconds:.2f} s)")
     print(f"com [mm]: {', '.join(f'{mm(v):.4f}' for v in g.com)}   margin: {deg(rep.margin):.2f} deg")
@@ -290,20 +297,23 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     from ..units import table
     from .report import plan_json
 
+    figure = output_file("--plot", args.plot, suffixes=FIGURE_FORMATS) if args.plot else None
+    material = material_arg(args.material)
+    motion = _displacement(args)
     hand = _load(args)
     grasp = _grasp(args, hand, parse_object(args.object))
     obj = grasp.obj
     load = "gravity" if args.gravity else None
-    p = plan(hand, grasp, _displacement(args), args.material, solver=args.solver, steps=args.steps, wrench=load)
-    if args.plot:
+    p = plan(hand, grasp, motion, material, solver=args.solver, steps=args.steps, wrench=load)
+    if figure is not None:
         from .plots import plot_plan
 
-        plot_plan(p, args.plot)
+        save_figure(plot_plan(p, cones=args.cones).figure, figure)
     if args.json:
-        print(json.dumps(plan_json(p)))
+        print_json(plan_json(p))
     else:
         print(
-            f"{hand.urdf.name if hand.urdf else 'hand'}: {obj.label}, {args.material}, solver {p.solver}, "
+            f"{hand.urdf.name if hand.urdf else 'hand'}: {obj.label}, {material_label(material)}, solver {p.solver}, "
             f"{len(p.steps)}/{p.n_steps} steps, {p.status} ({1e3 * p.seconds:.1f} ms)"
         )
         rows = []
@@ -325,8 +335,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                 ["step", *(f"{n} [deg]" for n in hand.joint_names), "contact err [mm]", "holds", "margin [deg]"], rows
             )
         )
-        if args.plot:
-            print(f"figure: {args.plot}")
+        if figure is not None:
+            print(f"figure: {figure}")
     if not p.ok:
         where = "" if p.status == "equilibrium-lost" else f"step {p.failed_step} of {p.n_steps} failed: "
         print(f"graspopt: error: {where}{p.reason}", file=sys.stderr)
@@ -339,18 +349,18 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
     from ..model.objects import parse_object
     from ..planning.start import initial_grasp
 
+    material = material_arg(args.material)
+    q, _ = start_q(args, com_needed=False)
     hand = _load(args)
     obj = None
-    if args.q is not None:
-        q = from_deg(np.asarray(args.q, dtype=float))
-    else:
+    if q is None:
         grasp = initial_grasp(hand, parse_object(args.object), fingers=args.fingers)
         q, obj = grasp.q, grasp.obj
     load = "gravity" if args.gravity else None
-    e = equilibrium(hand, q, args.material, fingers=args.fingers, wrench=load, obj=obj, mass=args.mass)
+    e = equilibrium(hand, q, material, fingers=args.fingers, wrench=load, obj=obj, mass=args.mass)
     data = e.as_json()
     if args.json:
-        print(json.dumps({"q": [float(v) for v in q], **data}))
+        print_json({"q": [float(v) for v in q], **data})
         return 0
     if e.wrench is None:
         detail = f"{int(e.pair.holding.sum())} of 16 lines hold (pair {e.fingers[0]}-{e.fingers[1]})"
@@ -364,65 +374,69 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
 def _cmd_domain(args: argparse.Namespace) -> int:
     from ..model.objects import parse_object
     from ..planning.domain import analytic_domain
-    from ..planning.start import initial_grasp
 
+    material = material_arg(args.material)
+    start_q(args)  # --q / --com checked before the hand is loaded
     hand = _load(args)
-    grasp = initial_grasp(hand, parse_object(args.object))
+    grasp = _grasp(args, hand, parse_object(args.object))
     finger = args.finger or grasp.fingers[0]
-    a = analytic_domain(hand, grasp, args.material, finger)
+    a = analytic_domain(hand, grasp, material, finger)
     cont = None
     if args.method in ("continuation", "both"):
         from ..planning.continuation import continuation_domain
 
         cont = continuation_domain(
-            hand, grasp, args.material, finger, progress=progress_bar(4, "continuation", enabled=not args.json)
+            hand, grasp, material, finger, progress=progress_bar(4, "continuation", enabled=not args.json)
         )
     if args.json:
-        print(
-            json.dumps(
-                {
-                    "finger": finger,
-                    "material": args.material,
-                    "analytic": {"sub": list(a.sub) if a.sub else None, "main": list(a.main) if a.main else None},
-                    "continuation": (list(cont.main) if cont and cont.main else None),
-                    "continuation_sub": (list(cont.sub) if cont and cont.sub else None),
-                }
-            )
+        print_json(
+            {
+                "finger": finger,
+                "material": material_label(material),
+                "analytic": {"sub": list(a.sub) if a.sub else None, "main": list(a.main) if a.main else None},
+                "continuation": (list(cont.main) if cont and cont.main else None),
+                "continuation_sub": (list(cont.sub) if cont and cont.sub else None),
+            }
         )
         return 0
     fmt = lambda r: f"[{deg(r[0]):+.2f}, {deg(r[1]):+.2f}] deg" if r else "empty"  # noqa: E731
-    print(f"finger {finger}, {args.material}: analytic sub {fmt(a.sub)}, main {fmt(a.main)}")
+    label = material_label(material)
+    print(f"finger {finger}, {label}: analytic sub {fmt(a.sub)}, main {fmt(a.main)}")
     if cont is not None:
-        print(f"finger {finger}, {args.material}: continuation sub {fmt(cont.sub)}, main {fmt(cont.main)}")
+        print(f"finger {finger}, {label}: continuation sub {fmt(cont.sub)}, main {fmt(cont.main)}")
         print("(sub keeps the initial grasp equilibrium, main keeps some equilibrium; see graspopt.planning.domain)")
     return 0
 
 
 def _cmd_tasks(args: argparse.Namespace) -> int:
-    from ..planning.start import initial_grasp
     from ..planning.tasks import PAPER_OBJECTS, run_task
     from .report import task_rows, task_table
 
+    folder = output_dir("--plot-dir", args.plot_dir) if args.plot_dir else None
+    materials = [material_arg(m) for m in args.material]
+    start_q(args)  # --q / --com checked before the hand is loaded
     hand = _load(args)
-    grasps = {o: initial_grasp(hand, PAPER_OBJECTS[o]) for o in args.object}
-    combos = [(t, o, m) for t in args.task for o in args.object for m in args.material]
-    tick = progress_bar(len(combos), "tasks", enabled=not args.json)
+    grasps = {o: _grasp(args, hand, PAPER_OBJECTS[o]) for o in args.object}
+    combos = [(t, o, m) for t in args.task for o in args.object for m in materials]
+    # one tick per plan, and one per figure: the bar covers the plotting stage too
+    tick = progress_bar(len(combos) * (2 if folder else 1), "tasks", enabled=not args.json)
     results = []
     for t, o, m in combos:
         results.append(run_task(hand, t, o, m, solver=args.solver, steps=args.steps, grasp=grasps[o]))
         tick()
     rows = task_rows(results)
-    if args.plot_dir:
-        from .plots import plot_task
+    if folder is not None:
+        from .plots import plot_task, task_figure_name
 
         for r in results:
-            plot_task(r, args.plot_dir)
+            save_figure(plot_task(r, cones=args.cones).figure, folder / task_figure_name(r))
+            tick()
     if args.json:
-        print(json.dumps({"tasks": rows}))
+        print_json({"tasks": rows})
     else:
         print(task_table(rows))
-        if args.plot_dir:
-            print(f"\nfigures in {args.plot_dir}")
+        if folder is not None:
+            print(f"\nfigures in {folder}")
     failed = [r for r in rows if r["status"] != "ok"]
     for r in failed:
         print(
@@ -448,7 +462,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         tasks = ("a", "b", "c", "d") if "all" in args.task else tuple(args.task)
         rows = simulate_tasks(tasks, tuple(args.object), tuple(args.material), hand=hand)
     if args.json:
-        print(json.dumps({"tasks": rows}))
+        print_json({"tasks": rows})
     else:
         print(text_table(rows))
     bad = [r for r in rows if r["dropped"] or r["plan_status"] != "ok"]
@@ -465,7 +479,7 @@ def build_parser() -> argparse.ArgumentParser:
     from ..contact.materials import materials
 
     names = [m.name for m in materials()]
-    parser = argparse.ArgumentParser(prog="graspopt", description="In-hand manipulation planning with soft fingertips.")
+    parser = Parser(prog="graspopt", description="In-hand manipulation planning with soft fingertips.")
     parser.add_argument("--version", action="version", version=f"graspopt {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -480,7 +494,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="configuration for the contact points [deg] (default: mid-range)",
     )
     p.add_argument("--generate", metavar="FILE.urdf", help="write a generated hand's URDF instead")
-    p.add_argument("--fingers", type=int, default=2, help="number of fingers of the generated hand (default 2)")
+    p.add_argument("--n-fingers", type=int, default=2, help="number of fingers of the generated hand (default 2)")
     p.add_argument("--name", default="generated_hand", help="robot name of the generated hand")
     for key in ("base_radius", "l1", "l2", "l3", "l4", "fingertip_radius"):
         p.add_argument(
@@ -492,9 +506,11 @@ def build_parser() -> argparse.ArgumentParser:
     _json_arg(p)
     p.set_defaults(func=_cmd_materials)
 
+    material_help = f"one of {', '.join(names)}, or a custom material E=MPA,mu=MU[,nu=NU] or r=MM,mu=MU"
+
     def grasp_args(p: argparse.ArgumentParser) -> None:
         _hand_arg(p)
-        p.add_argument("--material", default="ecoflex-00-30", help=f"one of {', '.join(names)} (default ecoflex-00-30)")
+        p.add_argument("--material", default="ecoflex-00-30", help=f"{material_help} (default ecoflex-00-30)")
         p.add_argument("--object", default="sphere:70", help="sphere:MM | cube:MM (default sphere:70)")
         _json_arg(p)
 
@@ -506,31 +522,25 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plan", help="plan a displacement of the grasped object")
     grasp_args(p)
-    p.add_argument(
-        "--translate", nargs=3, type=float, default=(0.0, 0.0, 0.0), metavar=("X", "Y", "Z"), help="translation [mm]"
-    )
+    p.add_argument("--translate", nargs=3, default=(0, 0, 0), metavar=("X", "Y", "Z"), help="translation [mm]")
     p.add_argument(
         "--rotate", nargs=2, action="append", metavar=("AXIS", "DEG"), help="rotation about x|y|z [deg] (repeatable)"
     )
-    p.add_argument("--solver", default="auto", choices=("auto", "closed-form", "casadi"))
+    _solver_arg(p)
     p.add_argument("--steps", type=int, default=None, help="number of steps (default: 1 mm / 1 deg per step)")
-    p.add_argument("--plot", metavar="FILE.png", help="draw the plan like the paper's Fig. 10")
     p.add_argument(
-        "--q",
-        nargs="+",
-        type=float,
-        metavar="DEG",
-        help="initial hand configuration [deg] (default: the paper's start, else a synthesised grasp)",
+        "--plot", metavar="FILE.png", help=f"draw the plan like the paper's Fig. 10 ({', '.join(FIGURE_FORMATS)})"
     )
-    p.add_argument("--com", nargs=3, type=float, metavar=("X", "Y", "Z"), help="object's centre of mass with --q [mm]")
-    p.add_argument("--fingers", nargs="+", default=None, help="grasping fingers (default: all)")
+    _cones_arg(p)
+    add_start_args(p)
+    _fingers_arg(p)
     p.add_argument("--gravity", action="store_true", help="check every step against the object's weight")
     p.set_defaults(func=_cmd_plan)
 
     p = sub.add_parser("equilibrium", help="the grasp equilibrium at a configuration (default: the paper's start)")
     grasp_args(p)
-    p.add_argument("--q", nargs="+", type=float, metavar="DEG", help="hand configuration [deg], Pinocchio order")
-    p.add_argument("--fingers", nargs="+", default=None, help="grasping fingers (default: all)")
+    add_start_args(p, com=False)
+    _fingers_arg(p)
     p.add_argument("--gravity", action="store_true", help="hold the object's weight (gravity along -z)")
     p.add_argument("--mass", type=float, default=None, help="object mass with --gravity [kg] (default: solid PLA)")
     p.set_defaults(func=_cmd_equilibrium)
@@ -538,18 +548,32 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("domain", help="the θ1 domain at the paper's start (analytic and continuation)")
     grasp_args(p)
     p.add_argument("--finger", default=None, help="finger whose θ1 turns (default: the first)")
-    p.add_argument("--method", default="both", choices=("analytic", "continuation", "both"))
+    p.add_argument(
+        "--method",
+        default="both",
+        choices=("analytic", "continuation", "both"),
+        help="the paper's formula, continuation, or both (default both)",
+    )
+    add_start_args(p)
+    _fingers_arg(p)
     p.set_defaults(func=_cmd_domain)
 
     p = sub.add_parser("tasks", help="the paper's four manipulation tasks (Fig. 10, Table III)")
     _hand_arg(p)
     _json_arg(p)
-    p.add_argument("--task", nargs="+", default=["a", "b", "c", "d"], choices=("a", "b", "c", "d"))
-    p.add_argument("--object", nargs="+", default=["sphere", "cube"], choices=("sphere", "cube"))
-    p.add_argument("--material", nargs="+", default=names, help="materials (default: all)")
-    p.add_argument("--solver", default="auto", choices=("auto", "closed-form", "casadi"))
+    p.add_argument(
+        "--task", nargs="+", default=["a", "b", "c", "d"], choices=("a", "b", "c", "d"), help="tasks (default: all)"
+    )
+    p.add_argument(
+        "--object", nargs="+", default=["sphere", "cube"], choices=("sphere", "cube"), help="objects (default: both)"
+    )
+    p.add_argument("--material", nargs="+", default=names, help=f"{material_help} (default: the built-in ones)")
+    _solver_arg(p)
     p.add_argument("--steps", type=int, default=None, help="steps per task (default: 1 mm / 1 deg per step)")
     p.add_argument("--plot-dir", metavar="DIR", default=None, help="write a Fig. 10-like figure per task into DIR")
+    _cones_arg(p)
+    add_start_args(p)
+    _fingers_arg(p)
     p.set_defaults(func=_cmd_tasks)
 
     p = sub.add_parser(
@@ -563,11 +587,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--rotate", nargs=2, action="append", metavar=("AXIS", "DEG"), help="rotation about x|y|z [deg] (repeatable)"
     )
-    p.add_argument("--solver", default="auto", choices=("auto", "closed-form", "casadi"))
+    _solver_arg(p)
     p.add_argument("--steps", type=int, default=None, help="plan steps (default: 1 mm / 1 deg per step)")
-    p.add_argument("--task", nargs="+", default=["all"], choices=("a", "b", "c", "d", "all"))
+    p.add_argument(
+        "--task", nargs="+", default=["all"], choices=("a", "b", "c", "d", "all"), help="tasks (default: all)"
+    )
     p.add_argument("--object", nargs="+", default=["sphere"], help="sphere | cube | sphere:MM | cube:MM")
-    p.add_argument("--material", nargs="+", default=["ecoflex-00-30"], help=f"one or more of {', '.join(names)}")
+    p.add_argument("--material", nargs="+", default=["ecoflex-00-30"], help=f"{material_help} (default ecoflex-00-30)")
     p.set_defaults(func=_cmd_simulate)
     return parser
 

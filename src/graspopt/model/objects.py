@@ -141,6 +141,8 @@ def parse_object(text: str) -> GraspedObject:
         value = float(size) if size else 70.0
     except ValueError:
         raise InvalidInput(f"object: expected a size in mm after ':', got {size!r}") from None
+    if not (np.isfinite(value) and value > 0.0):
+        raise InvalidInput(f"object: expected a finite size > 0 mm after ':', got {size!r} in {text!r}")
     return Sphere(diameter=value / 1000.0) if kind == "sphere" else Cube(size=value / 1000.0)
 
 

@@ -308,7 +308,13 @@ def build_model(
     cam.pos = [0.0, -0.30, float(obj.com[2]) - 0.035]
     cam.alt.type = mujoco.mjtOrientation.mjORIENTATION_XYAXES
     cam.alt.xyaxes = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
-    model = spec.compile()
+    try:
+        model = spec.compile()
+    except ValueError as exc:  # MuJoCo's compiler refuses the scene, e.g. a near-zero inertia
+        detail = str(exc).splitlines()[0].removeprefix("Error: ").strip()
+        raise InvalidInput(
+            f"MuJoCo cannot simulate {obj.label} with a {s.object_mass:.4g} kg mass: {detail}; give a larger object"
+        ) from None
 
     obj_id = model.body("object").id
     contacts = {}
