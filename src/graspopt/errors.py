@@ -22,6 +22,7 @@ Hierarchy::
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 
 __all__ = [
@@ -141,7 +142,8 @@ class OutsideJointLimits(GraspoptError):
         extra = f" ({detail})" if detail else ""
         super().__init__(
             f"joint {joint!r} would be at {self.value:.6f} rad, outside its limits "
-            f"[{self.lower:.6f}, {self.upper:.6f}] rad{extra}"
+            f"[{self.lower:.6f}, {self.upper:.6f}] rad (at {math.degrees(self.value):.3f} deg, outside "
+            f"[{math.degrees(self.lower):.3f}, {math.degrees(self.upper):.3f}] deg){extra}"
         )
 
 

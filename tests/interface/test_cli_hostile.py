@@ -337,3 +337,12 @@ def test_no_matplotlib_use_in_the_library() -> None:
         if "matplotlib.use(" in p.read_text() or "import matplotlib.pyplot" in p.read_text()
     ]
     assert offenders == []
+
+
+def test_library_errors_reaching_the_cli_give_degrees_too(capsys) -> None:
+    err = run(capsys, "plan", "--rotate", "y", "90", "--steps", "3")[2]
+    assert "rad (at -125.600 deg, outside [-120.000, 20.000] deg)" in err  # B_joint4's limits, prototype
+    err = run(capsys, "plan", "--translate", "0", "0", "100")[2]
+    assert "(distal angle 1.570796 rad = 90.000 deg)" in err
+    err = run(capsys, "plan", "--rotate", "x", "30")[2]
+    assert "rad ([0.0, 0.0, 0.0] deg)" in err

@@ -230,7 +230,7 @@ def _check_controllable(grasp: Grasp, displacement: Displacement) -> None:
                 f"displacement: {math.degrees(about):.6f} deg of the rotation turn about the line through the "
                 f"contacts of {grasp.fingers[0]!r} and {grasp.fingers[1]!r} (axis {np.round(axis, 6).tolist()}), "
                 "which two point contacts cannot impose; the nearest achievable rotation vector is "
-                f"{np.round(rest, 9).tolist()} rad"
+                f"{np.round(rest, 9).tolist()} rad ({np.round(np.degrees(rest), 6).tolist()} deg)"
             )
 
 

@@ -818,7 +818,7 @@ def closed_form(
         solutions.append(FingerSolution._trusted(s.finger.name, s.finger.joint_names, np.array(qb), rs, es, inside))
         costs.append((qb[0] - c0) ** 2 + (qb[1] - c1) ** 2 + (qb[2] - c2) ** 2 + (qb[3] - c3) ** 2)
     if not solutions:
-        raise UnreachableTarget(s.finger.name, p, distance, f"distal angle {om:.6f} rad")
+        raise UnreachableTarget(s.finger.name, p, distance, f"distal angle {om:.6f} rad = {math.degrees(om):.3f} deg")
     pool = [i for i, sol in enumerate(solutions) if sol.within_limits or not respect_limits]
     if not pool:
         nearest = solutions[min(range(len(solutions)), key=costs.__getitem__)]
