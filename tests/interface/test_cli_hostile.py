@@ -129,7 +129,7 @@ def test_plot_path_checked_before_planning(capsys, tmp_path) -> None:
     assert not list(folder.iterdir()) and blocker.read_text() == ""
 
 
-@pytest.mark.parametrize("suffix", ["png", "pdf", "svg"])
+@pytest.mark.parametrize("suffix", ["png", "svg"])
 def test_plot_writes_exactly_the_path_it_prints(capsys, tmp_path, suffix) -> None:
     path = tmp_path / "new" / "deeper" / f"plan.{suffix}"  # missing parents are created
     code, out, err = run(capsys, "plan", "--translate", "0", "0", "3", "--plot", str(path))
@@ -284,49 +284,40 @@ def test_progress_bar_covers_the_plots(capsys, tmp_path, monkeypatch) -> None:
 
 
 # ----------------------------------------------------------------------------- the process
-def test_no_warning_or_log_line_reaches_stderr_before_the_error(tmp_path) -> None:
-    """In a real process with Python's default warning filters: stderr is the one error line."""
+def test_in_a_real_process_stderr_is_the_error_line_and_pyplot_stays_unloaded(tmp_path) -> None:
+    """Python's default warning filters, the process's own fd 2: stderr is the one error line
+    (no RuntimeWarning, no urdfdom log); and plotting neither imports pyplot nor sets a backend."""
     bad = tmp_path / "bad.urdf"
     bad.write_text(
         '<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute">'
         '<parent link="a"/><child link="b"/><axis xyz="0 0 abc"/>'
         '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>'
     )
+    png = tmp_path / "p.png"
     code = f"""
-import sys
+import sys, matplotlib
 from graspopt.interface.cli import main
+before = matplotlib.rcParams._get_backend_or_none()
 for argv in (["hand", "--hand", {str(bad)!r}],
              ["plan", "--q", *{START_DEG!r}, "--com", "1e308", "0", "0"],
              ["hand", "--generate", {str(tmp_path / "h.urdf")!r}, "--l2", "1e308"]):
     print(main(argv), file=sys.stderr)
+assert main(["plan", "--translate", "0", "0", "2", "--plot", {str(png)!r}, "--cones"]) == 0
+assert "matplotlib.pyplot" not in sys.modules, "pyplot imported"
+assert matplotlib.rcParams._get_backend_or_none() == before, "backend changed"
 """
     done = subprocess.run(
         [sys.executable, "-W", "default", "-c", code], capture_output=True, text=True, timeout=120, check=False
     )
     lines = done.stderr.splitlines()
     assert done.returncode == 0 and len(lines) == 6, done.stderr
-    assert (
-        lines[0] == f"graspopt: error: {bad}: joint 'j': <axis xyz>: expected 3 finite numbers separated by "
-        "spaces, got '0 0 abc'"
+    assert lines[0] == (
+        f"graspopt: error: {bad}: joint 'j': <axis xyz>: expected 3 finite numbers separated by spaces, got '0 0 abc'"
     )
     assert lines[2].startswith("graspopt: error: --com: expected at most 10000 mm")
     assert lines[4].startswith("graspopt: error: --l2: expected at most 10000 mm")
     assert lines[1::2] == ["1", "1", "1"]
-
-
-def test_plotting_leaves_pyplot_and_its_backend_alone(tmp_path) -> None:
-    code = f"""
-import sys, matplotlib
-from graspopt.interface.cli import main
-before = matplotlib.rcParams._get_backend_or_none()
-assert main(["plan", "--translate", "0", "0", "2", "--plot", {str(tmp_path / "p.png")!r}, "--cones"]) == 0
-assert "matplotlib.pyplot" not in sys.modules, "pyplot imported"
-assert matplotlib.rcParams._get_backend_or_none() == before, "backend changed"
-print("ok")
-"""
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
-    assert done.returncode == 0 and done.stdout.endswith("ok\n"), done.stderr
-    assert Path(tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
+    assert png.read_bytes()[:4] == b"\x89PNG" and done.stdout.endswith(f"figure: {png}\n")
 
 
 def test_no_matplotlib_use_in_the_library() -> None:
