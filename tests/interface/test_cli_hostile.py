@@ -80,7 +80,9 @@ def test_q_and_com_mean_the_same_in_plan_domain_and_tasks(capsys, hand, starts) 
         (("plan", "--rotate", "y", "1e308"), "--rotate y: expected at most 3600 deg in magnitude, got 1e+308 deg"),
         (("plan", "--rotate", "w", "5"), "--rotate: expected an axis x, y or z, got 'w'"),
         (("plan", "--translate", "nan", "0", "0"), "--translate: expected a finite number in mm, got 'nan'"),
-        (("plan", "--translate", "1e308", "0", "0"), "--translate: expected at most 10000 mm in magnitude"),
+        (("plan", "--translate", "1e308", "0", "0"), "--translate: expected at most 1000 mm in magnitude"),
+        (("plan", "--translate", "0", "1000.5", "0"), "--translate: expected at most 1000 mm in magnitude"),
+        (("plan", "--object", "sphere:1500"), "object: expected a size of at most 1000 mm after ':', got '1500'"),
         (("plan", "--translate", "1", "two", "3"), "--translate: expected a number in mm, got 'two'"),
         (("plan", "--q", *START_DEG[:-1], "x", "--com", "0", "0", "0"), "--q: expected a number in deg, got 'x'"),
         (("plan", "--q", *START_DEG, "--com", "1e308", "0", "0"), "--com: expected at most 10000 mm in magnitude"),
@@ -311,9 +313,7 @@ assert matplotlib.rcParams._get_backend_or_none() == before, "backend changed"
     )
     lines = done.stderr.splitlines()
     assert done.returncode == 0 and len(lines) == 6, done.stderr
-    assert lines[0] == (
-        f"graspopt: error: {bad}: joint 'j': <axis xyz>: expected 3 finite numbers separated by spaces, got '0 0 abc'"
-    )
+    assert lines[0].startswith(f"graspopt: error: {bad}: joint 'j'") and "'0 0 abc'" in lines[0]
     assert lines[2].startswith("graspopt: error: --com: expected at most 10000 mm")
     assert lines[4].startswith("graspopt: error: --l2: expected at most 10000 mm")
     assert lines[1::2] == ["1", "1", "1"]

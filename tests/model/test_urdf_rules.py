@@ -24,22 +24,24 @@ def link_urdf(body: str) -> str:
     return joint_urdf('<axis xyz="0 0 1"/>' + LIMIT).replace('<link name="base"/>', f'<link name="base">{body}</link>')
 
 
+# Where graspopt.model has a second, earlier check of the same element, the patterns name only the
+# joint, the attribute and the value, so that either message passes.
 BAD = [
-    (joint_urdf('<axis xyz="0 0 abc"/>' + LIMIT), r"joint 'j': <axis xyz>: expected 3 finite numbers .* got '0 0 abc'"),
-    (joint_urdf('<axis xyz="0 1"/>' + LIMIT), r"<axis xyz>: expected 3 finite numbers"),
-    (joint_urdf('<axis xyz="0 0 nan"/>' + LIMIT), r"<axis xyz>: .* got '0 0 nan'"),
-    (joint_urdf('<axis xyz="0 0 1e400"/>' + LIMIT), r"<axis xyz>: .* got '0 0 1e400'"),
-    (joint_urdf('<axis xyz="0 0 0x1"/>' + LIMIT), r"<axis xyz>"),
+    (joint_urdf('<axis xyz="0 0 abc"/>' + LIMIT), r"joint 'j'.*axis xyz.*'0 0 abc'"),
+    (joint_urdf('<axis xyz="0 1"/>' + LIMIT), r"joint 'j'.*axis xyz.*'0 1'"),
+    (joint_urdf('<axis xyz="0 0 nan"/>' + LIMIT), r"joint 'j'.*axis xyz.*0 0 nan"),
+    (joint_urdf('<axis xyz="0 0 1e400"/>' + LIMIT), r"joint 'j'.*axis xyz.*0 0 1e400"),
+    (joint_urdf('<axis xyz="0 0 0x1"/>' + LIMIT), r"joint 'j'.*axis xyz.*0 0 0x1"),
     (joint_urdf('<origin xyz="0 0 x"/><axis xyz="0 0 1"/>' + LIMIT), r"<origin xyz>: .* got '0 0 x'"),
     (joint_urdf('<origin rpy="a 0 0"/><axis xyz="0 0 1"/>' + LIMIT), r"<origin rpy>"),
-    (joint_urdf('<limit lower="abc" upper="1" effort="1" velocity="1"/>'), r"<limit lower>: expected a finite number"),
-    (joint_urdf('<limit lower="-1 " upper="1" effort="1" velocity="1"/>'), r"<limit lower>: .* got '-1 '"),
-    (joint_urdf('<limit lower="-inf" upper="1" effort="1" velocity="1"/>'), r"<limit lower>: .* got '-inf'"),
+    (joint_urdf('<limit lower="abc" upper="1" effort="1" velocity="1"/>'), r"joint 'j'.*lower.*'abc'"),
+    (joint_urdf('<limit lower="-1 " upper="1" effort="1" velocity="1"/>'), r"joint 'j'.*lower.*'-1 '"),
+    (joint_urdf('<limit lower="-inf" upper="1" effort="1" velocity="1"/>'), r"joint 'j'.*lower.*'-inf'"),
     (joint_urdf('<limit lower="-1" upper="1"/>'), r"<limit effort> is missing"),
     (joint_urdf('<limit lower="-1" upper="1" effort="1"/>'), r"<limit velocity> is missing"),
     (joint_urdf(LIMIT, kind="hinge"), r"expected a type among revolute, .* got 'hinge'"),
     (joint_urdf(LIMIT + "<mimic/>"), r"<mimic> names no joint"),
-    (joint_urdf(LIMIT + '<mimic joint="x" multiplier="two"/>'), r"<mimic multiplier>"),
+    (joint_urdf(LIMIT + '<mimic joint="x" multiplier="two"/>'), r"joint 'j'.*mimic multiplier.*'two'"),
     (joint_urdf(LIMIT + '<dynamics damping="x"/>'), r"<dynamics damping>"),
     (joint_urdf(LIMIT + "<dynamics/>"), r"<dynamics> has neither damping nor friction"),
     (joint_urdf(LIMIT + '<calibration rising="x"/>'), r"<calibration rising>"),

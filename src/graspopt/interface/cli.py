@@ -16,7 +16,17 @@ import numpy as np
 from .. import __version__
 from ..errors import GraspoptError, InvalidInput
 from ..units import deg, from_deg, from_mm, mm
-from .options import Parser, add_start_args, length_mm, material_arg, material_label, positive_mm, rotation_deg, start_q
+from .options import (
+    MAX_TRANSLATION_MM,
+    Parser,
+    add_start_args,
+    length_mm,
+    material_arg,
+    material_label,
+    positive_mm,
+    rotation_deg,
+    start_q,
+)
 from .outputs import FIGURE_FORMATS, output_dir, output_file, print_json, save_figure
 from .progress import progress_bar
 
@@ -233,7 +243,8 @@ def _cmd_materials(args: argparse.Namespace) -> int:
 def _displacement(args: argparse.Namespace):  # noqa: ANN202
     from ..model.objects import Displacement
 
-    return Displacement(translation=length_mm("--translate", args.translate), rotation_vector=rotation_deg(args.rotate))
+    t = length_mm("--translate", args.translate, MAX_TRANSLATION_MM)
+    return Displacement(translation=t, rotation_vector=rotation_deg(args.rotate))
 
 
 def _grasp(args: argparse.Namespace, hand, obj):  # noqa: ANN001, ANN202

@@ -27,6 +27,7 @@ from ..units import from_deg, from_mm
 __all__ = [
     "MAX_ANGLE_DEG",
     "MAX_LENGTH_MM",
+    "MAX_TRANSLATION_MM",
     "Parser",
     "add_start_args",
     "angle_deg",
@@ -42,6 +43,9 @@ __all__ = [
 MAX_LENGTH_MM = 10_000.0
 #: Largest angle the command line takes [deg]: ten full turns.
 MAX_ANGLE_DEG = 3600.0
+#: Largest ``--translate`` [mm]: 1 m; a hand moves what it holds by millimetres (the paper's
+#: tasks: 10-20 mm), so more is a slip of units, refused here in the unit typed.
+MAX_TRANSLATION_MM = 1000.0
 
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
@@ -67,9 +71,9 @@ def _number(flag: str, text: object, unit: str, limit: float) -> float:
     return value
 
 
-def length_mm(flag: str, values: Sequence[object]) -> np.ndarray:
-    """Lengths typed in millimetres, checked (finite, |x| <= MAX_LENGTH_MM) -> metres."""
-    return from_mm(np.array([_number(flag, v, "mm", MAX_LENGTH_MM) for v in values], dtype=float))
+def length_mm(flag: str, values: Sequence[object], limit: float = MAX_LENGTH_MM) -> np.ndarray:
+    """Lengths typed in millimetres, checked (finite, |x| <= ``limit`` [mm]) -> metres."""
+    return from_mm(np.array([_number(flag, v, "mm", limit) for v in values], dtype=float))
 
 
 def angle_deg(flag: str, values: Sequence[object]) -> np.ndarray:

@@ -143,6 +143,8 @@ def parse_object(text: str) -> GraspedObject:
         raise InvalidInput(f"object: expected a size in mm after ':', got {size!r}") from None
     if not (np.isfinite(value) and value > 0.0):
         raise InvalidInput(f"object: expected a finite size > 0 mm after ':', got {size!r} in {text!r}")
+    if value > 1000.0:  # 1 m: far beyond any hand; checked here so that the message speaks mm
+        raise InvalidInput(f"object: expected a size of at most 1000 mm after ':', got {size!r} in {text!r}")
     return Sphere(diameter=value / 1000.0) if kind == "sphere" else Cube(size=value / 1000.0)
 
 
