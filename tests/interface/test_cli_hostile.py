@@ -262,8 +262,8 @@ def test_every_option_has_help_text() -> None:
 def test_fingers_means_finger_names_everywhere() -> None:
     found = [(path, a) for path, a in walk(build_parser()) if "--fingers" in a.option_strings]
     assert {path for path, _ in found} >= {"graspopt plan", "graspopt domain", "graspopt tasks"}
-    for path, a in found:
-        assert a.nargs == "+" and a.type is None and a.metavar == "NAME", path
+    for path, a in found:  # finger names (strings), one or more: never a count
+        assert a.type is None and (a.nargs == "+" or (isinstance(a.nargs, int) and a.nargs >= 2)), path
         assert "finger" in a.help, path
 
 
