@@ -126,7 +126,8 @@ def test_plot_path_checked_before_planning(capsys, tmp_path) -> None:
     blocker.write_text("")
     msg = one_error(capsys, *plan_fails_if_planned(), "--plot", str(blocker / "sub" / "p.png"))
     assert msg == f"--plot: cannot write {blocker / 'sub' / 'p.png'}: {blocker} is a file, not a directory"
-    for bad in ("/proc/plan.png", "/proc/self/x.png", "/sys/p.png"):
+    (tmp_path / "link").symlink_to("/proc")
+    for bad in ("/proc/plan.png", "/proc/self/x.png", "/sys/p.png", str(tmp_path / "link" / "p.png")):
         assert "a kernel file system" in one_error(capsys, *plan_fails_if_planned(), "--plot", bad)
     assert not list(folder.iterdir()) and blocker.read_text() == ""
 

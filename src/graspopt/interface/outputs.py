@@ -35,11 +35,12 @@ _SYSTEM = (Path("/proc"), Path("/sys"), Path("/dev"))
 
 
 def _refuse_system(flag: str, path: Path) -> None:
-    for root in _SYSTEM:
-        if path == root or root in path.parents:
-            raise InvalidInput(
-                f"{flag}: {path} is inside {root}, a kernel file system; give a path in a normal directory"
-            )
+    for shown in (path, path.resolve()):  # a symbolic link into /proc is still /proc
+        for root in _SYSTEM:
+            if shown == root or root in shown.parents:
+                raise InvalidInput(
+                    f"{flag}: {shown} is inside {root}, a kernel file system; give a path in a normal directory"
+                )
 
 
 def _writable_dir(flag: str, folder: Path, shown: Path) -> None:
