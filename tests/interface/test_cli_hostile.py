@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -338,3 +339,10 @@ def test_library_errors_reaching_the_cli_give_degrees_too(capsys) -> None:
     assert "(distal angle 1.570796 rad = 90.000 deg)" in err
     err = run(capsys, "plan", "--rotate", "x", "30")[2]
     assert "rad ([0.0, 0.0, 0.0] deg)" in err
+
+
+def test_a_casadi_failure_names_its_residual_in_mm_too(capsys) -> None:
+    err = run(capsys, "plan", "--solver", "casadi", "--translate", "0", "0", "200", "--steps", "3")[2]
+    assert err.startswith("graspopt: error: step 1 of 3 failed: ") and err.count("\n") == 1
+    metres, mm = re.search(r"by ([0-9.e+-]+) m = ([0-9.e+-]+) mm\)", err).groups()
+    assert float(mm) == pytest.approx(1e3 * float(metres), rel=2e-3)

@@ -65,6 +65,15 @@ _DIVERGED = 1.0
 _NO_ITERATE = frozenset({"casadi_error", "non_finite_iterate", "empty_bounds", "theta1_outside_limits"})
 
 
+def _in_mm_or_deg(value: float, unit: str) -> str:
+    """`` = 50.6 mm`` / `` = 2.3 deg`` beside a residual in m / rad, for people who typed mm and deg."""
+    if unit == "m":
+        return f" = {1e3 * value:.3g} mm"
+    if unit == "rad":
+        return f" = {np.degrees(value):.3g} deg"
+    return ""
+
+
 class _Program(_Builder):
     """An NLP built once (:class:`~graspopt.solvers.nlp.builder._Builder`) and solved per call.
 
@@ -303,7 +312,7 @@ class _Program(_Builder):
                 k = int(np.argmax(violations))
                 message = (
                     f"{head}; violated: {', '.join(violated)} (largest: {table.names[k]} by "
-                    f"{violations[k]:.3g} {table.units[k]})"
+                    f"{violations[k]:.3g} {table.units[k]}{_in_mm_or_deg(violations[k], table.units[k])})"
                 )
             else:
                 message = f"{head}; no constraint is violated at the returned point, but it is not a certified optimum"
