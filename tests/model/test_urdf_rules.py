@@ -14,9 +14,12 @@ LIMIT = '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
 
 
 def joint_urdf(extra: str, kind: str = "revolute", robot: str = 'name="r"') -> str:
+    """One joint ``j`` base -> tip, and a pad 50 mm off its axis (a fingertip load_hand accepts)."""
     return (
-        f'<robot {robot}><link name="base"/><link name="tip"/>'
-        f'<joint name="j" type="{kind}"><parent link="base"/><child link="tip"/>{extra}</joint></robot>'
+        f'<robot {robot}><link name="base"/><link name="tip"/><link name="pad"/>'
+        f'<joint name="j" type="{kind}"><parent link="base"/><child link="tip"/>{extra}</joint>'
+        '<joint name="pad_joint" type="fixed"><parent link="tip"/><child link="pad"/>'
+        '<origin xyz="0.05 0 0"/></joint></robot>'
     )
 
 
@@ -40,8 +43,16 @@ BAD = [
     (joint_urdf('<limit lower="-1" upper="1"/>'), r"<limit effort> is missing"),
     (joint_urdf('<limit lower="-1" upper="1" effort="1"/>'), r"<limit velocity> is missing"),
     (joint_urdf(LIMIT, kind="hinge"), r"expected a type among revolute, .* got 'hinge'"),
-    (joint_urdf(LIMIT + "<mimic/>"), r"<mimic> names no joint"),
-    (joint_urdf(LIMIT + '<mimic joint="x" multiplier="two"/>'), r"joint 'j'.*mimic multiplier.*'two'"),
+    (joint_urdf(LIMIT + "<mimic/>"), r"joint 'j'.*<mimic"),
+    (
+        joint_urdf('<axis xyz="0 0 1"/>' + LIMIT).replace(
+            '<joint name="pad_joint" type="fixed">',
+            '<joint name="pad_joint" type="revolute"><axis xyz="0 0 1"/>'
+            + LIMIT
+            + '<mimic joint="j" multiplier="two"/>',
+        ),
+        r"joint 'pad_joint'.*mimic multiplier.*'two'",
+    ),
     (joint_urdf(LIMIT + '<dynamics damping="x"/>'), r"<dynamics damping>"),
     (joint_urdf(LIMIT + "<dynamics/>"), r"<dynamics> has neither damping nor friction"),
     (joint_urdf(LIMIT + '<calibration rising="x"/>'), r"<calibration rising>"),
