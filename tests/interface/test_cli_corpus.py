@@ -1,5 +1,7 @@
 """A seeded corpus of hostile command lines: never a raw crash, a warning or a stray stderr line.
 
+Numbers, output paths, custom materials, --q/--com, fingers, --lock and --tip.
+
 Every case must end in one of the documented outcomes: exit 0 with an empty stderr, or exit 1
 (2 for usage errors) with stderr lines that all read ``graspopt: error: ...``. pytest's
 ``filterwarnings = error`` turns any numpy RuntimeWarning into a failure of its case.
@@ -64,6 +66,10 @@ def corpus(seed: int, n: int, tmp: str) -> list[list[str]]:
                     a += [key, num()]
             if rng.random() < 0.2:
                 a += ["--n-fingers", rng.choice(["1", "2", "3", "abc"])]
+        if cmd != "materials" and "--generate" not in a and rng.random() < 0.15:
+            a += rng.choice([["--lock", f"A_joint1={num()}"], ["--tip", f"A=A_link4@{num()},0,30"], ["--lock", num()]])
+        if cmd == "hand" and "--generate" not in a and rng.random() < 0.3:
+            a += ["--q"] + [rng.choice(["0", "10", num()]) for _ in range(rng.choice([3, 8, 8]))]
         if rng.random() < 0.3:
             a.append("--json")
         cases.append(a)

@@ -15,11 +15,12 @@ import numpy as np
 
 from .. import __version__
 from ..errors import GraspoptError, InvalidInput
-from ..units import deg, from_deg, from_mm, mm
+from ..units import deg, mm
 from .options import (
     MAX_TRANSLATION_MM,
     Parser,
     add_start_args,
+    angle_deg,
     length_mm,
     material_arg,
     material_label,
@@ -59,9 +60,10 @@ def _parse_lock(items: Sequence[str] | None) -> dict[str, float] | None:
     for item in items:
         name, sep, value = item.partition("=")
         try:
-            out[name.strip()] = from_deg(float(value)) if sep else 0.0
+            float(value) if sep else 0.0
         except ValueError:
             raise InvalidInput(f"--lock {item}: expected NAME or NAME=DEG, e.g. --lock wrist=0") from None
+        out[name.strip()] = float(angle_deg(f"--lock {name.strip()}", [value])[0]) if sep else 0.0
     return out
 
 
@@ -74,8 +76,8 @@ def _parse_tips(items: Sequence[str] | None) -> dict[str, object] | None:
         finger, sep, frame = item.partition("=")
         link, at, offset = frame.partition("@")
         try:
-            xyz = tuple(from_mm(float(v)) for v in offset.split(",")) if at else ()
-        except ValueError:
+            xyz = tuple(float(length_mm(f"--tip {finger}", [v])[0]) for v in offset.split(",")) if at else ()
+        except ValueError:  # InvalidInput too: not a number, not finite, or over 10 m
             xyz = ()
         if not (sep and finger and link) or (at and len(xyz) != 3):
             raise InvalidInput(
@@ -136,7 +138,7 @@ def _cmd_hand(args: argparse.Namespace) -> int:
         print(f"wrote {path.resolve()} ({params.n_fingers} fingers)")
         return 0
     hand = _load(args)
-    q = hand.neutral() if args.q is None else hand.check_q(from_deg(np.asarray(args.q, dtype=float)))
+    q = hand.neutral() if args.q is None else hand.check_q(angle_deg("--q", args.q))
     points = hand.contact_points(q)
     rows = []
     for f in hand.fingers:
