@@ -93,6 +93,9 @@ def test_q_and_com_mean_the_same_in_plan_domain_and_tasks(capsys, hand, starts) 
         (("hand", "--generate", "x.urdf", "--l2", "-5"), "--l2: expected a length > 0 mm, got -5 mm"),
         (("hand", "--generate", "x.urdf", "--fingertip-radius", "0"), "--fingertip-radius: expected a length > 0 mm"),
         (("hand", "--generate", "x.urdf", "--l2", "1e308"), "--l2: expected at most 10000 mm in magnitude"),
+        (("hand", "--tip", "A=A_link4@1e308,0,30"), "--tip A=A_link4@1e308,0,30: expected FINGER=FRAME or"),
+        (("hand", "--lock", "A_joint1=1e308"), "--lock A_joint1: expected at most 3600 deg in magnitude"),
+        (("hand", "--q", "1e308", *START_DEG[1:]), "--q: expected at most 3600 deg in magnitude"),
     ],
 )
 def test_bad_numbers_are_one_line_in_the_units_typed(capsys, tmp_path, monkeypatch, argv, expected) -> None:
