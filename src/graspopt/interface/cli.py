@@ -311,13 +311,12 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     from .report import plan_json
 
     figure = output_file("--plot", args.plot, suffixes=FIGURE_FORMATS) if args.plot else None
-    material = material_arg(args.material)
     motion = _displacement(args)
     hand = _load(args)
     grasp = _grasp(args, hand, parse_object(args.object))
     obj = grasp.obj
     load = "gravity" if args.gravity else None
-    p = plan(hand, grasp, motion, material, solver=args.solver, steps=args.steps, wrench=load)
+    p = plan(hand, grasp, motion, args.material, solver=args.solver, steps=args.steps, wrench=load)
     if figure is not None:
         from .plots import plot_plan
 
@@ -326,7 +325,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         print_json(plan_json(p))
     else:
         print(
-            f"{hand.urdf.name if hand.urdf else 'hand'}: {obj.label}, {material_label(material)}, solver {p.solver}, "
+            f"{hand.urdf.name if hand.urdf else 'hand'}: {obj.label}, {p.contact.material.name}, solver {p.solver}, "
             f"{len(p.steps)}/{p.n_steps} steps, {p.status} ({1e3 * p.seconds:.1f} ms)"
         )
         rows = []
@@ -362,7 +361,6 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
     from ..model.objects import parse_object
     from ..planning.start import initial_grasp
 
-    material = material_arg(args.material)
     q, _ = start_q(args, com_needed=False)
     hand = _load(args)
     obj = None
@@ -370,7 +368,7 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
         grasp = initial_grasp(hand, parse_object(args.object), fingers=args.fingers)
         q, obj = grasp.q, grasp.obj
     load = "gravity" if args.gravity else None
-    e = equilibrium(hand, q, material, fingers=args.fingers, wrench=load, obj=obj, mass=args.mass)
+    e = equilibrium(hand, q, args.material, fingers=args.fingers, wrench=load, obj=obj, mass=args.mass)
     data = e.as_json()
     if args.json:
         print_json({"q": [float(v) for v in q], **data})
@@ -388,24 +386,23 @@ def _cmd_domain(args: argparse.Namespace) -> int:
     from ..model.objects import parse_object
     from ..planning.domain import analytic_domain
 
-    material = material_arg(args.material)
     start_q(args)  # --q / --com checked before the hand is loaded
     hand = _load(args)
     grasp = _grasp(args, hand, parse_object(args.object))
     finger = args.finger or grasp.fingers[0]
-    a = analytic_domain(hand, grasp, material, finger)
+    a = analytic_domain(hand, grasp, args.material, finger)
     cont = None
     if args.method in ("continuation", "both"):
         from ..planning.continuation import continuation_domain
 
         cont = continuation_domain(
-            hand, grasp, material, finger, progress=progress_bar(4, "continuation", enabled=not args.json)
+            hand, grasp, args.material, finger, progress=progress_bar(4, "continuation", enabled=not args.json)
         )
     if args.json:
         print_json(
             {
                 "finger": finger,
-                "material": material_label(material),
+                "material": material_label(args.material),
                 "analytic": {"sub": list(a.sub) if a.sub else None, "main": list(a.main) if a.main else None},
                 "continuation": (list(cont.main) if cont and cont.main else None),
                 "continuation_sub": (list(cont.sub) if cont and cont.sub else None),
@@ -413,7 +410,7 @@ def _cmd_domain(args: argparse.Namespace) -> int:
         )
         return 0
     fmt = lambda r: f"[{deg(r[0]):+.2f}, {deg(r[1]):+.2f}] deg" if r else "empty"  # noqa: E731
-    label = material_label(material)
+    label = material_label(args.material)
     print(f"finger {finger}, {label}: analytic sub {fmt(a.sub)}, main {fmt(a.main)}")
     if cont is not None:
         print(f"finger {finger}, {label}: continuation sub {fmt(cont.sub)}, main {fmt(cont.main)}")
@@ -426,11 +423,10 @@ def _cmd_tasks(args: argparse.Namespace) -> int:
     from .report import task_rows, task_table
 
     folder = output_dir("--plot-dir", args.plot_dir) if args.plot_dir else None
-    materials = [material_arg(m) for m in args.material]
     start_q(args)  # --q / --com checked before the hand is loaded
     hand = _load(args)
     grasps = {o: _grasp(args, hand, PAPER_OBJECTS[o]) for o in args.object}
-    combos = [(t, o, m) for t in args.task for o in args.object for m in materials]
+    combos = [(t, o, m) for t in args.task for o in args.object for m in args.material]
     # one tick per plan, and one per figure: the bar covers the plotting stage too
     tick = progress_bar(len(combos) * (2 if folder else 1), "tasks", enabled=not args.json)
     results = []
@@ -616,6 +612,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        if isinstance(getattr(args, "material", None), str | list):  # names stay names; KEY=VALUE,... a Material
+            args.material = material_arg(args.material)
         return int(args.func(args))
     except GraspoptError as exc:
         print(f"graspopt: error: {exc}", file=sys.stderr)

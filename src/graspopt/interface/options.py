@@ -208,9 +208,15 @@ def custom_material(text: str):  # noqa: ANN201 - a Material, imported lazily
     )
 
 
-def material_arg(text: str):  # noqa: ANN201 - a name (str) or a Material
-    """``--material``: a registered name as is, or a custom material (``KEY=VALUE,...``)."""
-    return custom_material(text) if "=" in text else text
+def material_arg(value: str | list[str]):  # noqa: ANN201 - a name (str) or a Material, or a list of them
+    """``--material``: a registered name as is, or a custom material (``KEY=VALUE,...``); lists item-wise.
+
+    The command line converts ``args.material`` once, before the command runs, so every
+    subcommand takes custom materials where it takes a name.
+    """
+    if isinstance(value, list):
+        return [material_arg(v) for v in value]
+    return custom_material(value) if "=" in value else value
 
 
 def material_label(material: object) -> str:
