@@ -69,11 +69,16 @@ def _version(where: str, text: str | None) -> None:
         raise HandModelError(f"{where}: <robot version>: expected '1.0', '1.1' or '1.2', got {text!r}")
 
 
-def _link(where: str, link: ET.Element) -> None:
-    name = link.get("name")
+def _named(where: str, element: ET.Element) -> str:
+    """``"<where>: link 'name'"`` for messages about a link or joint; its name is required."""
+    name = element.get("name")
     if name is None:
-        raise HandModelError(f"{where}: a <link> has no name attribute")
-    here = f"{where}: link {name!r}"
+        raise HandModelError(f"{where}: a <{element.tag}> has no name attribute")
+    return f"{where}: {element.tag} {name!r}"
+
+
+def _link(where: str, link: ET.Element) -> None:
+    here = _named(where, link)
     inertial = link.find("inertial")
     if inertial is None:
         return
@@ -90,10 +95,7 @@ def _link(where: str, link: ET.Element) -> None:
 
 
 def _joint(where: str, joint: ET.Element) -> None:
-    name = joint.get("name")
-    if name is None:
-        raise HandModelError(f"{where}: a <joint> has no name attribute")
-    here = f"{where}: joint {name!r}"
+    here = _named(where, joint)
     kind = joint.get("type")
     if kind not in _JOINT_TYPES:
         raise HandModelError(f"{here}: expected a type among {', '.join(_JOINT_TYPES)}, got {kind!r}")
