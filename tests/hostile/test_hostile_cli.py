@@ -16,7 +16,8 @@ from graspopt.interface.cli import main
 
 LONG = "x" * 5000
 
-#: argv -> (exit status, words the error line must hold).
+#: argv -> (exit status, words the error line must hold). Numbers the user types are checked by
+#: the command line in the units typed (interface/options.py), so those errors name the flag.
 CASES = {
     ("plan", "--steps", "0"): (1, "steps: expected an integer >= 1"),
     ("plan", "--steps", "-1"): (1, "steps: expected an integer >= 1"),
@@ -25,25 +26,25 @@ CASES = {
     ("plan", "--steps", "100000000000000000000"): (1, "MAX_STEPS"),
     ("plan", "--steps", "2.5"): (2, "invalid int value"),
     ("plan", "--steps", "abc"): (2, "invalid int value"),
-    ("plan", "--object", "sphere:70000"): (1, "diameter"),
+    ("plan", "--object", "sphere:70000"): (1, "object: expected a size of at most 1000 mm"),
     ("plan", "--object", "cube:5000"): (1, "size"),
     ("plan", "--object", "sphere:abc"): (1, "object"),
-    ("plan", "--object", "sphere:-1"): (1, "diameter"),
-    ("plan", "--object", "sphere:0"): (1, "diameter"),
-    ("plan", "--object", "sphere:nan"): (1, "diameter"),
-    ("plan", "--object", "sphere:inf"): (1, "diameter"),
+    ("plan", "--object", "sphere:-1"): (1, "object: expected a finite size > 0 mm"),
+    ("plan", "--object", "sphere:0"): (1, "object: expected a finite size > 0 mm"),
+    ("plan", "--object", "sphere:nan"): (1, "object: expected a finite size > 0 mm"),
+    ("plan", "--object", "sphere:inf"): (1, "object: expected a finite size > 0 mm"),
     ("plan", "--object", "cube:1e400"): (1, "size"),
     ("plan", "--object", "ball:70"): (1, "object"),
     ("plan", "--object", ""): (1, "object"),
-    ("plan", "--translate", "20000", "0", "0"): (1, "translation"),
-    ("plan", "--translate", "0", "0", "-1001"): (1, "translation"),
-    ("plan", "--translate", "nan", "0", "0"): (1, "translation"),
-    ("plan", "--translate", "1e400", "0", "0"): (1, "translation"),
-    ("plan", "--translate", "inf", "0", "0"): (1, "translation"),
+    ("plan", "--translate", "20000", "0", "0"): (1, "--translate: expected at most 1000 mm"),
+    ("plan", "--translate", "0", "0", "-1001"): (1, "--translate: expected at most 1000 mm"),
+    ("plan", "--translate", "nan", "0", "0"): (1, "--translate: expected a finite number in mm"),
+    ("plan", "--translate", "1e400", "0", "0"): (1, "--translate: expected a finite number in mm"),
+    ("plan", "--translate", "inf", "0", "0"): (1, "--translate: expected a finite number in mm"),
     ("plan", "--translate", "1", "2"): (2, "expected 3 arguments"),
-    ("plan", "--rotate", "y", "1e20"): (1, "MAX_STEPS"),
-    ("plan", "--rotate", "z", "1e9"): (1, "MAX_STEPS"),
-    ("plan", "--rotate", "y", "nan"): (1, "rotation_vector"),
+    ("plan", "--rotate", "y", "1e20"): (1, "--rotate y: expected at most 3600 deg"),
+    ("plan", "--rotate", "z", "1e9"): (1, "--rotate z: expected at most 3600 deg"),
+    ("plan", "--rotate", "y", "nan"): (1, "--rotate y: expected a finite number in deg"),
     ("plan", "--rotate", "q", "10"): (1, "--rotate"),
     ("plan", "--rotate", "x", "90"): (1, "line through the contacts"),
     ("plan", "--hand", LONG): (1, "source"),
@@ -59,8 +60,8 @@ CASES = {
     ("plan", "--fingers", "A", "A"): (1, "fingers: expected distinct fingers"),
     ("plan", "--fingers", "A"): (1, "two fingers"),
     ("equilibrium", "--q", "1", "2"): (1, "q: expected shape"),
-    ("equilibrium", "--q", "nan", "0", "0", "0", "0", "0", "0", "0"): (1, "q: expected finite"),
-    ("equilibrium", "--q", "abc"): (2, "invalid float value"),
+    ("equilibrium", "--q", "nan", "0", "0", "0", "0", "0", "0", "0"): (1, "--q: expected a finite number in deg"),
+    ("equilibrium", "--q", "abc"): (1, "--q: expected a number in deg"),
     ("equilibrium", "--material", "x"): (1, "unknown material"),
     ("domain", "--finger", "Z"): (1, "finger 'Z' not found"),
     ("domain", "--material", "nope"): (1, "unknown material"),
@@ -97,7 +98,7 @@ def test_a_hostile_command_line_gets_its_documented_error(capsys, argv: tuple[st
 
 @pytest.mark.parametrize(
     "args",
-    [("hand", "--generate", "{tmp}/h.urdf", "--fingers", "1"), ("hand", "--generate", "{tmp}/h.urdf", "--l2", "nan")],
+    [("hand", "--generate", "{tmp}/h.urdf", "--n-fingers", "1"), ("hand", "--generate", "{tmp}/h.urdf", "--l2", "nan")],
 )
 def test_bad_generator_parameters_exit_1(capsys, tmp_path, args: tuple[str, ...]) -> None:
     code = main([a.format(tmp=tmp_path) for a in args])
