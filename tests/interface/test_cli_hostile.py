@@ -349,3 +349,8 @@ def test_a_casadi_failure_names_its_residual_in_mm_too(capsys) -> None:
     assert err.startswith("graspopt: error: step 1 of 3 failed: ") and err.count("\n") == 1
     metres, mm = re.search(r"by ([0-9.e+-]+) m = ([0-9.e+-]+) mm\)", err).groups()
     assert float(mm) == pytest.approx(1e3 * float(metres), rel=2e-3)
+
+
+def test_grasp_takes_a_custom_material_and_its_json_names_it(capsys) -> None:
+    data = json.loads(run(capsys, "grasp", "--material", "r=1,mu=0.9", "--json")[1])
+    assert data["material"] == "custom" and data["graspopt_version"] == versions()["graspopt_version"]

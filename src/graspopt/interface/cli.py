@@ -279,7 +279,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
             "fingers": list(g.fingers),
             "object": {"label": g.obj.label, "com": g.com.tolist()},
             "contacts": {f: g.contacts[f].tolist() for f in g.fingers},
-            "material": args.material,
+            "material": material_label(args.material),
             "margin": rep.margin,
             "measure": rep.measure,
             "why": rep.why,
@@ -291,7 +291,8 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         }
         print_json(out)
         return 0
-    print(f"{hand.urdf.name if hand.urdf else 'hand'}: {g.obj.label}, {args.material}: {rep.why} ({rep.seconds:.2f} s)")
+    label = material_label(args.material)
+    print(f"{hand.urdf.name if hand.urdf else 'hand'}: {g.obj.label}, {label}: {rep.why} ({rep.seconds:.2f} s)")
     print(f"com [mm]: {', '.join(f'{mm(v):.4f}' for v in g.com)}   margin: {deg(rep.margin):.2f} deg")
     print(table(["joint", "q [deg]"], [[n, f"{deg(v):.6f}"] for n, v in zip(hand.joint_names, g.q, strict=True)]))
     print(table(["finger", "contact [mm]"], [[f, ", ".join(f"{mm(v):.4f}" for v in g.contacts[f])] for f in g.fingers]))
