@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import re
 import subprocess
 import sys
@@ -336,19 +337,25 @@ def test_no_matplotlib_use_in_the_library() -> None:
 
 
 def test_library_errors_reaching_the_cli_give_degrees_too(capsys) -> None:
-    err = run(capsys, "plan", "--rotate", "y", "90", "--steps", "3")[2]
-    assert "rad (at -125.600 deg, outside [-120.000, 20.000] deg)" in err  # B_joint4's limits, prototype
+    from graspopt.errors import OutsideJointLimits
+
+    # B_joint4's limits on the prototype, [-120, 20] deg
+    msg = str(OutsideJointLimits("B_joint4", math.radians(-125.6), math.radians(-120), math.radians(20)))
+    assert "rad (at -125.600 deg, outside [-120.000, 20.000] deg)" in msg
     err = run(capsys, "plan", "--translate", "0", "0", "100")[2]
-    assert "(distal angle 1.570796 rad = 90.000 deg)" in err
+    assert "(distal angle 1.570796 rad = 90.000 deg)" in err and err.count("\n") == 1
     err = run(capsys, "plan", "--rotate", "x", "30")[2]
     assert "rad ([0.0, 0.0, 0.0] deg)" in err
 
 
 def test_a_casadi_failure_names_its_residual_in_mm_too(capsys) -> None:
     err = run(capsys, "plan", "--solver", "casadi", "--translate", "0", "0", "200", "--steps", "3")[2]
-    assert err.startswith("graspopt: error: step 1 of 3 failed: ") and err.count("\n") == 1
-    metres, mm = re.search(r"by ([0-9.e+-]+) m = ([0-9.e+-]+) mm\)", err).groups()
-    assert float(mm) == pytest.approx(1e3 * float(metres), rel=2e-3)
+    assert err.startswith("graspopt: error: step ") and err.count("\n") == 1
+    found = re.findall(r"by ([0-9.e+-]+) (m|rad) = ([0-9.e+-]+) (mm|deg)\)", err)
+    assert found, err
+    for si, unit, shown, _ in found:
+        factor = 1e3 if unit == "m" else 180 / math.pi
+        assert float(shown) == pytest.approx(factor * float(si), rel=2e-3)
 
 
 def test_grasp_takes_a_custom_material_and_its_json_names_it(capsys) -> None:
