@@ -109,8 +109,9 @@ def test_plan_unreachable_exits_1_naming_the_step_and_distance(capsys) -> None:
     assert code == 1
     lines = err.strip().splitlines()
     assert len(lines) == 1
-    assert lines[0].startswith("graspopt: error: step ")
-    assert " of 40 failed: finger '" in lines[0] and "mm outside the workspace" in lines[0]
+    assert lines[0].startswith("graspopt: error: stopped at ")
+    assert "% of the motion (step " in lines[0] and "40 nominal steps) and failed: finger '" in lines[0]
+    assert "mm outside the workspace" in lines[0]
     # --json still prints the (failed) plan for machines
     code, out, err = run(capsys, "plan", "--translate", "200", "0", "0", "--steps", "40", "--json")
     assert code == 1

@@ -350,7 +350,7 @@ def test_library_errors_reaching_the_cli_give_degrees_too(capsys) -> None:
 
 def test_a_casadi_failure_names_its_residual_in_mm_too(capsys) -> None:
     err = run(capsys, "plan", "--solver", "casadi", "--translate", "0", "0", "200", "--steps", "3")[2]
-    assert err.startswith("graspopt: error: step ") and err.count("\n") == 1
+    assert err.startswith("graspopt: error: stopped at ") and err.count("\n") == 1
     found = re.findall(r"by ([0-9.e+-]+) (m|rad) = ([0-9.e+-]+) (mm|deg)\)", err)
     assert found, err
     for si, unit, shown, _ in found:

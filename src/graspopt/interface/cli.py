@@ -351,7 +351,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         if figure is not None:
             print(f"figure: {figure}")
     if not p.ok:
-        where = "" if p.status == "equilibrium-lost" else f"step {p.failed_step} of {p.n_steps} failed: "
+        # Adaptive steps may halve: the step index can pass the nominal count, so say how far it got.
+        where = (
+            ""
+            if p.status == "equilibrium-lost"
+            else f"stopped at {100 * p.fraction_reached:.1f} % of the motion (step {p.failed_step}, "
+            f"{p.n_steps} nominal steps) and failed: "
+        )
         print(f"graspopt: error: {where}{p.reason}", file=sys.stderr)
         return 1
     return 0
