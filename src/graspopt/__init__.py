@@ -4,16 +4,17 @@ One subpackage per stage; data flows one way, each stage imports only from those
 
     model  ->  contact  ->  solvers  ->  planning  ->  interface      (sim beside interface)
 
-    model      hand (URDF, Pinocchio), generator, structure, chain -> kinematics / symbolic,
-               objects, grasp
+    model      urdf_checks, urdf_rules -> hand (Pinocchio), locking, tips, generator,
+               structure, chain -> kinematics / symbolic, objects, grasp
     contact    materials -> frames, affine -> cones (16-line test), wrench (n fingers, loads)
                -> fingertips -> equilibrium
-    solvers    closed_form (eqs. 1-10), nlp (CasADi), crossval
-    planning   start (initial grasp) -> planner -> domain, continuation -> calibration, tasks
-    interface  cli, report, plots, progress
+    solvers    closed_form (eqs. 1-10), polish, nlp (CasADi), crossval
+    planning   start (initial grasp), synthesis, ring -> planner -> domain, continuation
+               -> calibration, tasks
+    interface  cli, options, outputs, report, plots, progress
     sim        MuJoCo re-runs of the plans (the ``sim`` extra); uses planning, not interface
 
-:mod:`graspopt.errors` and :mod:`graspopt.units` serve every stage. The public API is
+:mod:`graspopt.errors`, :mod:`graspopt.units` and :mod:`graspopt.checks` serve every stage. The public API is
 re-exported here. SI units everywhere (m, rad, N); millimetres and degrees only at the
 command line and in study tables (:mod:`graspopt.units`).
 """
