@@ -6,7 +6,10 @@ sphere or a cube (placed and turned) for hands that have no paper's start. It so
 position) from seeded starts (:mod:`~graspopt.planning.synthesis.starts`: sampled poses that
 nearly pinch the object) and keeps the grasp with the largest measure
 (:class:`SynthesisWeights`): equilibrium margin, distance to the joint limits, contact-Jacobian
-conditioning. Every accepted grasp is checked by independent paths: Pinocchio FK puts each
+conditioning — and, by default, 5 mm of motion room: every contact must also be reachable at
+c ± :data:`~graspopt.planning.synthesis.synthesize.ROOM` along each world axis (falling back,
+said in ``why``, to the grasp without room where none keeps it). Every accepted grasp is
+checked by independent paths: Pinocchio FK puts each
 contact on the surface to :data:`~graspopt.planning.synthesis.synthesize.ACCEPT_TOLERANCE`,
 and :func:`graspopt.equilibrium` (the 16-line test) holds with the asked margin.
 
@@ -23,6 +26,7 @@ from .synthesize import (
     CLEARANCE,
     FACING_TOLERANCE,
     LIMIT_MARGIN,
+    ROOM,
     PairOutcome,
     SynthesisReport,
     SynthesisWeights,
@@ -33,6 +37,7 @@ __all__ = [
     "CLEARANCE",
     "FACING_TOLERANCE",
     "LIMIT_MARGIN",
+    "ROOM",
     "PairOutcome",
     "SynthesisReport",
     "SynthesisWeights",

@@ -48,6 +48,18 @@ apart.
 - K, contact-Jacobian conditioning: the mean over fingers of ``det(J Jᵀ)^{1/3} / (tr(J Jᵀ)/3)``,
   J the contact point's 3×n Jacobian in the finger's joints — the geometric over the
   arithmetic mean of J's squared singular values: 1 for an isotropic finger, 0 at a singularity.
+
+**Motion room** (``room=True``; the distance ρ_room [m] is a parameter): per grasping finger f
+and world direction ``e_k`` of :data:`ROOM_DIRECTIONS` (±x, ±y, ±z), auxiliary joint values
+``y_{f,k}`` of that finger's joints are variables too, with::
+
+    c_f(y_{f,k}) = c_f(x) + ρ_room e_k          (3 rows, scaled by the object's size)
+    lower + δ <= y_{f,k} <= upper − δ
+
+so every contact keeps reach ρ_room in each direction a study's ±5 mm motion moves it (a
+contact on its workspace's edge, the Allegro thumb's, has none outward). Only the contact is
+constrained at ``y``: the auxiliary poses are witnesses of reach, not grasps (no clearance or
+facing rows). With ``room=False`` none of this is built.
 """
 
 from __future__ import annotations
@@ -66,9 +78,12 @@ from ...model.symbolic import frame_placement_sx
 from ...solvers.nlp.expressions import _finger_sx, _joint_frame_id
 from ...solvers.nlp.some_line import some_line_sx
 
-__all__ = ["KINDS", "SynthesisNLP"]
+__all__ = ["KINDS", "ROOM_DIRECTIONS", "SynthesisNLP"]
 
 KINDS = ("sphere", "cube")
+
+#: The world directions of the motion-room targets, in order: +x, −x, +y, −y, +z, −z.
+ROOM_DIRECTIONS = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float)
 
 _IPOPT = {
     "ipopt.print_level": 0,
@@ -111,13 +126,17 @@ class SynthesisNLP:
         kind: ``"sphere"`` or ``"cube"``.
         contact: The soft contact (r [m] of the clearance boxes).
         n_fixed: Number of fixed points (other fingers, palm) that must stay outside the object.
+        room: Build the motion-room rows and auxiliary variables (module docstring).
 
     Attributes:
         row_names: A name per constraint row (for the residual reports).
     """
 
-    def __init__(self, hand: Hand, fingers: Sequence[str], kind: str, contact: SoftContact, n_fixed: int) -> None:
+    def __init__(
+        self, hand: Hand, fingers: Sequence[str], kind: str, contact: SoftContact, n_fixed: int, room: bool = False
+    ) -> None:
         self.hand = hand
+        self.has_room = bool(room)
         self.fingers = tuple(fingers)
         self.kind = kind
         self.lock = threading.Lock()  # one CasADi solver instance: one solve at a time
@@ -138,6 +157,7 @@ class SynthesisNLP:
         helper = ca.SX.sym("helper", 3)  # a unit vector away from the cube's face normal
         fixed = ca.SX.sym("fixed", 3 * n_fixed)
         weights = ca.SX.sym("weights", 4)
+        room_d = ca.SX.sym("room")  # the motion-room distance [m]
         lo, hi = hand.lower[self.q_indices], hand.upper[self.q_indices]
         pos = {i: k for k, i in enumerate(self.q_indices)}
         qs = ca.vertcat(*[x[pos[i]] if i in pos else q_rest[i] for i in range(hand.nq)])
@@ -198,6 +218,20 @@ class SynthesisNLP:
             stretch = ca.norm_2(g.c - points[0]) / self._lengths[f]
             reach.append(1.0 - stretch**2)
             offset += n
+        aux: list[ca.SX] = []
+        self.aux_indices: list[list[int]] = []  # per aux block: the q indices of its finger
+        if self.has_room:
+            for f, fo, g in zip(self.fingers, objs, geo, strict=True):
+                own = {i: k for k, i in enumerate(fo.q_indices)}
+                for k, direction in enumerate(ROOM_DIRECTIONS):
+                    y = ca.SX.sym(f"y_{f}_{k}", len(fo.q_indices))
+                    qk = ca.vertcat(*[y[own[i]] if i in own else qs[i] for i in range(hand.nq)])
+                    ck = frame_placement_sx(frame_chain(model, fo.contact_frame_id), qk).position
+                    gap = (ck - g.c - room_d * ca.DM(direction)) / size
+                    for i, axis in enumerate("xyz"):
+                        add(f"room[{f},{k},{axis}]", gap[i], 0.0, 0.0)
+                    aux.append(y)
+                    self.aux_indices.append(list(fo.q_indices))
         for i in range(n_fixed):
             add(f"clear[fixed {i}]", outside(fixed[3 * i : 3 * i + 3]), 0.0)
         pairs = [(geo[a], geo[b]) for a in range(len(geo)) for b in range(a + 1, len(geo))]
@@ -215,9 +249,10 @@ class SynthesisNLP:
         room = ca.sum1(ca.vertcat(*reach)) / len(reach)
         measure = weights[0] * margin + weights[1] * limits + weights[2] * cond + weights[3] * room
         z = ca.vertcat(x, m, e) if kind == "cube" else ca.vertcat(x, m)
+        z = ca.vertcat(z, *aux)
         #: Object variables after the joints: m (3), and for a cube its face normal e (3).
         self.n_object = 6 if kind == "cube" else 3
-        p = ca.vertcat(q_rest, thr, c2lam, s2lam, size, edge, cos_face, clear, helper, fixed, weights)
+        p = ca.vertcat(q_rest, thr, c2lam, s2lam, size, edge, cos_face, clear, helper, fixed, weights, room_d)
         g_all = ca.vertcat(*rows)
         self.row_names = tuple(names)
         self._lbg, self._ubg = np.array(lbg), np.array(ubg)
@@ -238,8 +273,9 @@ class SynthesisNLP:
         helper: np.ndarray,
         fixed: np.ndarray,
         weights: Sequence[float],
+        room: float = 0.0,
     ) -> np.ndarray:
-        """The parameter vector of a solve (SI units; ``helper`` (3,), ``fixed`` (K, 3))."""
+        """The parameter vector of a solve (SI units; ``helper`` (3,), ``fixed`` (K, 3), ``room`` [m])."""
         lam = contact.friction_angle
         return np.concatenate(
             [
@@ -256,16 +292,14 @@ class SynthesisNLP:
                 np.asarray(helper, dtype=float).reshape(-1),
                 np.asarray(fixed, dtype=float).reshape(-1),
                 np.asarray(weights, dtype=float),
+                [float(room)],
             ]
         )
 
     def solve(self, z0: np.ndarray, p: np.ndarray, limit_margin: float) -> tuple[np.ndarray, bool]:
         """One IPOPT run from ``z0`` = (x, m[, e]); returns the last iterate and IPOPT's success."""
-        delta = limit_margin * (self.upper - self.lower)
-        nx, no = len(self.q_indices), self.n_object
-        lbx = np.concatenate([self.lower + delta, [-math.inf] * no])
-        ubx = np.concatenate([self.upper - delta, [math.inf] * no])
-        z0 = np.concatenate([np.clip(z0[:nx], lbx[:nx], ubx[:nx]), z0[nx:]])
+        lbx, ubx = self._bounds(limit_margin)
+        z0 = np.clip(self.with_aux(z0), lbx, ubx)
         with self.lock:
             try:
                 out = self._solver(x0=z0, p=p, lbx=lbx, ubx=ubx, lbg=self._lbg, ubg=self._ubg)
@@ -276,6 +310,42 @@ class SynthesisNLP:
         if not np.isfinite(z).all():
             return z0, False
         return z, ok
+
+    def _bounds(self, limit_margin: float) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds of z: joints (and auxiliary joints) inside the limit margin."""
+        lo, hi = self.hand.lower, self.hand.upper
+        delta = limit_margin * (hi - lo)
+        no = self.n_object
+        lbx = [lo[self.q_indices] + delta[self.q_indices], [-math.inf] * no]
+        ubx = [hi[self.q_indices] - delta[self.q_indices], [math.inf] * no]
+        for idx in self.aux_indices:
+            lbx.append(lo[idx] + delta[idx])
+            ubx.append(hi[idx] - delta[idx])
+        return np.concatenate(lbx), np.concatenate(ubx)
+
+    def with_aux(self, z0: np.ndarray) -> np.ndarray:
+        """``z0`` = (x, m[, e]) completed by auxiliary joints that start at the grasp's own."""
+        z0 = np.asarray(z0, dtype=float)
+        nx = len(self.q_indices)
+        base = nx + self.n_object
+        if not self.has_room or len(z0) > base:
+            return z0
+        pos = {i: k for k, i in enumerate(self.q_indices)}
+        return np.concatenate([z0[:base], *[z0[[pos[i] for i in idx]] for idx in self.aux_indices]])
+
+    def room_configurations(self, z: np.ndarray, q: np.ndarray) -> dict[str, np.ndarray]:
+        """Per finger, its auxiliary configurations ``(6, nq)`` (rows as :data:`ROOM_DIRECTIONS`).
+
+        Each is ``q`` with that finger's joints replaced by ``y_{f,k}`` [rad]; empty when room is off.
+        """
+        out: dict[str, list[np.ndarray]] = {}
+        at = len(self.q_indices) + self.n_object
+        for b, idx in enumerate(self.aux_indices):
+            qk = np.array(q, dtype=float)
+            qk[idx] = z[at : at + len(idx)]
+            at += len(idx)
+            out.setdefault(self.fingers[b // len(ROOM_DIRECTIONS)], []).append(qk)
+        return {f: np.stack(v) for f, v in out.items()}
 
     def room(self, q: np.ndarray) -> float:
         """R at a configuration, numerically (Pinocchio FK): the mean of ``1 − ρ²``."""
@@ -300,7 +370,8 @@ class SynthesisNLP:
         g = np.array(g).reshape(-1)
         g = np.where(np.isfinite(g), g, -math.inf)
         viol = np.maximum(np.maximum(self._lbg - g, g - self._ubg), 0.0)
-        delta = limit_margin * (self.upper - self.lower)
-        x = z[: len(self.q_indices)]
-        bounds = np.maximum(np.maximum(self.lower + delta - x, x - self.upper + delta), 0.0)
+        lbx, ubx = self._bounds(limit_margin)
+        z = self.with_aux(z)
+        keep = np.isfinite(lbx)
+        bounds = np.maximum(np.maximum(lbx - z, z - ubx), 0.0)[keep]
         return np.concatenate([viol, bounds]), np.array(terms).reshape(-1)

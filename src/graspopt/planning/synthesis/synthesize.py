@@ -26,6 +26,7 @@ __all__ = [
     "CLEARANCE",
     "FACING_TOLERANCE",
     "LIMIT_MARGIN",
+    "ROOM",
     "PairOutcome",
     "SynthesisReport",
     "SynthesisWeights",
@@ -46,6 +47,13 @@ LIMIT_MARGIN = 0.05
 #: beyond its axis that the joint points do not model (links 8-10 mm in radius are partly
 #: covered by the pads), small against the 50-70 mm objects.
 CLEARANCE = 0.002
+
+#: Default motion room [m]: every grasping finger's contact must reach c ± ROOM along each world
+#: axis within the limit margin (:mod:`graspopt.planning.synthesis.problem`, "Motion room").
+#: Chosen: 5 mm, the study's translations (studies/any_hand.py moves the object ±5 mm; the ±5°
+#: turns move a 60 mm sphere's contacts 2.6 mm). Without it the Allegro's thumb contact sat on
+#: its workspace's edge and 6/10 motions stopped there (/work/notes/room.md has the runs).
+ROOM = 0.005
 
 #: The object's half-width must be at least this many clearance radii r: the contact patch
 #: (Hertz radius r) must be small against the object for the soft-contact model to hold, and
@@ -124,6 +132,10 @@ class SynthesisReport:
         weights: The weights used.
         seed: The seed of the starts.
         seconds: Wall time of the synthesis [s].
+        room: The motion room the grasp keeps [m] (0: none asked, or the fallback without it).
+        room_q: Per grasping finger, its auxiliary configurations ``(6, nq)`` [rad] that put
+            the contact at ``c ± room`` along ±x, ±y, ±z (rows as
+            :data:`~graspopt.planning.synthesis.problem.ROOM_DIRECTIONS`); empty without room.
         pairs: Every pair considered, best first.
         why: One line: why this pair.
     """
@@ -137,6 +149,8 @@ class SynthesisReport:
     weights: SynthesisWeights
     seed: int
     seconds: float
+    room: float = 0.0
+    room_q: dict = field(default_factory=dict)
     pairs: tuple[PairOutcome, ...] = field(default=())
     why: str = ""
 
@@ -145,12 +159,14 @@ _CACHE: weakref.WeakKeyDictionary[Hand, dict] = weakref.WeakKeyDictionary()
 _CACHE_LOCK = threading.Lock()
 
 
-def _problem(hand: Hand, fingers: tuple[str, str], kind: str, contact: SoftContact, n_fixed: int) -> SynthesisNLP:
-    key = (fingers, kind, float(contact.clearance_radius), n_fixed)
+def _problem(
+    hand: Hand, fingers: tuple[str, str], kind: str, contact: SoftContact, n_fixed: int, room: bool
+) -> SynthesisNLP:
+    key = (fingers, kind, float(contact.clearance_radius), n_fixed, room)
     with _CACHE_LOCK:
         per_hand = _CACHE.setdefault(hand, {})
         if key not in per_hand:
-            per_hand[key] = SynthesisNLP(hand, fingers, kind, contact, n_fixed)
+            per_hand[key] = SynthesisNLP(hand, fingers, kind, contact, n_fixed, room)
         return per_hand[key]
 
 
@@ -213,6 +229,7 @@ def synthesize_grasp(
     limit_margin: float = LIMIT_MARGIN,
     clearance: float = CLEARANCE,
     rest: object = None,
+    room: float = ROOM,
 ) -> Grasp:
     """A two-finger grasp of ``obj`` found by optimisation (:mod:`graspopt.planning.synthesis`).
 
@@ -233,6 +250,10 @@ def synthesize_grasp(
         clearance: Least distance of the other finger points from the surface [m].
         rest: The configuration of the joints that do not grasp [rad] (default: each joint at
             the value in its limits nearest 0, the URDF's zero pose where it can).
+        room: Motion room [m]: each grasping finger's contact must also reach ``c ± room``
+            along ±x, ±y, ±z inside the limit margin (auxiliary joint values witness it,
+            ``grasp.synthesis.room_q``); 0 turns it off (a smaller NLP). Where no grasp keeps
+            the room, the grasp without it is returned and ``grasp.synthesis.why`` says so.
 
     Returns:
         The :class:`~graspopt.Grasp`, with ``grasp.synthesis`` the :class:`SynthesisReport`.
@@ -258,6 +279,8 @@ def synthesize_grasp(
     for name, v in (("starts", starts), ("samples", samples), ("max_pairs", max_pairs)):
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
             raise InvalidInput(f"{name}: expected an integer >= 1, got {v!r}")
+    if not (isinstance(room, (int, float)) and not isinstance(room, bool) and 0.0 <= room < 0.1):
+        raise InvalidInput(f"room: expected a distance in [0, 0.1) m, got {room!r} (e.g. 0.005 for 5 mm)")
     names = _check(hand, obj, fingers, seed, float(min_margin), contact)
     q_rest = np.clip(0.0, hand.lower, hand.upper) if rest is None else hand.check_q(rest)
     kind = "sphere" if isinstance(obj, Sphere) else "cube"
@@ -279,52 +302,20 @@ def synthesize_grasp(
         rng = np.random.default_rng([int(seed), k])
         seeded.append((pair, pair_starts(hand, pair, kind, size, q_rest, limit_margin, samples, starts, rng)))
     seeded.sort(key=lambda ps: ps[1].scores[0])
-    outcomes: list[PairOutcome] = []
-    best: tuple | None = None
-    best_residual = math.inf
-    for rank, (pair, ps) in enumerate(seeded):
-        if ps.max_distance < size:
-            why_not = f"not solved: contacts never {1e3 * size:g} mm apart (at most {1e3 * ps.max_distance:.0f})"
-            outcomes.append(PairOutcome(pair, False, None, None, math.inf, 0, why_not))
-            continue
-        if rank >= max_pairs:
-            why_not = f"not solved: its best sampled pinch ranks {rank + 1}"
-            outcomes.append(PairOutcome(pair, False, None, None, math.inf, 0, why_not))
-            continue
-        fixed = _fixed_points(hand, pair, q_rest)
-        nlp = _problem(hand, pair, kind, contact, len(fixed))
-        found = None
-        residual = math.inf
-        nx = len(nlp.q_indices)
-        for z0 in ps.z0:
-            helper = _helper(z0[nx + 3 :]) if kind == "cube" else np.zeros(3)
-            geometry = (half, edge, facing_tolerance, clearance, helper, fixed)
-            p = nlp.parameters(q_rest, contact, float(min_margin), *geometry, weights.as_tuple())
-            z, _ = nlp.solve(z0, p, limit_margin)
-            viol, _terms = nlp.violations(z, p, limit_margin)
-            worst = float(viol.max(initial=0.0))
-            residual = min(residual, worst)
-            if worst > ACCEPT_TOLERANCE:
-                continue
-            q = q_rest.copy()
-            q[nlp.q_indices] = z[:nx]
-            placed = obj.moved_to(z[nx : nx + 3])
-            if kind == "cube":
-                placed = replace(placed, rotation=nlp.cube_axes(z, helper))
-            scored = _score(hand, placed, q, pair, contact, weights, float(min_margin), nlp)
-            if scored is not None and (found is None or scored[0] > found[0]):
-                found = (scored[0], q, placed, scored[1])
-        best_residual = min(best_residual, residual)
-        if found is None:
-            outcomes.append(PairOutcome(pair, False, None, None, residual, len(ps.z0), "no start reached a grasp"))
-            continue
-        measure, q, placed, terms = found
-        outcomes.append(PairOutcome(pair, True, measure, terms[0], 0.0, len(ps.z0), ""))
-        if best is None or measure > best[0]:
-            best = (measure, q, placed, pair, terms)
+    fallback = ""
+    for room_d in [float(room), 0.0] if room > 0 else [0.0]:
+        setting = (hand, obj, kind, half, edge, size, contact, q_rest, facing_tolerance, clearance)
+        outcomes, best, best_residual = _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room_d)
+        if best is not None:
+            break
+        if room_d > 0:
+            fallback = (
+                f"; no grasp keeps {1e3 * room_d:g} mm of motion room (best residual {best_residual:.2e}): "
+                "the grasp without room"
+            )
     if best is None:
         raise _not_found(pairs, seeded, obj, size, best_residual)
-    measure, q, placed, pair, terms = best
+    measure, q, placed, pair, terms, room_q = best
     ranked = sorted(outcomes, key=lambda o: -(o.measure if o.measure is not None else -math.inf))
     ranked = [
         replace(o, reason="chosen: the largest measure")
@@ -341,6 +332,7 @@ def synthesize_grasp(
         why += "; next " + ", ".join(f"{'+'.join(o.fingers)} {o.measure:.4f}" for o in others)
     elif len(pairs) > 1:
         why += "; the only pair that holds the object"
+    why += fallback if fallback else (f"; keeps {1e3 * room:g} mm of motion room" if room > 0 else "")
     report = SynthesisReport(
         fingers=pair,
         measure=measure,
@@ -351,11 +343,62 @@ def synthesize_grasp(
         weights=weights,
         seed=int(seed),
         seconds=time.perf_counter() - t0,
+        room=0.0 if fallback or not room_q else float(room),
+        room_q=room_q,
         pairs=tuple(ranked),
         why=why,
     )
     grasp = assemble_grasp(hand, placed, q, pair)
     return replace(grasp, synthesis=report)
+
+
+def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room_d):  # noqa: ANN001, ANN202
+    """Solve the pairs in ``seeded`` (best sampled first) at motion room ``room_d`` [m]."""
+    hand, obj, kind, half, edge, size, contact, q_rest, facing_tolerance, clearance = setting
+    outcomes: list[PairOutcome] = []
+    best: tuple | None = None
+    best_residual = math.inf
+    for rank, (pair, ps) in enumerate(seeded):
+        if ps.max_distance < size:
+            why_not = f"not solved: contacts never {1e3 * size:g} mm apart (at most {1e3 * ps.max_distance:.0f})"
+            outcomes.append(PairOutcome(pair, False, None, None, math.inf, 0, why_not))
+            continue
+        if rank >= max_pairs:
+            why_not = f"not solved: its best sampled pinch ranks {rank + 1}"
+            outcomes.append(PairOutcome(pair, False, None, None, math.inf, 0, why_not))
+            continue
+        fixed = _fixed_points(hand, pair, q_rest)
+        nlp = _problem(hand, pair, kind, contact, len(fixed), room_d > 0)
+        found = None
+        residual = math.inf
+        nx = len(nlp.q_indices)
+        for z0 in ps.z0:
+            helper = _helper(z0[nx + 3 :]) if kind == "cube" else np.zeros(3)
+            geometry = (half, edge, facing_tolerance, clearance, helper, fixed)
+            p = nlp.parameters(q_rest, contact, float(min_margin), *geometry, weights.as_tuple(), room_d)
+            z, _ = nlp.solve(z0, p, limit_margin)
+            viol, _terms = nlp.violations(z, p, limit_margin)
+            worst = float(viol.max(initial=0.0))
+            residual = min(residual, worst)
+            if worst > ACCEPT_TOLERANCE:
+                continue
+            q = q_rest.copy()
+            q[nlp.q_indices] = z[:nx]
+            placed = obj.moved_to(z[nx : nx + 3])
+            if kind == "cube":
+                placed = replace(placed, rotation=nlp.cube_axes(z, helper))
+            scored = _score(hand, placed, q, pair, contact, weights, float(min_margin), nlp)
+            if scored is not None and (found is None or scored[0] > found[0]):
+                found = (scored[0], q, placed, scored[1], nlp.room_configurations(z, q))
+        best_residual = min(best_residual, residual)
+        if found is None:
+            outcomes.append(PairOutcome(pair, False, None, None, residual, len(ps.z0), "no start reached a grasp"))
+            continue
+        measure, q, placed, terms, room_q = found
+        outcomes.append(PairOutcome(pair, True, measure, terms[0], 0.0, len(ps.z0), ""))
+        if best is None or measure > best[0]:
+            best = (measure, q, placed, pair, terms, room_q)
+    return outcomes, best, best_residual
 
 
 def _helper(e: np.ndarray) -> np.ndarray:
