@@ -6,7 +6,7 @@ import dataclasses
 import math
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from graspopt.contact import materials as mod
@@ -255,6 +255,7 @@ def test_stored_friction_recomputed_from_table_i():
 @given(mu=st.floats(0.05, 3.0), r=st.floats(0.0, 0.01), d=st.floats(0.02, 0.2))
 def test_fit_inverts_the_main_domain_half_width(mu, r, d):
     half_width = math.atan(mu) + math.atan(2.0 * r / d)  # main domain ±(λ + γ0), model.md
+    assume(half_width < math.pi / 2)  # the fit's domain: mu=2, r/d=1/4 gives exactly π/2 (refused)
     assert fit_friction_to_domain(half_width, r, d) == pytest.approx(mu, rel=1e-10)
 
 
