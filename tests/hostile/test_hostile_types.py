@@ -175,3 +175,12 @@ def test_a_finger_of_another_hand_is_refused() -> None:
         refused(lambda: proto().distal_angle(foreign, start().q), InvalidInput, "finger")  # noqa: B023
     # The same URDF loaded twice gives equal fingers: accepted.
     assert proto().finger(go.load_hand("prototype").finger("A")) is proto().finger("A")
+
+
+@pytest.mark.parametrize("fingers", [3, "A", b"A", None.__class__, np.array(["A"])])
+def test_contact_frames_refuses_fingers_that_are_not_a_list_of_names(fingers: object) -> None:
+    from graspopt.contact.fingertips import contact_frames
+
+    hand = proto()
+    refused(lambda: contact_frames(hand, hand.neutral(), fingers=fingers), InvalidInput, "fingers", "finger names")
+    assert set(contact_frames(hand, hand.neutral(), fingers=["A"])) == {"A"}

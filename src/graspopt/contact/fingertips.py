@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .. import checks
 from ..errors import UnsupportedFingerStructure
 from ..model.chain import FrameChain, frame_chain
 from ..model.hand import Hand
@@ -141,13 +142,14 @@ def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None
         world frame.
 
     Raises:
-        InvalidInput: bad shape or non-finite q.
+        InvalidInput: bad shape or non-finite q; ``fingers`` not a list of names.
         FrameNotFound: an unknown finger name.
         UnsupportedFingerStructure: a finger whose distal link has zero length, or whose last
             joint turns about the distal link (no pad normal).
     """
     qq = hand.check_q(q, batch=True)
-    names = [hand.finger(name).name for name in (fingers if fingers is not None else [f.name for f in hand.fingers])]
+    chosen = checks.names("fingers", fingers) if fingers is not None else [f.name for f in hand.fingers]
+    names = [hand.finger(name).name for name in chosen]
     tips = [_tip(hand, name) for name in names]
     out = {}
     if qq.ndim == 1:
