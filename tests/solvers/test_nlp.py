@@ -336,7 +336,7 @@ class _NaN:
 
 
 def test_casadi_errors_and_nan_iterates_become_failures(proto, start, contact):
-    p = StepProblem(proto, start, contact)
+    p = StepProblem(proto, start, contact, newton=False)  # the solver's failures, not Newton's fast path
     p._nlpsol = p._robust = _Raising()
     r = p.solve(dict(start.contacts), start.com, start.q)
     assert r.status == "casadi_error" and "NaN detected" in r.message and not r.success

@@ -30,6 +30,8 @@ from ...errors import InvalidInput
 from ...model.grasp import check_hand
 from ...model.hand import Hand
 from .checks import _finite
+from .newton import step_function
+from .numeric import Buffered
 from .results import _Table
 
 #: The selectable solvers.
@@ -112,6 +114,7 @@ class _Builder:
         jit: bool,
         qpsol: str,
         restart: bool,
+        newton: bool = True,
     ) -> None:
         check_hand(hand)
         if solver not in SOLVERS:
@@ -120,6 +123,7 @@ class _Builder:
             raise InvalidInput(f"qpsol: expected one of {', '.join(QP_SOLVERS)}, got {qpsol!r}")
         self.qpsol = qpsol
         self.restart = bool(restart)
+        self.newton = bool(newton)
         tol = checks.positive("tolerance", tolerance, "m or rad")
         self.hand = hand
         self.solver = solver
@@ -224,9 +228,20 @@ class _Builder:
             ) from exc
         folds = self._fold()
         folds_prev = ca.substitute(folds, x, xp)  # the same ratios at the previous configuration
-        self._report_fn = ca.Function(
-            "report", [x, self._p], [ca.vertcat(*self._report_rows), f, folds, folds_prev], self._jit_options()
+        ineq = np.flatnonzero(lbg != ubg)
+        outs = [ca.vertcat(*self._report_rows), f, folds, folds_prev, g[ineq.tolist()]]
+        self._report_fn = ca.Function("report", [x, self._p], outs, self._jit_options())
+        # The same function on numpy buffers (numeric.py): the result of every solve reads it.
+        self._report = Buffered(
+            ca.Function("report_dense", [x, self._p], [ca.densify(o) for o in outs], self._jit_options())
         )
+        self._lbg_ineq, self._ubg_ineq = lbg[ineq], ubg[ineq]
+        # Newton's method on square equalities (newton.py): IPOPT problems only (SQP keeps
+        # its multipliers between solves, which a Newton answer has not).
+        eq = np.flatnonzero(lbg == ubg)
+        self._newton = None
+        if self.newton and self.solver == "ipopt" and eq.size == x.shape[0]:
+            self._newton = step_function(x, self._p, g[eq.tolist()] - ca.DM(lbg[eq]), self._jit_options())
         self._lbg_dm, self._ubg_dm = ca.DM(lbg), ca.DM(ubg)
         self._lbx_dm, self._ubx_dm = ca.DM(self._lower), ca.DM(self._upper)
         self._table = _Table(

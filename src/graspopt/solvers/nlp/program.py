@@ -27,6 +27,7 @@ from dataclasses import replace
 import casadi as ca
 import numpy as np
 
+from . import newton
 from .builder import _Builder
 from .results import StepResult, _Extra
 
@@ -105,34 +106,67 @@ class _Program(_Builder):
                 f"(its joint limits are [{self._lower[k]:.6f}, {self._upper[k]:.6f}] rad)"
             )
             return self._result(False, "empty_bounds", msg, q_prev.copy(), 0, 0.0, p, lbx, ubx, extra, strict)
-        # numpy -> DM costs ~15 µs an array: convert p once (reused by the report), and keep
-        # the default bounds as DM.
-        pd = ca.DM(p)
+        if self._newton is not None:
+            fast = self._newton_step(x0, p, q_prev, lbx, ubx, extra)
+            if fast is not None:
+                return fast
+        # numpy -> DM costs ~15 µs an array: convert p once (the report reads the numpy p), and
+        # keep the default bounds as DM.
+        pp = (p, ca.DM(p))
         bx = (self._lbx_dm, self._ubx_dm) if lbx is self._lower and ubx is self._upper else (lbx, ubx)
         duals = warm and self._lam_g is not None and self.solver == "sqp"
-        best, out = self._attempt(x0, pd, bx, q_prev, lbx, ubx, extra, duals)
-        if self.restart and best.status not in _NO_ITERATE:
-            xp = q_prev[self._qi]
-            x_first = best.q[self._qi]
-            if (
-                not best.success
-                or best.crossed_fold
-                or best.fold_measure < RESTART_FOLD
-                or float(np.max(np.abs(x_first - xp))) > RESTART_MOVE
-            ):
-                best, out = self._restart(best, out, p, pd, bx, q_prev, lbx, ubx, extra)
+        best, out = self._attempt(x0, pp, bx, q_prev, lbx, ubx, extra, duals)
+        if self.restart and best.status not in _NO_ITERATE and self._needs_restart(best, q_prev):
+            best, out = self._restart(best, out, pp, bx, q_prev, lbx, ubx, extra)
         if best.success and out is not None:
             self._lam_x, self._lam_g = out[3], out[4]
         if strict:
             best.raise_for_status()
         return best
 
+    def _needs_restart(self, best: StepResult, q_prev: np.ndarray) -> bool:
+        """A failed answer, or one that moved far or lies near or across a fold (module docstring)."""
+        return (
+            not best.success
+            or best.crossed_fold
+            or best.fold_measure < RESTART_FOLD
+            or float(np.max(np.abs(best.q[self._qi] - q_prev[self._qi]))) > RESTART_MOVE
+        )
+
+    def _newton_step(
+        self,
+        x0: np.ndarray,
+        p: np.ndarray,
+        q_prev: np.ndarray,
+        lbx: np.ndarray,
+        ubx: np.ndarray,
+        extra: Sequence[_Extra],
+    ) -> StepResult | None:
+        """The step by Newton's method on the square equalities, or None where the solver must take it.
+
+        None unless the root is inside the bounds, meets every inequality row as the solver
+        sees it and every constraint to the tolerance, and needs no restart
+        (:mod:`graspopt.solvers.nlp.newton`).
+        """
+        t0 = time.perf_counter()
+        x, iterations = newton.solve(self._newton, x0, p)
+        elapsed = time.perf_counter() - t0
+        if x is None or not np.all((x >= lbx) & (x <= ubx)):
+            return None
+        evaluated = self._report(x, p)
+        g = evaluated[4]
+        if not np.all((g >= self._lbg_ineq) & (g <= self._ubg_ineq)):
+            return None
+        q = q_prev.copy()
+        q[self._qi] = x
+        res = self._result(True, newton.STATUS, "", q, iterations, elapsed, p, lbx, ubx, extra, False, evaluated)
+        return None if self._needs_restart(res, q_prev) else res
+
     def _restart(
         self,
         first: StepResult,
         out: list | None,
-        p: np.ndarray,
-        pd: ca.DM,
+        pp: tuple[np.ndarray, ca.DM],
         bx: tuple,
         q_prev: np.ndarray,
         lbx: np.ndarray,
@@ -147,11 +181,12 @@ class _Program(_Builder):
         previous configuration's branch; (2) the reflection of the first answer through the
         previous configuration, where the mirror branch of a fold lies.
         """
+        p = pp[0]
         xp = q_prev[self._qi]
         candidates = [(first, out)]
         tally = [first.iterations, first.solve_time, 1]
 
-        def attempt(x0: np.ndarray, pk: ca.DM) -> tuple[StepResult, list | None]:
+        def attempt(x0: np.ndarray, pk: tuple[np.ndarray, ca.DM]) -> tuple[StepResult, list | None]:
             res, o = self._attempt(x0, pk, bx, q_prev, lbx, ubx, extra, False, robust=True)
             tally[0] += res.iterations
             tally[1] += res.solve_time
@@ -160,12 +195,13 @@ class _Program(_Builder):
 
         # (0) SQP: the same start with the robust QP solver
         if self._robust is not self._nlpsol:
-            candidates.append(attempt(xp, pd))
+            candidates.append(attempt(xp, pp))
         # (1) continuation along the previous configuration's branch
         x = xp
         for k in range(1, CONTINUATION_STEPS + 1):
             s = k / CONTINUATION_STEPS
-            res, o = attempt(x, pd if k == CONTINUATION_STEPS else ca.DM(self._homotopy(p, xp, s)))
+            ph = None if k == CONTINUATION_STEPS else self._homotopy(p, xp, s)
+            res, o = attempt(x, pp if ph is None else (ph, ca.DM(ph)))
             if not res.success:
                 break
             x = res.q[self._qi]
@@ -176,7 +212,7 @@ class _Program(_Builder):
         answers = [c[0].q[self._qi] for c in candidates[:2]]
         x_ref = next((a for a in answers if not np.array_equal(a, xp)), None)
         if x_ref is not None:
-            candidates.append(attempt(np.clip(2.0 * xp - x_ref, lbx, ubx), pd))
+            candidates.append(attempt(np.clip(2.0 * xp - x_ref, lbx, ubx), pp))
         ok = [c for c in candidates if c[0].success]
         best, best_out = min(ok, key=lambda c: c[0].objective) if ok else (first, out)
         return replace(best, iterations=tally[0], solve_time=tally[1], starts=tally[2]), best_out
@@ -188,7 +224,7 @@ class _Program(_Builder):
     def _attempt(
         self,
         x0: np.ndarray,
-        pd: ca.DM,
+        pp: tuple[np.ndarray, ca.DM],
         bx: tuple,
         q_prev: np.ndarray,
         lbx: np.ndarray,
@@ -199,6 +235,7 @@ class _Program(_Builder):
     ) -> tuple[StepResult, list | None]:
         """One solver call from ``x0``, turned into a (non-strict) result."""
         q_out = q_prev.copy()
+        p, pd = pp
         solver = self._robust if robust else self._nlpsol
         args = [
             ca.DM(x0),
@@ -224,7 +261,7 @@ class _Program(_Builder):
                 q_out,
                 0,
                 elapsed,
-                pd,
+                p,
                 lbx,
                 ubx,
                 extra,
@@ -237,7 +274,7 @@ class _Program(_Builder):
         x = np.array(out[0].elements())
 
         def failed(why: str, message: str):  # noqa: ANN202 - a failure result at the previous q
-            return self._result(False, why, message, q_out, iterations, elapsed, pd, lbx, ubx, extra, False), None
+            return self._result(False, why, message, q_out, iterations, elapsed, p, lbx, ubx, extra, False), None
 
         if not np.isfinite(x).all():
             return failed(
@@ -253,9 +290,7 @@ class _Program(_Builder):
                 f"bounds by {outside:.3g} rad (diverged); q is the previous configuration",
             )
         q_out[self._qi] = x
-        return self._result(
-            converged, status, "", q_out, iterations, elapsed, pd, lbx, ubx, extra, False, x_dm=out[0]
-        ), out
+        return self._result(converged, status, "", q_out, iterations, elapsed, p, lbx, ubx, extra, False), out
 
     def _result(
         self,
@@ -265,20 +300,19 @@ class _Program(_Builder):
         q: np.ndarray,
         iterations: int,
         elapsed: float,
-        p: np.ndarray | ca.DM,
+        p: np.ndarray,
         lbx: np.ndarray,
         ubx: np.ndarray,
         extra: Sequence[_Extra],
         strict: bool,
-        x_dm: ca.DM | None = None,
+        evaluated: list[np.ndarray] | None = None,
     ) -> StepResult:
         x = q[self._qi]
-        rep, fval, fold, fold_prev = self._report_fn.call([x if x_dm is None else x_dm, p])
-        ratios, ratios_prev = np.array(fold.elements()), np.array(fold_prev.elements())
+        rep, fval, ratios, ratios_prev, _ = self._report(x, p) if evaluated is None else evaluated
         finite = np.isfinite(ratios).all() and np.isfinite(ratios_prev).all()
         fold_measure = float(min(np.min(np.abs(ratios)), 1.0)) if finite else 0.0
         crossed = bool(finite and np.any(np.sign(ratios) * np.sign(ratios_prev) < 0))
-        values = np.concatenate([rep.elements(), np.minimum(x - self._lower, self._upper - x)])
+        values = np.concatenate([rep, np.minimum(x - self._lower, self._upper - x)])
         if extra:
             idx = [e[2] for e in extra]
             eq = np.array([e[1] == "equality" for e in extra])
@@ -289,7 +323,7 @@ class _Program(_Builder):
         violations = np.where(table.equality, np.abs(values), np.maximum(0.0, -values))
         bad = ~(violations <= self.tolerance)
         violated = tuple(n for n, b in zip(table.names, bad, strict=True) if b)
-        objective = float(fval.elements()[0]) if fval.numel() else 0.0
+        objective = float(fval[0]) if fval.size else 0.0
         success = converged and not violated
         if message:
             if violated:

@@ -115,6 +115,9 @@ class StepProblem(_Program):
         redundancy: ``"fixed-beta"`` (default) or ``"min-beta-change"`` (module docstring).
         min_margin: Least equilibrium margin a step keeps with ``"some-line"`` [rad], in
             [0, λ).
+        newton: With ``"ipopt"`` and square equalities (fixed β, four joints a finger), take
+            a step by Newton's method where its root is IPOPT's optimum, to round-off
+            (:mod:`graspopt.solvers.nlp.newton`; status ``"newton_converged"``).
 
     Raises:
         InvalidInput: An unknown solver or QP solver, bad weights or tolerance, a grasp or
@@ -147,6 +150,7 @@ class StepProblem(_Program):
         equilibrium: str = "some-line",
         redundancy: str = "fixed-beta",
         min_margin: float = 0.0,
+        newton: bool = True,
     ) -> None:
         check_grasp(hand, grasp)  # a Grasp, of this hand
         if not isinstance(contact, SoftContact):
@@ -164,7 +168,7 @@ class StepProblem(_Program):
                 f"min_margin: expected a value in [0, {contact.friction_angle:.6f}) rad (the friction angle), "
                 f"got {min_margin!r}"
             )
-        super().__init__(hand, grasp.fingers, solver, weights, tolerance, jit, qpsol, restart)
+        super().__init__(hand, grasp.fingers, solver, weights, tolerance, jit, qpsol, restart, newton)
         self.grasp = grasp
         self.contact = contact
         self.equilibrium = equilibrium
