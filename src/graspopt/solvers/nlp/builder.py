@@ -135,6 +135,7 @@ class _Builder:
         self._finger_objs = [hand.finger(f) for f in self.fingers]
         self.q_indices: tuple[int, ...] = tuple(i for f in self._finger_objs for i in f.q_indices)
         self._qi = list(self.q_indices)
+        self._qa = np.array(self.q_indices, dtype=np.intp)  # the same, for numpy's fast indexing
         self.joint_names: tuple[str, ...] = tuple(hand.joint_names[i] for i in self.q_indices)
         self._w = self._weights(weights)
         self._x = ca.SX.sym("x", len(self.q_indices))
@@ -235,7 +236,7 @@ class _Builder:
         self._report = Buffered(
             ca.Function("report_dense", [x, self._p], [ca.densify(o) for o in outs], self._jit_options())
         )
-        self._lbg_ineq, self._ubg_ineq = lbg[ineq], ubg[ineq]
+        self._g_ineq_bounds = (lbg[ineq].tolist(), ubg[ineq].tolist())
         # Newton's method on square equalities (newton.py): IPOPT problems only (SQP keeps
         # its multipliers between solves, which a Newton answer has not).
         eq = np.flatnonzero(lbg == ubg)

@@ -57,7 +57,10 @@ _STEP_LIMIT = 1.0
 
 
 def step_function(x: ca.SX, p: ca.SX, equalities: ca.SX, options: dict) -> Buffered:
-    """The Newton step of ``equalities(x, p) = 0``: ``(x − J⁻¹ g, |J⁻¹ g|_∞)`` at (x, p).
+    """The Newton step of ``equalities(x, p) = 0`` at (x, p): ``(x − J⁻¹ g, |J⁻¹ g|_∞, Σ J⁻¹ g)``.
+
+    The sum is NaN or infinite when any component of the step is (``norm_inf`` may skip a
+    NaN: it is a running ``fmax``).
 
     Args:
         x: The unknowns (n × 1).
@@ -71,7 +74,7 @@ def step_function(x: ca.SX, p: ca.SX, equalities: ca.SX, options: dict) -> Buffe
     pm = ca.MX.sym("p", p.shape[0])
     g, j = inner(xm, pm)
     dx = ca.solve(j, g, "qr")
-    return Buffered(ca.Function("newton_step", [xm, pm], [xm - dx, ca.norm_inf(dx)]))
+    return Buffered(ca.Function("newton_step", [xm, pm], [xm - dx, ca.norm_inf(dx), ca.sum1(dx)]))
 
 
 def solve(step: Buffered, x0: np.ndarray, p: np.ndarray) -> tuple[np.ndarray | None, int]:
@@ -82,13 +85,13 @@ def solve(step: Buffered, x0: np.ndarray, p: np.ndarray) -> tuple[np.ndarray | N
         x0: The start (n,) [rad].
         p: The parameters of the step.
     """
-    evaluate, (x, pa), (x_next, size) = step.slots()
+    evaluate, (x, pa), (x_next, size, total) = step.slots()
     x[:] = x0
     pa[:] = p
     for k in range(1, MAX_ITERATIONS + 1):
         evaluate()
         s = float(size[0])
-        if not (math.isfinite(s) and s <= _STEP_LIMIT) or not np.isfinite(x_next).all():
+        if not (s <= _STEP_LIMIT and math.isfinite(float(total[0]))):
             return None, k
         x[:] = x_next
         if s <= STEP_TOLERANCE:

@@ -75,6 +75,16 @@ def _in_mm_or_deg(value: float, unit: str) -> str:
     return ""
 
 
+def _inside(values: list[float], lower: list[float], upper: list[float]) -> bool:
+    """Every value within its bounds (False for NaN), in floats: faster than numpy for a few numbers."""
+    return all(lo <= v <= hi for v, lo, hi in zip(values, lower, upper, strict=True))
+
+
+def _largest_move(a: list[float], b: list[float]) -> float:
+    """Max |a − b| in floats, as numpy's for finite values (q is: a non-finite iterate is reported at q_prev)."""
+    return max(abs(u - v) for u, v in zip(a, b, strict=True))
+
+
 class _Program(_Builder):
     """An NLP built once (:class:`~graspopt.solvers.nlp.builder._Builder`) and solved per call.
 
@@ -130,7 +140,7 @@ class _Program(_Builder):
             not best.success
             or best.crossed_fold
             or best.fold_measure < RESTART_FOLD
-            or float(np.max(np.abs(best.q[self._qi] - q_prev[self._qi]))) > RESTART_MOVE
+            or _largest_move(best.q[self._qa].tolist(), q_prev[self._qa].tolist()) > RESTART_MOVE
         )
 
     def _newton_step(
@@ -151,14 +161,15 @@ class _Program(_Builder):
         t0 = time.perf_counter()
         x, iterations = newton.solve(self._newton, x0, p)
         elapsed = time.perf_counter() - t0
-        if x is None or not np.all((x >= lbx) & (x <= ubx)):
+        if x is None or not all(
+            lo <= v <= hi for v, lo, hi in zip(x.tolist(), lbx.tolist(), ubx.tolist(), strict=True)
+        ):
             return None
         evaluated = self._report(x, p)
-        g = evaluated[4]
-        if not np.all((g >= self._lbg_ineq) & (g <= self._ubg_ineq)):
+        if not all(lo <= v <= hi for v, lo, hi in zip(evaluated[4].tolist(), *self._g_ineq_bounds, strict=True)):
             return None
         q = q_prev.copy()
-        q[self._qi] = x
+        q[self._qa] = x
         res = self._result(True, newton.STATUS, "", q, iterations, elapsed, p, lbx, ubx, extra, False, evaluated)
         return None if self._needs_restart(res, q_prev) else res
 
@@ -307,11 +318,13 @@ class _Program(_Builder):
         strict: bool,
         evaluated: list[np.ndarray] | None = None,
     ) -> StepResult:
-        x = q[self._qi]
+        x = q[self._qa]
         rep, fval, ratios, ratios_prev, _ = self._report(x, p) if evaluated is None else evaluated
-        finite = np.isfinite(ratios).all() and np.isfinite(ratios_prev).all()
-        fold_measure = float(min(np.min(np.abs(ratios)), 1.0)) if finite else 0.0
-        crossed = bool(finite and np.any(np.sign(ratios) * np.sign(ratios_prev) < 0))
+        # The fold ratios (one a finger) in floats: a few numpy calls on 1–4 numbers cost more.
+        rl, rp = ratios.tolist(), ratios_prev.tolist()
+        finite = all(map(math.isfinite, rl)) and all(map(math.isfinite, rp))
+        fold_measure = min(min(abs(v) for v in rl), 1.0) if finite else 0.0
+        crossed = finite and any((a > 0.0 and b < 0.0) or (a < 0.0 and b > 0.0) for a, b in zip(rl, rp, strict=True))
         values = np.concatenate([rep, np.minimum(x - self._lower, self._upper - x)])
         if extra:
             idx = [e[2] for e in extra]
@@ -322,7 +335,7 @@ class _Program(_Builder):
         values = np.where(np.isfinite(values), values, -math.inf)
         violations = np.where(table.equality, np.abs(values), np.maximum(0.0, -values))
         bad = ~(violations <= self.tolerance)
-        violated = tuple(n for n, b in zip(table.names, bad, strict=True) if b)
+        violated = tuple(n for n, b in zip(table.names, bad.tolist(), strict=True) if b) if bad.any() else ()
         objective = float(fval[0]) if fval.size else 0.0
         success = converged and not violated
         if message:
