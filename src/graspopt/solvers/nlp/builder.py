@@ -2,10 +2,11 @@
 
 **Solvers.** ``"ipopt"`` (default) and ``"sqp"`` (CasADi's ``sqpmethod``; QP solver daqp by
 default, qpOASES or qrqp selectable — all three ship in the casadi wheel). Built once per
-problem; targets, COM, previous configuration, β values, λ and the bounds are inputs of each
-call, never a rebuild. Each solve starts from the previous configuration (primal warm start)
-and, for SQP, from the last successful solve's multipliers (dual warm start; IPOPT's interior-
-point multipliers are not reused: IPOPT converges in 3 iterations from the primal start alone).
+problem, on first use (with ``jit=True`` at construction); targets, COM, previous
+configuration, β values, λ and the bounds are inputs of each call, never a rebuild. Each solve
+starts from the previous configuration (primal warm start) and, for SQP, from the last
+successful solve's multipliers (dual warm start; IPOPT's interior-point multipliers are not
+reused: IPOPT converges in 3 iterations from the primal start alone).
 The Hessian of the Lagrangian leaves out the inequalities' curvature (exact where they are
 inactive; see ``_Builder._hessian``).
 
@@ -13,12 +14,13 @@ Solver output is silenced by the solvers' own print options (IPOPT ``print_level
 ``sb``, ``print_time`` off; sqpmethod's header, iterations and status off; the QP solvers'
 printing off), never by touching the process's file descriptors, which other threads share.
 One exception no option reaches: qpOASES prints its licence banner to stdout from its C++
-constructor, whatever ``printLevel`` says, each time a problem with ``qpsol="qpoases"`` is
-built. Choose daqp (the default) or qrqp where stdout must stay clean (``--json``).
+constructor, whatever ``printLevel`` says, each time a problem with ``qpsol="qpoases"``
+builds its solver (at its first solve). Choose daqp (the default) or qrqp where stdout must stay clean (``--json``).
 """
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Mapping, Sequence
 from types import MappingProxyType
 
@@ -206,27 +208,17 @@ class _Builder:
             f = f + extra_objective
         g = ca.vertcat(*self._g_rows) if self._g_rows else ca.SX(0, 1)
         lbg, ubg = np.array(self._lbg), np.array(self._ubg)
-        if self.solver == "ipopt":
-            opts = dict(_IPOPT_OPTIONS)
-        else:
-            opts = dict(_SQP_OPTIONS, qpsol=self.qpsol, qpsol_options=dict(QP_SOLVERS[self.qpsol]))
-        opts.update(self._jit_options())
-        opts["hess_lag"] = self._hessian(f, g, np.flatnonzero(lbg == ubg))
-        plugin = "ipopt" if self.solver == "ipopt" else "sqpmethod"
-        nlp = {"x": x, "p": self._p, "f": f, "g": g}
-        try:
-            self._nlpsol = ca.nlpsol("graspopt_step", plugin, nlp, opts)
-            self._robust = self._nlpsol
-            if self.solver == "ipopt" or self.qpsol != ROBUST_QPSOL:
-                ropts = dict(_SQP_OPTIONS, qpsol=ROBUST_QPSOL, qpsol_options=dict(QP_SOLVERS[ROBUST_QPSOL]))
-                ropts.update(self._jit_options())
-                ropts["hess_lag"] = self._hessian(f, g, np.flatnonzero(lbg == ubg), solver="sqp")
-                self._robust = ca.nlpsol("graspopt_step_robust", "sqpmethod", nlp, ropts)
-        except RuntimeError as exc:  # pragma: no cover - e.g. a JIT compiler that is missing
-            raise InvalidInput(
-                f"CasADi could not build the {self.solver} problem: {str(exc).strip().splitlines()[-1]}"
-                + (" (try jit=False)" if self.jit else "")
-            ) from exc
+        self._nlp = {"x": x, "p": self._p, "f": f, "g": g}
+        self._eq_rows = np.flatnonzero(lbg == ubg)
+        # The solvers are built on first use (~22 ms of a 47 ms problem on the prototype,
+        # mostly for steps that Newton's method takes): _solver(); with JIT now, so that a
+        # compiler error is raised here.
+        self._nlpsol: ca.Function | None = None
+        self._robust: ca.Function | None = None
+        self._solver_lock = threading.Lock()
+        if self.jit:
+            self._solver(False)
+            self._solver(True)
         folds = self._fold()
         folds_prev = ca.substitute(folds, x, xp)  # the same ratios at the previous configuration
         ineq = np.flatnonzero(lbg != ubg)
@@ -253,6 +245,44 @@ class _Builder:
         self.n_constraints = int(g.shape[0])
         #: Names of the constraints reported in every result, in order (θ1 rows come last).
         self.constraint_names: tuple[str, ...] = self._table.names
+
+    def _solver(self, robust: bool) -> ca.Function:
+        """The chosen solver, or (``robust``) the SQP/qrqp instance of the restarts; built on first use."""
+        if self.solver == "sqp" and self.qpsol == ROBUST_QPSOL:
+            robust = False  # the chosen solver is the robust one
+        solver = self._robust if robust else self._nlpsol
+        if solver is not None:
+            return solver
+        with self._solver_lock:
+            solver = self._robust if robust else self._nlpsol
+            if solver is None:
+                solver = self._build_solver(robust)
+                if robust:
+                    self._robust = solver
+                else:
+                    self._nlpsol = solver
+        return solver
+
+    def _build_solver(self, robust: bool) -> ca.Function:
+        f, g = self._nlp["f"], self._nlp["g"]
+        if robust:
+            opts = dict(_SQP_OPTIONS, qpsol=ROBUST_QPSOL, qpsol_options=dict(QP_SOLVERS[ROBUST_QPSOL]))
+            kind, plugin, name = "sqp", "sqpmethod", "graspopt_step_robust"
+        elif self.solver == "ipopt":
+            opts = dict(_IPOPT_OPTIONS)
+            kind, plugin, name = "ipopt", "ipopt", "graspopt_step"
+        else:
+            opts = dict(_SQP_OPTIONS, qpsol=self.qpsol, qpsol_options=dict(QP_SOLVERS[self.qpsol]))
+            kind, plugin, name = "sqp", "sqpmethod", "graspopt_step"
+        opts.update(self._jit_options())
+        opts["hess_lag"] = self._hessian(f, g, self._eq_rows, solver=kind)
+        try:
+            return ca.nlpsol(name, plugin, self._nlp, opts)
+        except RuntimeError as exc:  # pragma: no cover - e.g. a JIT compiler that is missing
+            raise InvalidInput(
+                f"CasADi could not build the {self.solver} problem: {str(exc).strip().splitlines()[-1]}"
+                + (" (try jit=False)" if self.jit else "")
+            ) from exc
 
     def _fold(self) -> ca.SX:
         """Per finger, the signed fold ratio of its equality Jacobian (an SX column).

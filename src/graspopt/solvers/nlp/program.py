@@ -205,7 +205,7 @@ class _Program(_Builder):
             return res, o
 
         # (0) SQP: the same start with the robust QP solver
-        if self._robust is not self._nlpsol:
+        if self._solver(True) is not self._solver(False):
             candidates.append(attempt(xp, pp))
         # (1) continuation along the previous configuration's branch
         x = xp
@@ -247,7 +247,7 @@ class _Program(_Builder):
         """One solver call from ``x0``, turned into a (non-strict) result."""
         q_out = q_prev.copy()
         p, pd = pp
-        solver = self._robust if robust else self._nlpsol
+        solver = self._solver(robust)
         args = [
             ca.DM(x0),
             pd,
