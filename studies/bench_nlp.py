@@ -13,6 +13,9 @@ kept (the machine is shared):
   multipliers;
 - ``sqp cold`` / ``ipopt cold``: the same steps from x0 = the trajectory's start (the
   initial grasp) with no multipliers — what a solve without the previous answer costs;
+- ``ipopt`` is IPOPT alone (``newton=False``, the step before Newton's method); ``newton
+  warm`` / ``newton cold``: the default IPOPT problem, whose square steps Newton's method takes
+  (:mod:`graspopt.solvers.nlp.newton`; IPOPT where it declines);
 - ``closed form``: :func:`graspopt.model.grasp.distal_angle_keeping_beta` + :func:`closed_form`
   per finger, nearest the previous configuration;
 - ``iterative IK``: damped least squares on Pinocchio's frame Jacobians, per finger, on the
@@ -21,7 +24,9 @@ kept (the machine is shared):
 Times per finger-step: an NLP solve of the two fingers counts as two finger-steps (its time
 halved); the closed form and the IK run per finger. "solver" times are the solver call
 (``StepResult.solve_time``); "call" times include graspopt's input checks and report.
-Goal: SQP warm median <= 0.3 ms per finger-step. On a shared machine the figures move by
+Each method's answers are also compared with the closed form's (the exact optimum of these
+paper-structured fingers): ``max |dq| vs closed form``. Goal: SQP warm median <= 0.3 ms per
+finger-step. On a shared machine the figures move by
 ±50 % with its load; the ratios to the closed form, timed in the same run, move less.
 
     python studies/bench_nlp.py [--n 12] [--repeat 3] [--seed 0] [--json]
@@ -148,7 +153,11 @@ def main(argv: list[str] | None = None) -> int:
     grasp = initial_grasp(hand, Sphere(diameter=0.070))
     fingers = grasp.fingers
     nf = len(fingers)
-    problems = {s: StepProblem(hand, grasp, contact, solver=s) for s in ("sqp", "ipopt")}
+    problems = {
+        "sqp": StepProblem(hand, grasp, contact, solver="sqp"),
+        "ipopt": StepProblem(hand, grasp, contact, solver="ipopt", newton=False),
+        "newton": StepProblem(hand, grasp, contact, solver="ipopt"),
+    }
     iks = {f: DlsIk(hand, f) for f in fingers}
 
     trajs = [steps_of(grasp, d) for d in trajectories(args.n, args.seed)]
@@ -164,12 +173,22 @@ def main(argv: list[str] | None = None) -> int:
             q = r.q
         refs.append((seq, q))
     n_steps = sum(len(s) for s in trajs)
+    # The closed form's answer of each step (both fingers), nearest its previous configuration.
+    exact = []
+    for steps, (seq, _) in zip(trajs, refs, strict=True):
+        for (targets, com), q_prev in zip(steps, seq, strict=True):
+            q = q_prev.copy()
+            for f in fingers:
+                omega = distal_angle_keeping_beta(hand, f, targets[f], com, grasp.betas[f])
+                q = closed_form(hand, f, targets[f], omega, q_near=q_prev).solution.apply(hand, q)
+            exact.append(q)
 
     solver_t: dict[str, list[float]] = {}
     call_t: dict[str, list[float]] = {}
     max_diff: dict[str, float] = {}
+    exact_diff: dict[str, float] = {}
     fails: dict[str, int] = {}
-    for name in ("sqp", "ipopt"):
+    for name in ("sqp", "ipopt", "newton"):
         p = problems[name]
         for mode in ("warm", "cold"):
             key = f"{name}_{mode}"
@@ -191,13 +210,16 @@ def main(argv: list[str] | None = None) -> int:
                         best_call[k] = min(best_call[k], t1 - t0)
                         bad += not r.success
                         k += 1
-            # agreement with the reference answers (last repetition)
-            k = 0
+            # agreement with the reference answers and the closed form (last repetition)
+            k, dex = 0, 0.0
             for steps, (seq, q_end) in zip(trajs, refs, strict=True):
                 answers = seq[1:] + [q_end]
                 for (targets, com), q_prev, q_ref in zip(steps, seq, answers, strict=True):
                     r = p.solve(targets, com, q_prev, x0=None if mode == "warm" else grasp.q)
                     diff = max(diff, float(np.max(np.abs(r.q - q_ref))))
+                    dex = max(dex, float(np.max(np.abs(r.q - exact[k]))))
+                    k += 1
+            exact_diff[key] = dex
             solver_t[key] = [t / nf for t in best_solver]
             call_t[key] = [t / nf for t in best_call]
             max_diff[key] = diff
@@ -238,7 +260,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     print("| method | median [ms] | p95 [ms] | call median [ms] | / closed form | max |dq| vs ref [rad] | failures |")
     print("|---|---|---|---|---|---|---|")
-    for key in ("sqp_warm", "sqp_cold", "ipopt_warm", "ipopt_cold"):
+    for key in ("sqp_warm", "sqp_cold", "ipopt_warm", "ipopt_cold", "newton_warm", "newton_cold"):
         print(
             f"| {key.replace('_', ' ')} | {ms[key]['median']:.4f} | {ms[key]['p95']:.4f} | "
             f"{ms_call[key]['median']:.4f} | {ms[key]['median'] / cf['median']:.1f}x | {max_diff[key]:.1e} | "
@@ -248,6 +270,11 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"| iterative IK (DLS) | {ik['median']:.4f} | {ik['p95']:.4f} | - | {ik['median'] / cf['median']:.1f}x | "
         f"{ik_diff:.1e} | - |"
+    )
+    print(
+        "max |dq| vs closed form [rad]: "
+        + ", ".join(f"{k.replace('_', ' ')} {v:.1e}" for k, v in exact_diff.items())
+        + f"; newton warm / ipopt warm (solver time) = {ms['newton_warm']['median'] / ms['ipopt_warm']['median']:.3f}"
     )
     goal = ms["sqp_warm"]["median"] <= GOAL_SQP_WARM_MS
     print(
@@ -264,8 +291,13 @@ def main(argv: list[str] | None = None) -> int:
             "ipopt_warm_p95_ms": ms["ipopt_warm"]["p95"],
             "ipopt_cold_median_ms": ms["ipopt_cold"]["median"],
             "ipopt_cold_p95_ms": ms["ipopt_cold"]["p95"],
+            "newton_warm_median_ms": ms["newton_warm"]["median"],
+            "newton_warm_p95_ms": ms["newton_warm"]["p95"],
+            "newton_cold_median_ms": ms["newton_cold"]["median"],
             "sqp_warm_call_median_ms": ms_call["sqp_warm"]["median"],
             "ipopt_warm_call_median_ms": ms_call["ipopt_warm"]["median"],
+            "newton_warm_call_median_ms": ms_call["newton_warm"]["median"],
+            "max_joint_diff_to_closed_form_rad": exact_diff,
             "closed_form_us": 1e3 * cf["median"],
             "closed_form_p95_us": 1e3 * cf["p95"],
             "iterative_ik_ms": ik["median"],

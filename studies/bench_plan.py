@@ -10,7 +10,11 @@
   pairs: ``plan_step_closed_form_us`` (solve + FK + β + equilibrium + record) and
   ``plan_step_casadi_us``;
 - baseline in the same process: one Pinocchio forward-kinematics pass per planned step and
-  finger (what merely *checking* the plans costs), so the ratio holds on a noisy machine.
+  finger (what merely *checking* the plans costs), so the ratio holds on a noisy machine;
+- the CasADi figures again with IPOPT alone (``StepProblem(newton=False)``, the step before
+  Newton's method took the square steps: :mod:`graspopt.solvers.nlp.newton`), in the same
+  run: ``tasks_casadi_ipopt_s``, ``plan_step_casadi_ipopt_us``. CPU times (of the thread) are
+  printed beside the wall times (``*_cpu_s``, ``*_cpu_us``): the machine is shared.
 
 Goals (issue 5 §5): all tasks <= 1 s with the closed form, <= 5 s with CasADi; one boundary
 <= 20 ms. Issue 12: a closed-form step <= 50 µs, a CasADi step <= 0.3 ms, the tasks with CasADi
@@ -22,10 +26,13 @@ Goals (issue 5 §5): all tasks <= 1 s with the closed form, <= 5 s with CasADi; 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import functools
 import json
 import statistics
 import sys
 import time
+from collections.abc import Iterator
 
 import pinocchio as pin
 
@@ -38,30 +45,61 @@ from graspopt.planning.start import initial_grasp
 from graspopt.planning.tasks import PAPER_OBJECTS, TASKS, run_task
 
 
-def _plan_all(hand, grasps, solver: str) -> tuple[float, int, bool]:  # noqa: ANN001
+def _plan_all(hand, grasps, solver: str) -> tuple[float, int, bool, float]:  # noqa: ANN001
+    """(wall time [s], steps, all ok, CPU time of the thread [s]) of the 24 tasks."""
     names = [m.name for m in materials()][:3]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     results = [
         run_task(hand, t, o, m, solver=solver, grasp=grasps[o]) for t in TASKS for o in PAPER_OBJECTS for m in names
     ]
-    elapsed = time.perf_counter() - t0
-    return elapsed, sum(len(r.plan.steps) for r in results), all(r.plan.ok for r in results)
+    elapsed, cpu = time.perf_counter() - t0, time.thread_time() - c0
+    return elapsed, sum(len(r.plan.steps) for r in results), all(r.plan.ok for r in results), cpu
 
 
-def plan_step_us(hand, grasp, solver: str, k: int, repeat: int) -> float:  # noqa: ANN001
-    """µs per step: (plan of 2k steps − plan of k steps) / k, median of interleaved pairs."""
+#: The problem cache's idle problems built with ``newton=False``, kept between uses of ipopt_alone.
+_IPOPT_IDLE: dict = {}
+
+
+@contextlib.contextmanager
+def ipopt_alone() -> Iterator[None]:
+    """The planner's CasADi steps by IPOPT alone (``newton=False``), for the old figures.
+
+    Swaps the class the problem cache builds, and its idle problems for those built before
+    with ``newton=False`` (so that each kind is reused as in a process that plans many tasks,
+    and none is lent to the other): a study's device, not an API.
+    """
+    from graspopt.solvers.nlp import cache
+
+    built = cache.StepProblem
+    mine = dict(cache._IDLE)  # noqa: SLF001
+    cache._IDLE.clear()  # noqa: SLF001
+    cache._IDLE.update(_IPOPT_IDLE)  # noqa: SLF001
+    cache.StepProblem = functools.partial(built, newton=False)
+    try:
+        yield
+    finally:
+        cache.StepProblem = built
+        _IPOPT_IDLE.clear()
+        _IPOPT_IDLE.update(cache._IDLE)  # noqa: SLF001
+        cache._IDLE.clear()  # noqa: SLF001
+        cache._IDLE.update(mine)  # noqa: SLF001
+
+
+def plan_step_us(hand, grasp, solver: str, k: int, repeat: int) -> tuple[float, float]:  # noqa: ANN001
+    """µs per step (wall, CPU of the thread): (plan of 2k steps − plan of k steps) / k, medians of pairs."""
     motion = Displacement(translation=(0.0, 0.0, 0.010), rotation_vector=(0.0, 0.26, 0.0))  # task d
     plan(hand, grasp, motion, "ecoflex-00-30", solver=solver, steps=k)  # warm: imports, the NLP built
-    per_step = []
+    wall, cpu = [], []
     for _ in range(repeat):
         times = []
         for n in (2 * k, k):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.thread_time()
             p = plan(hand, grasp, motion, "ecoflex-00-30", solver=solver, steps=n)
-            times.append(time.perf_counter() - t0)
+            times.append((time.perf_counter() - t0, time.thread_time() - c0))
             assert p.ok, p.reason
-        per_step.append((times[0] - times[1]) / k)
-    return 1e6 * statistics.median(per_step)
+        wall.append((times[0][0] - times[1][0]) / k)
+        cpu.append((times[0][1] - times[1][1]) / k)
+    return 1e6 * statistics.median(wall), 1e6 * statistics.median(cpu)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -74,10 +112,16 @@ def main(argv: list[str] | None = None) -> int:
     hand = load_hand("prototype")
     grasps = {o: initial_grasp(hand, obj) for o, obj in PAPER_OBJECTS.items()}
     cf = [_plan_all(hand, grasps, "closed-form") for _ in range(args.repeat)]
-    nl = [_plan_all(hand, grasps, "casadi") for _ in range(max(1, args.repeat - 1))]
+    nl, old = [], []
+    for _ in range(max(1, args.repeat - 1)):  # interleaved: new, then IPOPT alone
+        nl.append(_plan_all(hand, grasps, "casadi"))
+        with ipopt_alone():
+            old.append(_plan_all(hand, grasps, "casadi"))
     steps = cf[0][1]
-    step_cf_us = plan_step_us(hand, grasps["sphere"], "closed-form", 100, 2 * args.repeat + 1)
-    step_nl_us = plan_step_us(hand, grasps["sphere"], "casadi", 20, args.repeat + 1)
+    step_cf_us, step_cf_cpu = plan_step_us(hand, grasps["sphere"], "closed-form", 100, 2 * args.repeat + 1)
+    step_nl_us, step_nl_cpu = plan_step_us(hand, grasps["sphere"], "casadi", 100, 2 * args.repeat + 1)
+    with ipopt_alone():
+        step_old_us, step_old_cpu = plan_step_us(hand, grasps["sphere"], "casadi", 20, args.repeat + 1)
 
     # Baseline: one Pinocchio FK pass per planned step (both fingers), same process.
     data = hand.model.createData()
@@ -101,13 +145,20 @@ def main(argv: list[str] | None = None) -> int:
         boundary_angle[solver] = b.angle
 
     summary = {
-        "tasks_closed_form_s": min(t for t, _, _ in cf),
-        "tasks_casadi_s": min(t for t, _, _ in nl),
-        "tasks_all_ok_closed_form": all(ok for _, _, ok in cf),
-        "tasks_all_ok_casadi": all(ok for _, _, ok in nl),
+        "tasks_closed_form_s": min(r[0] for r in cf),
+        "tasks_casadi_s": min(r[0] for r in nl),
+        "tasks_casadi_cpu_s": min(r[3] for r in nl),
+        "tasks_casadi_ipopt_s": min(r[0] for r in old),
+        "tasks_casadi_ipopt_cpu_s": min(r[3] for r in old),
+        "tasks_all_ok_closed_form": all(r[2] for r in cf),
+        "tasks_all_ok_casadi": all(r[2] for r in nl) and all(r[2] for r in old),
         "planned_steps": steps,
         "plan_step_closed_form_us": step_cf_us,
         "plan_step_casadi_us": step_nl_us,
+        "plan_step_casadi_ipopt_us": step_old_us,
+        "plan_step_closed_form_cpu_us": step_cf_cpu,
+        "plan_step_casadi_cpu_us": step_nl_cpu,
+        "plan_step_casadi_ipopt_cpu_us": step_old_cpu,
         "baseline_fk_per_step_s": fk_s,
         "continuation_boundary_ms": boundary_ms["auto"],
         "continuation_boundary_ms_auto": boundary_ms["auto"],
@@ -117,11 +168,14 @@ def main(argv: list[str] | None = None) -> int:
     }
     print(
         f"24 paper tasks ({steps} steps): closed form {summary['tasks_closed_form_s']:.3f} s (goal <= 1 s), "
-        f"CasADi {summary['tasks_casadi_s']:.3f} s (goal <= 5 s)"
+        f"CasADi {summary['tasks_casadi_s']:.3f} s wall, {summary['tasks_casadi_cpu_s']:.3f} s CPU "
+        f"(goal <= 0.6 s; IPOPT alone {summary['tasks_casadi_ipopt_s']:.3f} s wall, "
+        f"{summary['tasks_casadi_ipopt_cpu_s']:.3f} s CPU)"
     )
     print(
-        f"one plan step, two fingers: closed form {step_cf_us:.1f} us (goal <= 50 us), "
-        f"CasADi warm {step_nl_us:.1f} us (goal <= 300 us)"
+        f"one plan step, two fingers (wall / CPU): closed form {step_cf_us:.1f} / {step_cf_cpu:.1f} us (goal <= 50 "
+        f"us), CasADi warm {step_nl_us:.1f} / {step_nl_cpu:.1f} us (goal <= 300 us; IPOPT alone {step_old_us:.1f} / "
+        f"{step_old_cpu:.1f} us)"
     )
     print(
         f"baseline: one Pinocchio FK pass per step = {fk_s * 1e3:.2f} ms "

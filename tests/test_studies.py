@@ -55,9 +55,9 @@ def test_bench_plan_prints_its_figures(capsys) -> None:
     code, out = run_study("bench_plan.py", ["--repeat", "1", "--boundaries", "1", "--json"], capsys)
     summary = json.loads(out.strip().splitlines()[-1])
     assert code == 0 and summary["tasks_all_ok_closed_form"] and summary["tasks_all_ok_casadi"]
-    for key in ("tasks_closed_form_s", "tasks_casadi_s", "continuation_boundary_ms"):
+    for key in ("tasks_closed_form_s", "tasks_casadi_s", "tasks_casadi_ipopt_s", "continuation_boundary_ms"):
         assert summary[key] > 0
-    for key in ("plan_step_closed_form_us", "plan_step_casadi_us"):  # a difference of two timings
+    for key in ("plan_step_closed_form_us", "plan_step_casadi_us", "plan_step_casadi_ipopt_us"):  # differences
         assert math.isfinite(summary[key]), key
 
 
