@@ -24,6 +24,9 @@ The parts, each next to its code (data flows down the list):
 - :mod:`~graspopt.solvers.nlp.checks`: the input checks of a solve.
 - :mod:`~graspopt.solvers.nlp.builder`: the problem built once (variables, constraints, the report
   function, the fold ratio) and **the solvers** (IPOPT, SQP, their options).
+- :mod:`~graspopt.solvers.nlp.numeric`: CasADi functions evaluated on numpy buffers (no DM).
+- :mod:`~graspopt.solvers.nlp.newton`: **Newton's method on square steps** (fixed β, four joints
+  a finger): IPOPT's optimum to round-off, where it is one.
 - :mod:`~graspopt.solvers.nlp.program`: the solve (warm start, **restarts: finding the nearest
   branch**, the result).
 - :mod:`~graspopt.solvers.nlp.step`: :class:`StepProblem` and **the friction cones**.

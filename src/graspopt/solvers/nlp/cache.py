@@ -1,7 +1,8 @@
 """Built :class:`~graspopt.solvers.nlp.step.StepProblem` s kept for reuse (build once per grasp and contact).
 
-Building a step problem (CasADi expressions, the solver's set-up) costs about 35 ms; the 24
-paper tasks rebuilt 6 distinct problems 24 times, 43 % of their run. :func:`borrow` hands out
+Building a step problem (CasADi expressions, the solver's set-up) cost about 35 ms (24 ms
+since the solvers are built on first use); the 24 paper tasks rebuilt 6 distinct problems 24
+times, 43 % of their run. :func:`borrow` hands out
 a problem built for the same inputs before, or builds one; :func:`give_back` returns it for
 the next caller.
 

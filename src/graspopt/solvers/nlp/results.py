@@ -69,17 +69,19 @@ class StepResult:
         success: The solver converged and no constraint is violated beyond ``tolerance``.
         status: The solver's return status (e.g. ``"Solve_Succeeded"``,
             ``"Infeasible_Problem_Detected"``), or one of graspopt's:
-            ``"converged_but_infeasible"`` (the solver reported success, a constraint is
-            violated beyond ``tolerance``), ``"casadi_error"`` (CasADi raised; the message
-            says what), ``"non_finite_iterate"``, ``"empty_bounds"`` (θ1 bounds that miss the
-            joint limits), ``"theta1_outside_limits"`` (:class:`FingerProblem`),
+            ``"newton_converged"`` (a square IPOPT step taken by Newton's method,
+            :mod:`graspopt.solvers.nlp.newton`), ``"converged_but_infeasible"`` (the solver
+            reported success, a constraint is violated beyond ``tolerance``),
+            ``"casadi_error"`` (CasADi raised; the message says what), ``"non_finite_iterate"``,
+            ``"empty_bounds"`` (θ1 bounds that miss the joint limits),
+            ``"theta1_outside_limits"`` (:class:`FingerProblem`),
             ``"evaluated"`` (:meth:`StepProblem.evaluate`, no solve).
         message: One line saying what happened, naming the violated constraints.
         q: The whole hand's configuration [rad] (Pinocchio order): the optimum on success,
             otherwise the solver's last iterate — the best point it reached, *not* a solution
             — or the previous configuration when the solver produced no finite iterate or its
             iterate diverged out of the bounds.
-        iterations: Solver iterations.
+        iterations: Solver iterations (Newton iterations for ``"newton_converged"``).
         solve_time: Wall time of the solver call alone [s] (no input checks, no report).
         objective: Weighted squared distance to the previous configuration [rad²].
         constraint_names: Name of every constraint, in the order of the arrays below.
