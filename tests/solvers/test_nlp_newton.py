@@ -7,6 +7,7 @@ branch), the same problem solved by IPOPT alone (``newton=False``), and ``Functi
 from __future__ import annotations
 
 import functools
+import sys
 import threading
 
 import casadi as ca
@@ -151,3 +152,47 @@ def test_a_declined_step_is_the_solvers(proto, grasp, contact) -> None:
         if not kept:
             assert a.status == b.status and a.starts == b.starts and np.array_equal(a.q, b.q)
             assert np.array_equal(a.constraint_values, b.constraint_values)
+
+
+def test_one_problem_solved_from_threads(proto, grasp, contact) -> None:
+    """Newton's buffers are per thread: concurrent solves on one problem answer as serial ones."""
+    problem = StepProblem(proto, grasp, contact)
+    motions = [Displacement(translation=(0.0, 0.0002 * k, 0.001), rotation_vector=(0, 0.004 * k, 0)) for k in range(6)]
+    cases = [
+        ({f: m.apply(grasp.contacts[f], grasp.com) for f in grasp.fingers}, grasp.com + m.translation) for m in motions
+    ]
+    serial = [problem.solve(t, c, grasp.q) for t, c in cases]
+    assert all(r.status == newton.STATUS for r in serial)
+    out: dict[int, list] = {}
+
+    def work(k: int) -> None:
+        out[k] = [problem.solve(t, c, grasp.q) for t, c in cases * 5]
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)  # switch threads between any two bytecodes
+    try:
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    finally:
+        sys.setswitchinterval(interval)
+    for k in range(4):
+        for a, b in zip(out[k], serial * 5, strict=True):
+            assert a.status == b.status and np.array_equal(a.q, b.q)
+
+
+def test_a_straight_finger_start(proto, grasp, contact) -> None:
+    """From a straight finger (a fold: the Jacobian loses rank) no NaN leaves; a declined step is IPOPT's."""
+    problem = StepProblem(proto, grasp, contact)
+    reference = StepProblem(proto, grasp, contact, newton=False)
+    straight = grasp.q.copy()
+    straight[list(problem.q_indices)] = 0.0
+    a = problem.solve(dict(grasp.contacts), grasp.com, straight)
+    b = reference.solve(dict(grasp.contacts), grasp.com, straight)
+    assert np.isfinite(a.q).all() and np.isfinite(a.constraint_values[np.isfinite(b.constraint_values)]).all()
+    if a.status != newton.STATUS:
+        assert a.status == b.status and np.array_equal(a.q, b.q)
+    else:
+        assert a.fold_measure >= 0.01 and not a.crossed_fold
