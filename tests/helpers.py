@@ -8,6 +8,9 @@ from __future__ import annotations
 
 import importlib.metadata
 import math
+import sys
+import threading
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -92,3 +95,17 @@ def beta_by_fk(hand, finger: str, q: np.ndarray, com: np.ndarray) -> float:
     u = com - c
     u = u - (u @ a) * a
     return math.atan2(float(np.cross(d, u) @ -a), float(d @ u))
+
+
+def run_threads(work: Callable[[int], None], n: int) -> None:
+    """Run ``work(0) … work(n - 1)`` in ``n`` threads at a 1 µs switch interval (restored after)."""
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)
+    try:
+        threads = [threading.Thread(target=work, args=(t,)) for t in range(n)]
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+    finally:
+        sys.setswitchinterval(old)

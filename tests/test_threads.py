@@ -10,10 +10,8 @@ wrong, about 1 call in 1,000 to 8,000).
 
 from __future__ import annotations
 
-import sys
 import threading
 import time
-from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -21,22 +19,10 @@ import pytest
 import graspopt as go
 from graspopt.contact.fingertips import contact_frames
 
+from helpers import run_threads
+
 N_THREADS = 8
 CALLS = 40  # per thread, each a handful of public functions
-
-
-def _run_threads(work: Callable[[int], None], n: int) -> None:
-    """Run ``work(0) … work(n - 1)`` in ``n`` threads at a 1 µs switch interval (restored after)."""
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(1e-6)
-    try:
-        threads = [threading.Thread(target=work, args=(t,)) for t in range(n)]
-        for th in threads:
-            th.start()
-        for th in threads:
-            th.join()
-    finally:
-        sys.setswitchinterval(old)
 
 
 def _answers(hand: go.Hand, q: np.ndarray, com: np.ndarray, contact: go.SoftContact) -> list:
@@ -85,7 +71,7 @@ def test_public_functions_agree_from_many_threads(source: str) -> None:
         except BaseException as exc:  # noqa: BLE001 - reported below
             errors.append(exc)
 
-    _run_threads(work, N_THREADS)
+    run_threads(work, N_THREADS)
     assert not errors, errors[0]
     assert not wrong, f"{len(wrong)} answers differ, first: {wrong[0]}"
 
@@ -111,7 +97,7 @@ def test_the_test_can_fail_with_one_shared_data(monkeypatch: pytest.MonkeyPatch)
                     wrong.set()
                     return
 
-    _run_threads(work, 4)
+    run_threads(work, 4)
     assert wrong.is_set(), "a shared Data gave no wrong answer in 5 s: the threaded test above could not fail"
 
 
@@ -134,5 +120,5 @@ def test_closed_form_plans_from_many_threads_equal_the_serial_plan() -> None:
             if not same:
                 wrong.append(f"thread {t}: {p.status} {p.reason}")
 
-    _run_threads(work, 4)
+    run_threads(work, 4)
     assert not wrong, wrong

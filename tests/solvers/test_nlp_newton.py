@@ -7,8 +7,6 @@ branch), the same problem solved by IPOPT alone (``newton=False``), and ``Functi
 from __future__ import annotations
 
 import functools
-import sys
-import threading
 
 import casadi as ca
 import numpy as np
@@ -20,6 +18,8 @@ from graspopt.planning.start import initial_grasp
 from graspopt.solvers import crossval
 from graspopt.solvers.nlp import StepProblem, newton
 from graspopt.solvers.nlp.numeric import Buffered
+
+from helpers import run_threads
 
 
 @pytest.fixture(scope="module")
@@ -60,11 +60,7 @@ def test_buffered_evaluation_from_threads(proto, grasp, contact) -> None:
     def work(k: int) -> None:
         out[k] = [problem._report(x, p) for x, p in inputs]
 
-    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
+    run_threads(work, 4)
     for k in range(4):
         for a, b in zip(out[k], serial, strict=True):
             assert all(np.array_equal(u, v, equal_nan=True) for u, v in zip(a, b, strict=True))
@@ -168,16 +164,7 @@ def test_one_problem_solved_from_threads(proto, grasp, contact) -> None:
     def work(k: int) -> None:
         out[k] = [problem.solve(t, c, grasp.q) for t, c in cases * 5]
 
-    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
-    interval = sys.getswitchinterval()
-    sys.setswitchinterval(1e-6)  # switch threads between any two bytecodes
-    try:
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-    finally:
-        sys.setswitchinterval(interval)
+    run_threads(work, 4)
     for k in range(4):
         for a, b in zip(out[k], serial * 5, strict=True):
             assert a.status == b.status and np.array_equal(a.q, b.q)
