@@ -70,40 +70,46 @@ per fingertip, the model above. Each round cone is replaced by the inscribed pyr
 "holds" found with it also holds with the round cone, and the margin is low by at most
 ``θ − atan(cos(π/edges) tan θ)`` (0.22° at θ = 35°, 24 edges). At a fixed θ this is one small
 mixed-integer LP; solved as such by HiGHS it takes seconds per grasp, so it is solved by branch
-and bound over the corners with LPs (HiGHS through CasADi's ``conic`` plugin): a node fixes
-the corners of the first fingertips and spreads the others' forces over their four corners
-(a relaxation of every choice below it), nodes that cannot beat the best θ found are cut, and
-θ* of a leaf is found by bisection to ``tolerance`` rad. Without the binaries (the root node)
-the problem is the *spread relaxation*: the force may pass through any point of the box face and
-the face may carry a torsional moment (a contact patch); it contains every choice of one point
-per face (a force at ``Σ w_k p_ik`` is the sum of the forces ``w_k f`` at the corners), so it
-bounds the continuous-point model from above, as the corner model bounds it from below. Without
-a wrench, every pair's closed-form squeeze (the other fingertips idle) is a corner solution too:
-the n-finger margin is never below the best pair's. ``relaxation="spread"`` stops there (an LP per θ).
+and bound over the corners (:mod:`graspopt.contact.wrench_many`): a node fixes the corners of
+the first fingertips and spreads the others' forces over their four corners (a relaxation of
+every choice below it), nodes that cannot beat the best θ found by more than ``tolerance`` are
+cut, and θ* of a leaf is found exactly (to round-off) as a generalized linear-fractional
+program, a few LPs of the Crouzeix–Ferland–Schaible method. The LPs of a whole batch are
+answered together by a batched simplex in numpy (:mod:`graspopt.contact.wrench_lp`), or by
+HiGHS through CasADi (``backend="highs"``, the reference: the same LPs and search). Without the
+binaries (the root node) the problem is the *spread relaxation*: the force may pass through any
+point of the box face and the face may carry a torsional moment (a contact patch); it contains
+every choice of one point per face (a force at ``Σ w_k p_ik`` is the sum of the forces
+``w_k f`` at the corners), so it bounds the continuous-point model from above, as the corner
+model bounds it from below. Without a wrench, every pair's closed-form squeeze (the other
+fingertips idle) is a corner solution too: the n-finger margin is never below the best pair's
+(that pair's θ is the round cones'; every other choice's is its pyramids'). ``relaxation=
+"spread"`` stops at the root (bisection to ``tolerance`` rad, an LP per step).
+
+So for n >= 3 the margin is exact for the choice it reports (to ~1e-12 rad, in the pyramid
+model), and no choice is better by more than ``tolerance`` (default 1e-9 rad).
 
 The cost: the closed forms are vectorised (µs per grasp, ``studies/bench_equilibrium.py``);
-the n >= 3 path solves tens to hundreds of small HiGHS LPs per grasp (50–100 ms per grasp).
+the n >= 3 path solves 40–60 small LPs per grasp (``studies/bench_wrench.py``).
 
-Thread safety: the HiGHS solver objects are cached per problem shape; each solve holds a lock,
-so threads share them safely (and serialise on them).
+Thread safety: see :mod:`graspopt.contact.wrench_many` (the numpy path shares no state).
 """
 
 from __future__ import annotations
 
 import math
-import threading
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import checks
-from ..errors import InvalidInput, SolverFailed
+from ..errors import InvalidInput
 from ..model.objects import Cube, GraspedObject, Sphere
 from .frames import CORNER_SIGNS, ContactFrame, as_batch_scalar
 from .materials import STANDARD_GRAVITY
+from .wrench_many import BACKENDS, search_many
 
 __all__ = [
     "DEFAULT_DENSITY",
@@ -138,8 +144,9 @@ GOLDEN_STEPS = 50
 TORQUE_TOLERANCE = 1e-9
 #: Shortest distance between two contact centres [m] (1 nm, as cones.MIN_LINE_LENGTH).
 MIN_CONTACT_DISTANCE = 1e-9
-#: Bisection tolerance on θ* of the n >= 3 solver [rad] (chosen: below the polygon's error).
-DEFAULT_TOLERANCE = 1e-4
+#: The n >= 3 search skips a corner choice that cannot beat the best found by more than this
+#: [rad] (chosen: the margins of different LP engines agree to it; each leaf is exact anyway).
+DEFAULT_TOLERANCE = 1e-9
 
 _GOLD = (math.sqrt(5.0) - 1.0) / 2.0
 
@@ -428,207 +435,6 @@ def _two_fingers(
     return th, forces, points, corners, feasible
 
 
-# --------------------------------------------------------------------------------------------
-# Three or more fingers: a mixed-integer LP per cone angle (HiGHS), bisection on the angle
-# --------------------------------------------------------------------------------------------
-
-_SOLVERS: dict[tuple[tuple[int, ...], int, bool], Any] = {}
-_SOLVERS_LOCK = threading.Lock()
-
-
-def _solver(per: tuple[int, ...], edges: int, loaded: bool) -> tuple[Any, threading.Lock, int, int]:
-    """The cached HiGHS LP for fingertips of ``per[i]`` points each: (function, lock, rows, columns)."""
-    import casadi as ca  # the core's solver dependency; imported where it is used
-
-    key = (per, edges, loaded)
-    with _SOLVERS_LOCK:
-        if key not in _SOLVERS:
-            cols = sum(per) * edges
-            rows = 6 + (len(per) if loaded else 1)
-            sp = {"a": ca.Sparsity.dense(rows, cols), "h": ca.Sparsity(cols, cols)}
-            # presolve off, dual simplex: on these small dense LPs half the time of HiGHS's
-            # defaults (0.36 -> 0.19 s per three-finger grasp, same margins)
-            highs = {"output_flag": False, "presolve": "off", "solver": "simplex", "simplex_strategy": 1}
-            opts = {"error_on_fail": False, "highs": highs}
-            _SOLVERS[key] = (ca.conic("wrench_equilibrium", "highs", sp, opts), threading.Lock(), rows, cols)
-        return _SOLVERS[key]
-
-
-def _edge_generators(normal: np.ndarray, t1: np.ndarray, t2: np.ndarray, theta: float, edges: int) -> np.ndarray:
-    """The inscribed pyramid's generators of each fingertip's cone, ``(n, edges, 3)``."""
-    phi = 2.0 * math.pi * np.arange(edges) / edges
-    tangent = np.cos(phi)[None, :, None] * t1[:, None] + np.sin(phi)[None, :, None] * t2[:, None]
-    return math.cos(theta) * normal[:, None] + math.sin(theta) * tangent
-
-
-def _solve_at(
-    points: list[np.ndarray],
-    normal: np.ndarray,
-    t1: np.ndarray,
-    t2: np.ndarray,
-    w: np.ndarray | None,
-    grip: float,
-    theta: float,
-    edges: int,
-) -> list[np.ndarray] | None:
-    """Forces per fingertip and point (``points[i]`` ``(K_i, 3)``) that hold at θ, or None.
-
-    Each fingertip's force may spread over its K_i points (K_i = 1: through that point).
-    """
-    n = len(points)
-    per = tuple(len(p) for p in points)
-    fn, lock, rows, cols = _solver(per, edges, w is not None)
-    allp = np.concatenate(points)
-    # moments about the contacts' centroid o, per length ρ: rows of one size (conditioning)
-    o = allp.mean(axis=0)
-    rho = max(float(np.linalg.norm(allp - o, axis=-1).max()), MIN_CONTACT_DISTANCE)
-    if w is not None:
-        w = np.concatenate([w[:3], (w[3:] - np.cross(o, w[:3])) / rho])
-    gen = _edge_generators(normal, t1, t2, theta, edges)  # (n, m, 3)
-    owner = np.repeat(np.arange(n), per)  # the fingertip of each point
-    g = gen[owner]  # (P, m, 3): column (point, edge)
-    big_a = np.zeros((rows, cols))
-    big_a[0:3] = g.reshape(-1, 3).T
-    big_a[3:6] = np.cross(((allp - o) / rho)[:, None, :], g).reshape(-1, 3).T
-    cos = math.cos(theta)
-    lba, uba = np.zeros(rows), np.zeros(rows)
-    if w is not None:
-        lba[:6] = uba[:6] = -w
-        col_owner = np.repeat(owner, edges)
-        for i in range(n):  # n_i · f_i <= F_grip
-            big_a[6 + i, col_owner == i] = cos
-        lba[6:], uba[6:] = -np.inf, grip
-    else:
-        big_a[6] = cos  # Σ n_i · f_i = 1
-        lba[6] = uba[6] = 1.0
-    with lock:
-        out = fn(g=np.zeros(cols), a=big_a, lba=lba, uba=uba, lbx=np.zeros(cols), ubx=np.full(cols, np.inf))
-        status = fn.stats()["return_status"]
-    if status in ("Infeasible", "Primal infeasible or unbounded"):
-        return None
-    x = np.asarray(out["x"]).reshape(-1)
-    if status == "Unknown":
-        # HiGHS stopped without a verdict (seen on near-degenerate problems): accept its point
-        # only if it satisfies the constraints, else count the problem as infeasible (a
-        # conservative answer: it can only lower the margin)
-        res = big_a @ x
-        tol = 1e-9 * (1.0 + np.abs(lba[np.isfinite(lba)]).max(initial=0.0))
-        if not (np.all(res >= lba - tol) and np.all(res <= uba + tol) and np.all(x >= -tol)):
-            return None
-    elif status != "Optimal":
-        raise SolverFailed(f"HiGHS at cone angle {theta!r} rad: {status}")
-    f = np.einsum("pj,pjc->pc", np.maximum(x, 0.0).reshape(-1, edges), g)
-    return np.split(f, np.cumsum(per)[:-1])
-
-
-def _many_fingers(
-    points: np.ndarray,
-    normal: np.ndarray,
-    t1: np.ndarray,
-    t2: np.ndarray,
-    lam: float,
-    w: np.ndarray | None,
-    grip: float,
-    edges: int,
-    corners: bool,
-    tolerance: float,
-    known: tuple[float, np.ndarray, tuple[int, ...]] | None = None,
-) -> tuple[float, np.ndarray | None, tuple[int, ...] | None]:
-    """One grasp: (θ*, forces (n, 4, 3) per corner at θ* or None, the corner chosen per fingertip or None).
-
-    Spread relaxation: bisection on θ, one LP per step. Corner choice: branch and bound over
-    the corners, fingertip by fingertip; a node fixes the corners of the first fingertips (one
-    point each) and spreads the others' forces over their four corners (its LP relaxes every
-    choice below it), a node infeasible at the best θ found so far (less ``tolerance``) is cut,
-    and a feasible leaf is bisected to its own θ*. Exact for the corner model up to
-    ``tolerance`` and the polygonal cones. ``known``: a corner solution found otherwise
-    (θ, forces (n, 4, 3), corners), the first upper bound.
-    """
-    n = points.shape[0]
-    top = math.pi / 2 - 1e-9  # cos θ > 0: the normalisation and the grip bound need it
-    phi = 2.0 * math.pi * (np.arange(edges) + 0.5) / edges  # the pyramids' facets, between generators
-
-    def node(choice: tuple[int, ...]) -> list[np.ndarray]:
-        return [points[i, k : k + 1] for i, k in enumerate(choice)] + [points[i] for i in range(len(choice), n)]
-
-    def solve(choice: tuple[int, ...], theta: float) -> list[np.ndarray] | None:
-        return _solve_at(node(choice), normal, t1, t2, w, grip, theta, edges)
-
-    def level_of(forces: list[np.ndarray]) -> float:
-        """The smallest θ whose pyramids hold ``forces``: a feasible level <= the one solved."""
-        worst = 0.0
-        scale = max(1e-300, max(float(np.abs(f).max()) for f in forces))
-        for i, f in enumerate(forces):
-            fn = f @ normal[i]
-            reach = np.max(np.cos(phi) * (f @ t1[i])[:, None] + np.sin(phi) * (f @ t2[i])[:, None], axis=1)
-            loaded = fn > 1e-12 * scale
-            if loaded.any():
-                tan = np.maximum(reach[loaded], 0.0) / (math.cos(math.pi / edges) * fn[loaded])
-                worst = max(worst, float(tan.max()))
-        return math.atan(worst)
-
-    def bisect(choice: tuple[int, ...], lo: float, hi: float, best: list[np.ndarray]) -> tuple[float, float, list]:
-        """(lo, θ*, solution): θ* in (lo, hi] (infeasible at lo, feasible at hi with ``best``)."""
-        hi = min(hi, level_of(best))
-        while hi - lo > tolerance:
-            mid = 0.5 * (lo + hi)
-            found = solve(choice, mid)
-            if found is None:
-                lo = mid
-            else:
-                best, hi = found, min(mid, level_of(found))
-        return lo, hi, best
-
-    def first(choice: tuple[int, ...]) -> tuple[float, float, list] | None:
-        """(lower, upper, solution) bracketing θ* of a node, or None past π/2."""
-        at = solve(choice, lam)
-        if at is not None:
-            return 0.0, lam, at
-        at = solve(choice, top)
-        return None if at is None else (lam, top, at)
-
-    def expand(forces: list[np.ndarray], choice: tuple[int, ...]) -> np.ndarray:
-        out = np.zeros((n, 4, 3))
-        for i, f in enumerate(forces):
-            if i < len(choice):
-                out[i, choice[i]] = f[0]
-            else:
-                out[i] = f
-        return out
-
-    start = first(())
-    if start is None:
-        return math.pi / 2, None, None
-    lower, theta, best = bisect((), *start)  # the spread θ*: a lower bound of every choice
-    if not corners:
-        return theta, expand(best, ()), None
-    upper, sol, chosen = known if known is not None else (math.pi / 2, None, None)
-    # the spread optimum's most loaded corners: the first leaf (an upper bound)
-    guess = tuple(int(np.argmax(f @ normal[i])) for i, f in enumerate(best))
-    leaf = first(guess)
-    if leaf is not None and leaf[1] < upper:
-        _, up, found = bisect(guess, max(lower, leaf[0]), leaf[1], leaf[2])
-        if up < upper:
-            upper, sol, chosen = up, expand(found, guess), guess
-    stack: list[tuple[int, ...]] = [(k,) for k in range(4)]
-    while stack:
-        choice = stack.pop()
-        level = min(upper - tolerance, top)
-        if level <= lower:
-            break
-        at = solve(choice, level)
-        if at is None:
-            continue  # no choice below this node beats the best by more than the tolerance
-        if len(choice) < n:
-            stack.extend(choice + (k,) for k in range(4))
-            continue
-        _, upper, found = bisect(choice, lower, level, at)
-        sol, chosen = expand(found, choice), choice
-    if sol is None:
-        return math.pi / 2, None, None
-    return upper, sol, chosen
-
-
 def _pair_bounds(c: np.ndarray, nn: np.ndarray, t1: np.ndarray, t2: np.ndarray, lam: np.ndarray, r: np.ndarray):  # noqa: ANN202
     """Every pair's closed-form squeeze (no wrench), per grasp: the other fingertips carry nothing.
 
@@ -674,6 +480,7 @@ def wrench_equilibrium(
     relaxation: str = "corners",
     edges: int = DEFAULT_EDGES,
     tolerance: float = DEFAULT_TOLERANCE,
+    backend: str = "numpy",
 ) -> WrenchEquilibrium:
     """Whether n >= 2 soft fingertips hold an object against ``wrench`` (module docstring).
 
@@ -692,7 +499,11 @@ def wrench_equilibrium(
         relaxation: ``"corners"`` (the model: one interval point per fingertip) or
             ``"spread"`` (n >= 3: the convex upper bound, force spread over the box face).
         edges: Generators of each polygonal cone (n >= 3), >= 3.
-        tolerance: Bisection tolerance on θ* [rad] (n >= 3).
+        tolerance: n >= 3: no corner choice beats the reported θ* by more than this [rad]
+            (the spread relaxation's bisection tolerance).
+        backend: The LPs of n >= 3: ``"numpy"`` (the batched simplex of
+            :mod:`graspopt.contact.wrench_lp`) or ``"highs"`` (HiGHS through CasADi, the
+            reference; the same model and search, slower).
 
     Returns:
         A :class:`WrenchEquilibrium` with batch shape ``B``.
@@ -709,6 +520,8 @@ def wrench_equilibrium(
     n = len(items)
     if relaxation not in ("corners", "spread"):
         raise InvalidInput(f"relaxation: expected 'corners' or 'spread', got {relaxation!r}")
+    if backend not in BACKENDS:
+        raise InvalidInput(f"backend: expected one of {', '.join(BACKENDS)}, got {backend!r}")
     if isinstance(edges, bool) or not isinstance(edges, int) or edges < 3:
         raise InvalidInput(f"edges: expected an int >= 3, got {edges!r}")
     tol = _positive("tolerance", tolerance, "rad")
@@ -755,14 +568,14 @@ def wrench_equilibrium(
         points = np.empty((m, n, 3))
         corner_ix = np.full((m, n), -1, dtype=np.intp)
         corners = relaxation == "corners"
-        pairs = _pair_bounds(c, nn, t1, t2, lam_f, r_f) if w_f is None else None
+        pairs = _pair_bounds(c, nn, t1, t2, lam_f, r_f) if w_f is None and corners else None
+        known = None if pairs is None else [_pair_solution(pairs, b, n) for b in range(m)]
+        pts_all = np.stack([_corners(c[:, i], t1[:, i], t2[:, i], r_f) for i in range(n)], axis=1)  # (M, n, 4, 3)
+        found = search_many(pts_all, nn, t1, t2, lam_f, w_f, grip_f, edges, corners, tol, known, backend)
         for b in range(m):
-            pts = _corners(c[b], t1[b], t2[b], np.full(n, r_f[b]))  # (n, 4, 3)
+            pts = pts_all[b]
             wb = None if w_f is None else w_f[b]
-            known = None if pairs is None or not corners else _pair_solution(pairs, b, n)
-            th, f4, chosen = _many_fingers(
-                pts, nn[b], t1[b], t2[b], float(lam_f[b]), wb, float(grip_f[b]), edges, corners, tol, known
-            )
+            th, f4, chosen = found[b]
             theta[b] = th
             if f4 is None:
                 points[b] = c[b]
