@@ -10,12 +10,19 @@ In one process, on contact frames computed beforehand (forward kinematics not ti
   the weight's torque about their line and most lines are discarded at once);
 - ``n3`` / ``n4`` (and ``_gravity``): generated hands with three and four fingers
   (:class:`graspopt.model.generator.HandParameters`) at ``--n-many`` seeded configurations
-  within ±``--spread-many`` rad of the ring start (:func:`graspopt.planning.ring.ring_grasp`).
+  within ±``--spread-many`` rad of the ring start (:func:`graspopt.planning.ring.ring_grasp`),
+  with the default LP engine (the batched numpy simplex); ``..._highs``: the first
+  ``--n-reference`` of them with ``backend="highs"`` (HiGHS through CasADi, the reference
+  engine: the same LPs and search), so the ratio holds on a noisy machine;
+  ``lps_per_grasp_...``: the LPs asked per grasp (deterministic);
+- ``plan3_step``: one step of a three-finger plan (the generated hand, a 5 mm lift with a 0.1 rad
+  turn, ecoflex-00-30), every step checked with the n-finger model: the time of a plan of 2k
+  steps minus that of k steps, over k, median of three (ms per step).
 
 Each figure is the fastest of ``--repeat`` runs after one warm-up, per grasp. Goals of the
 issue: n = 2 with gravity <= 20 µs, n = 4 <= 200 µs per grasp batched.
 
-    python studies/bench_wrench.py [--n 20000] [--n-many 10] [--json]
+    python studies/bench_wrench.py [--n 20000] [--n-many 200] [--n-reference 10] [--json]
 """
 
 from __future__ import annotations
@@ -31,9 +38,12 @@ from collections.abc import Callable
 import numpy as np
 
 import graspopt
+from graspopt.contact import wrench_many
 from graspopt.contact.cones import pair_equilibrium
 from graspopt.contact.fingertips import contact_frames
 from graspopt.contact.wrench import gravity_wrench, object_mass, wrench_equilibrium
+from graspopt.model.objects import Displacement
+from graspopt.planning.planner import plan
 from graspopt.planning.ring import ring_grasp
 
 GOAL_N2_GRAVITY_US = 20.0  # [µs per grasp] issue 11 §4
@@ -56,13 +66,57 @@ def near(hand: graspopt.Hand, q0: np.ndarray, n: int, spread: float, seed: int) 
     return lo + (hi - lo) * np.random.default_rng(seed).random((n, hand.nq))
 
 
-def run(n: int, n_many: int, repeat: int, spread: float, spread_many: float, seed: int, material: str) -> dict:
+def lps_asked(fn: Callable[[], object]) -> tuple[int, object]:
+    """The LPs ``fn`` asks (counted at the driver of :mod:`graspopt.contact.wrench_many`), its result."""
+    count = [0]
+    answer = wrench_many._answer
+
+    def counting(groups, *args):  # noqa: ANN001, ANN002, ANN202
+        count[0] += sum(len(g) for _, g in groups)
+        return answer(groups, *args)
+
+    wrench_many._answer = counting
+    try:
+        res = fn()
+    finally:
+        wrench_many._answer = answer
+    return count[0], res
+
+
+def plan_step_ms(k: int) -> float:
+    """ms per step of a three-finger plan: (plan of 2k steps − plan of k steps) / k, median of 3."""
+    hand = graspopt.load_hand(graspopt.HandParameters(name="ring3", n_fingers=3))
+    grasp = ring_grasp(hand, graspopt.Sphere())
+    motion = Displacement(translation=(0.0, 0.0, 0.005), rotation_vector=(0.0, 0.0, 0.1))
+    plan(hand, grasp, motion, "ecoflex-00-30", steps=k)
+    per = []
+    for _ in range(3):
+        t = {}
+        for steps in (2 * k, k):
+            t0 = time.perf_counter()
+            plan(hand, grasp, motion, "ecoflex-00-30", steps=steps)
+            t[steps] = time.perf_counter() - t0
+        per.append((t[2 * k] - t[k]) / k)
+    return sorted(per)[1] * 1e3
+
+
+def run(
+    n: int,
+    n_many: int,
+    n_ref: int,
+    repeat: int,
+    spread: float,
+    spread_many: float,
+    seed: int,
+    material: str,
+    plan_steps: int = 4,
+) -> dict:
     """The figures [µs per grasp] and the fraction of grasps that hold, per case."""
     contact = graspopt.resolve_contact(material)
     mu, r = contact.friction_coefficient, contact.clearance_radius
     sphere = graspopt.Sphere()
     mass = object_mass(sphere)
-    out: dict = {"n": n, "n_many": n_many, "material": material, "repeat": repeat, "seed": seed}
+    out: dict = {"n": n, "n_many": n_many, "n_reference": n_ref, "material": material, "repeat": repeat, "seed": seed}
     hand = graspopt.load_hand("prototype")
     q = near(hand, graspopt.initial_grasp(hand, sphere).q, n, spread, seed)
     fr = contact_frames(hand, q, ("A", "B"))
@@ -71,25 +125,40 @@ def run(n: int, n_many: int, repeat: int, spread: float, spread_many: float, see
     # that line carries no torque about itself, so the 1-D search runs on every grasp
     pa, pb = a.interval_points(r)[..., 0, :], b.interval_points(r)[..., 0, :]
     load = gravity_wrench(mass, 0.5 * (pa + pb))
-    cases: dict[str, Callable[[], object]] = {
-        "sixteen_lines": lambda: pair_equilibrium(a, b, mu, r),
-        "n2": lambda: wrench_equilibrium([a, b], mu, r),
-        "n2_gravity": lambda: wrench_equilibrium([a, b], mu, r, load),
+    cases: dict[str, tuple[int, Callable[[], object]]] = {
+        "sixteen_lines": (n, lambda: pair_equilibrium(a, b, mu, r)),
+        "n2": (n, lambda: wrench_equilibrium([a, b], mu, r)),
+        "n2_gravity": (n, lambda: wrench_equilibrium([a, b], mu, r, load)),
     }
+    agree = {}
     for k in (3, 4):
         h = graspopt.load_hand(graspopt.HandParameters(name=f"ring{k}", n_fingers=k))
         g = ring_grasp(h, sphere)
         qk = near(h, g.q, n_many, spread_many, seed)
         frk = contact_frames(h, qk)
         frames = [frk[f] for f in g.fingers]
+        frk_few = contact_frames(h, qk[:n_ref])
+        few = [frk_few[f] for f in g.fingers]
         wk = gravity_wrench(mass, g.obj.com)
-        cases[f"n{k}"] = lambda frames=frames: wrench_equilibrium(frames, mu, r)
-        cases[f"n{k}_gravity"] = lambda frames=frames, wk=wk: wrench_equilibrium(frames, mu, r, wk)
-    for name, fn in cases.items():
-        size = n if name.startswith(("sixteen", "n2")) else n_many
-        reps = repeat if size == n else 1  # the n >= 3 cases take seconds per batch
-        out[f"us_per_grasp_{name}"] = best_time(fn, reps) / size * 1e6
-        out[f"holds_fraction_{name}"] = float(np.mean(fn().holds))
+        for name, w in ((f"n{k}", None), (f"n{k}_gravity", wk)):
+            cases[name] = (n_many, lambda frames=frames, w=w: wrench_equilibrium(frames, mu, r, w))
+            cases[name + "_highs"] = (n_ref, lambda few=few, w=w: wrench_equilibrium(few, mu, r, w, backend="highs"))
+            agree[name] = (few, w)
+    for name, (size, fn) in cases.items():
+        if name[1] in "34":  # seconds per batch: the warm-up counts the LPs, one timed run
+            lps, res = lps_asked(fn)
+            t0 = time.perf_counter()
+            fn()
+            out[f"us_per_grasp_{name}"] = (time.perf_counter() - t0) / size * 1e6
+            out[f"lps_per_grasp_{name}"] = lps / size
+        else:
+            out[f"us_per_grasp_{name}"] = best_time(fn, repeat) / size * 1e6
+            res = fn()
+        out[f"holds_fraction_{name}"] = float(np.mean(res.holds))
+    for name, (few, w) in agree.items():  # the two engines on the same grasps
+        d = wrench_equilibrium(few, mu, r, w).margin - cases[name + "_highs"][1]().margin
+        out[f"max_margin_difference_{name}"] = float(np.abs(d).max())
+    out["ms_per_step_plan3"] = plan_step_ms(plan_steps)
     out["goal_n2_gravity_us"] = GOAL_N2_GRAVITY_US
     out["goal_n4_us"] = GOAL_N4_US
     out["meets_n2_gravity_goal"] = out["us_per_grasp_n2_gravity"] <= GOAL_N2_GRAVITY_US
@@ -101,39 +170,50 @@ def run(n: int, n_many: int, repeat: int, spread: float, spread_many: float, see
 
 def lines(res: dict) -> list[str]:
     """The printed table."""
-    rows = [f"n-finger equilibrium, {res['material']}: µs per grasp (batched), fraction holding"]
+    rows = [f"n-finger equilibrium, {res['material']}: µs per grasp (batched), fraction holding, LPs per grasp"]
     labels = {
         "sixteen_lines": f"n = 2, 16-line test (baseline), batch {res['n']}",
         "n2": f"n = 2, no load, batch {res['n']}",
         "n2_gravity": f"n = 2, gravity, batch {res['n']}",
-        "n3": f"n = 3, no load, batch {res['n_many']}",
-        "n3_gravity": f"n = 3, gravity, batch {res['n_many']}",
-        "n4": f"n = 4, no load, batch {res['n_many']}",
-        "n4_gravity": f"n = 4, gravity, batch {res['n_many']}",
     }
+    for k in (3, 4):
+        for tag, what in (("", "no load"), ("_gravity", "gravity")):
+            labels[f"n{k}{tag}"] = f"n = {k}, {what}, batch {res['n_many']}"
+            labels[f"n{k}{tag}_highs"] = f"  same, HiGHS engine, batch {res['n_reference']}"
     for key, label in labels.items():
-        rows.append(f"  {label:38s} {res['us_per_grasp_' + key]:12.2f} µs   {res['holds_fraction_' + key]:6.1%} hold")
+        row = f"  {label:40s} {res['us_per_grasp_' + key]:12.2f} µs   {res['holds_fraction_' + key]:6.1%} hold"
+        if "lps_per_grasp_" + key in res:
+            row += f"   {res['lps_per_grasp_' + key]:6.1f} LPs"
+        if "max_margin_difference_" + key in res:
+            row += f"   engines agree to {res['max_margin_difference_' + key]:.1e} rad"
+        rows.append(row)
+    rows.append(f"  three-finger plan step (every step checked):  {res['ms_per_step_plan3']:.1f} ms")
     rows.append(
         f"  goals: n = 2 gravity <= {GOAL_N2_GRAVITY_US:g} µs ({'met' if res['meets_n2_gravity_goal'] else 'NOT met'}),"
         f" n = 4 <= {GOAL_N4_US:g} µs ({'met' if res['meets_n4_goal'] else 'NOT met'})"
     )
+    rows.append(f"  machine: {res['machine']}, Python {res['python']}")
     return rows
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--n", type=int, default=20_000, help="two-finger batch (default 2e4)")
-    p.add_argument("--n-many", type=int, default=10, help="three- and four-finger batch (default 10)")
+    p.add_argument("--n-many", type=int, default=200, help="three- and four-finger batch (default 200)")
+    p.add_argument("--n-reference", type=int, default=10, help="of them, with the HiGHS engine (default 10)")
     p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--plan-steps", type=int, default=4, help="k of the plan-step figure (default 4)")
     p.add_argument("--spread", type=float, default=0.2, help="two fingers: ± rad about the start")
     p.add_argument("--spread-many", type=float, default=0.1, help="three/four fingers: ± rad about the ring start")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--material", default="dragon-skin-30")
     p.add_argument("--json", action="store_true", help="print a JSON object on the last line")
     args = p.parse_args(argv)
-    if args.n < 1 or args.n_many < 1 or args.repeat < 1:
-        p.error("expected --n, --n-many and --repeat >= 1")
-    res = run(args.n, args.n_many, args.repeat, args.spread, args.spread_many, args.seed, args.material)
+    if min(args.n, args.n_many, args.repeat, args.plan_steps) < 1 or not 1 <= args.n_reference <= args.n_many:
+        p.error("expected --n, --n-many, --repeat, --plan-steps >= 1, 1 <= --n-reference <= --n-many")
+    res = run(
+        args.n, args.n_many, args.n_reference, args.repeat, args.spread, args.spread_many, args.seed, args.material
+    )
     print("\n".join(lines(res)))
     if args.json:
         print(json.dumps(res))

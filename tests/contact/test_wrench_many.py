@@ -54,7 +54,7 @@ def test_numpy_engine_equals_highs(source: str, n: int, loaded: bool, radius: fl
     r = contact.clearance_radius if radius is None else radius
     frames, w = seeded_frames(source, n, 4, seed=7 * n + loaded)
     load = w if loaded else None
-    fast = wrench_equilibrium(frames, contact.friction_coefficient, r, load)
+    fast = wrench_equilibrium(frames, contact.friction_coefficient, r, load, backend="numpy")
     ref = wrench_equilibrium(frames, contact.friction_coefficient, r, load, backend="highs")
     np.testing.assert_allclose(fast.margin, ref.margin, atol=AGREE)
     clear = np.abs(ref.margin) > AGREE
@@ -74,7 +74,7 @@ def test_zero_margin_boundary_and_exact_leaves() -> None:
     first = wrench_equilibrium(frames, contact.friction_coefficient, r)
     theta = float(first.friction_angle[0] - first.margin[0])
     assert (first.corners[0] >= 0).all()  # a three-finger leaf, not a pair
-    for backend in ("numpy", "highs"):
+    for backend in ("numpy", "highs", "auto"):
         edge = wrench_equilibrium(frames, math.tan(theta), r, backend=backend)
         assert abs(float(edge.margin[0])) < 1e-9
         assert bool(edge.holds[0]) == (float(edge.margin[0]) >= 0.0)
@@ -100,7 +100,7 @@ def test_coincident_contacts_and_bad_backend_are_refused() -> None:
     same = [frames[0], frames[0], frames[1]]
     with pytest.raises(InvalidInput, match="coincident contacts"):
         wrench_equilibrium(same, 0.5, 0.002)
-    with pytest.raises(InvalidInput, match="backend: expected one of numpy, highs"):
+    with pytest.raises(InvalidInput, match="backend: expected one of auto, numpy, highs"):
         wrench_equilibrium(frames, 0.5, 0.002, backend="glpk")
 
 
@@ -108,8 +108,8 @@ def test_threads_agree() -> None:
     from concurrent.futures import ThreadPoolExecutor
 
     frames, w = seeded_frames("generated", 3, 3, seed=2)
-    one = wrench_equilibrium(frames, 0.5, 0.002, w)
+    one = wrench_equilibrium(frames, 0.5, 0.002, w, backend="numpy")
     with ThreadPoolExecutor(3) as pool:
-        outs = list(pool.map(lambda _: wrench_equilibrium(frames, 0.5, 0.002, w), range(3)))
+        outs = list(pool.map(lambda _: wrench_equilibrium(frames, 0.5, 0.002, w, backend="numpy"), range(3)))
     for out in outs:
         np.testing.assert_array_equal(out.margin, one.margin)

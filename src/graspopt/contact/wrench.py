@@ -480,7 +480,7 @@ def wrench_equilibrium(
     relaxation: str = "corners",
     edges: int = DEFAULT_EDGES,
     tolerance: float = DEFAULT_TOLERANCE,
-    backend: str = "numpy",
+    backend: str = "auto",
 ) -> WrenchEquilibrium:
     """Whether n >= 2 soft fingertips hold an object against ``wrench`` (module docstring).
 
@@ -501,9 +501,11 @@ def wrench_equilibrium(
         edges: Generators of each polygonal cone (n >= 3), >= 3.
         tolerance: n >= 3: no corner choice beats the reported θ* by more than this [rad]
             (the spread relaxation's bisection tolerance).
-        backend: The LPs of n >= 3: ``"numpy"`` (the batched simplex of
-            :mod:`graspopt.contact.wrench_lp`) or ``"highs"`` (HiGHS through CasADi, the
-            reference; the same model and search, slower).
+        backend: The LP engine of n >= 3: ``"numpy"`` (the batched simplex of
+            :mod:`graspopt.contact.wrench_lp`), ``"highs"`` (HiGHS through CasADi, the
+            reference: the same LPs and search) or ``"auto"`` (numpy for rounds of many LPs,
+            HiGHS for few: :data:`graspopt.contact.wrench_many.NUMPY_MIN`). The engines' margins
+            agree to ~1e-8 rad (HiGHS's feasibility tolerance).
 
     Returns:
         A :class:`WrenchEquilibrium` with batch shape ``B``.

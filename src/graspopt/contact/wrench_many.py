@@ -65,8 +65,13 @@ from .wrench_lp import solve
 
 __all__ = ["BACKENDS", "search_many"]
 
-#: The LP back ends: the batched numpy simplex (default) and HiGHS through CasADi (reference).
-BACKENDS = ("numpy", "highs")
+#: The LP engines: ``"auto"`` (the numpy simplex for a round of at least :data:`NUMPY_MIN`
+#: questions of a kind, HiGHS for fewer), the batched numpy simplex, HiGHS through CasADi.
+BACKENDS = ("auto", "numpy", "highs")
+#: Questions of one kind in a round from which ``"auto"`` takes the numpy simplex (chosen: one
+#: simplex call costs ~3 HiGHS LPs at batch 1 and ~1/20 of one per LP at batch 200, measured
+#: with ``studies/bench_wrench.py``; a three-finger plan asks one grasp at a time).
+NUMPY_MIN = 8
 
 _MIN_LENGTH = 1e-9  # [m] the shortest moment arm scale (as wrench.MIN_CONTACT_DISTANCE)
 #: Most Crouzeix–Ferland–Schaible steps per leaf (seen: 2–6 to round-off).
@@ -254,7 +259,8 @@ def _answer(
     if kind == "ratio":
         c_all = np.concatenate([np.pad(c, ((0, 0), (0, width - c.shape[1]))) for _, _, _, c, _ in built])
     count = len(a_all)
-    if backend == "numpy":
+    numpy = backend == "numpy" or (backend == "auto" and count >= NUMPY_MIN)
+    if numpy:
         res = solve(a_all, b_all, c_all)
         feasible, x, value, solved = res.feasible, res.x, res.value, res.solved
     else:
@@ -272,7 +278,7 @@ def _answer(
         if kind == "feasible":
             p = extra.shape[1]
             forces = np.einsum("gpm,gpmc->gpc", xs[:, : p * edges].reshape(g, p, edges), extra)
-            phi = va if backend == "numpy" else [None] * g
+            phi = [float(va[k]) if numpy and solved[sl][k] else None for k in range(g)]  # HiGHS: no φ
             out.append([(True, np.split(forces[k], split)) if fe[k] else (False, phi[k]) for k in range(g)])
         else:
             n = len(per)
@@ -465,7 +471,7 @@ def search_many(  # noqa: D417 (the arrays are described together)
     corners: bool,
     tolerance: float,
     known: list | None,
-    backend: str = "numpy",
+    backend: str = "auto",
 ) -> list[tuple[float, np.ndarray | None, tuple[int, ...] | None]]:
     """θ* per grasp of a flat batch M (module docstring).
 
@@ -473,7 +479,7 @@ def search_many(  # noqa: D417 (the arrays are described together)
         points: ``(M, n, 4, 3)`` interval points [m]; normal, t1, t2: ``(M, n, 3)``.
         lam: ``(M,)`` λ [rad]; w: ``(M, 6)`` or None; grip: ``(M,)`` [N].
         known: per grasp None or a corner solution (θ, forces (n, 4, 3), corners).
-        backend: ``"numpy"`` or ``"highs"`` (:data:`BACKENDS`).
+        backend: ``"auto"``, ``"numpy"`` or ``"highs"`` (:data:`BACKENDS`).
 
     Returns:
         Per grasp (θ*, forces per fingertip and corner ``(n, 4, 3)`` or None, the corner
