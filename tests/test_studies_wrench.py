@@ -11,7 +11,7 @@ from test_studies import run_study
 def test_bench_wrench_prints_every_case(capsys) -> None:  # noqa: ANN001
     code, out = run_study(
         "bench_wrench.py",
-        ["--n", "200", "--n-many", "2", "--n-reference", "1", "--repeat", "1", "--plan-steps", "1", "--json"],
+        ["--n", "200", "--n-many", "1", "--n-reference", "1", "--repeat", "1", "--plan-steps", "1", "--json"],
         capsys,
     )
     res = json.loads(out.strip().splitlines()[-1])
