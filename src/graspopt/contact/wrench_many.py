@@ -68,9 +68,10 @@ __all__ = ["BACKENDS", "search_many"]
 #: The LP engines: ``"auto"`` (the numpy simplex for a round of at least :data:`NUMPY_MIN`
 #: questions of a kind, HiGHS for fewer), the batched numpy simplex, HiGHS through CasADi.
 BACKENDS = ("auto", "numpy", "highs")
-#: Questions of one kind in a round from which ``"auto"`` takes the numpy simplex (chosen: one
-#: simplex call costs ~3 HiGHS LPs at batch 1 and ~1/20 of one per LP at batch 200, measured
-#: with ``studies/bench_wrench.py``; a three-finger plan asks one grasp at a time).
+#: Questions of one kind in a round from which ``"auto"`` takes the numpy simplex (chosen, on
+#: LPs captured from a four-finger search, load ~8: per LP, numpy 2.0 / 2.2 / 1.1 / 0.27 ms at
+#: batch 1 / 4 / 16 / 256 against HiGHS's 2.0–2.7 ms at any; a three-finger plan, which asks
+#: one grasp at a time, took 408 ms per step numpy-only and 124 ms on HiGHS).
 NUMPY_MIN = 8
 
 _MIN_LENGTH = 1e-9  # [m] the shortest moment arm scale (as wrench.MIN_CONTACT_DISTANCE)
