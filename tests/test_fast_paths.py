@@ -1,9 +1,14 @@
-"""Each single-configuration fast path against its reference path, on seeded random inputs.
+"""Each fast path against its reference path, on seeded random inputs.
 
-- the 16-line test of one grasp (``cones._evaluate_one``) against the batch kernel, bit for bit,
-  at random configurations, the paper's start (mirror-symmetric: tied lines), r = 0 (all 16
-  lines one line), joints at their limits, a straight finger, and short lines (same error);
-- ``equilibrium(hand, q)`` against the row of ``equilibrium(hand, Q)``;
+- the 16-line test (``contact.lines.grasp_lines``): compiled over a batch by numba against a
+  numpy reference written here (the vectorised kernel it replaced), and run in CPython floats
+  for one grasp against the batch, bit for bit, at random configurations, the paper's start
+  (mirror-symmetric: tied lines), r = 0 (all 16 lines one line), joints at their limits, a
+  straight finger, per-grasp μ, and short or non-finite lines (same error, same grasp);
+- ``equilibrium(hand, q)`` against the row of ``equilibrium(hand, Q)``, and the planner's
+  ``PairAfterFK`` (frames of the step's one FK pass) against ``equilibrium(hand, q)``;
+- ``closed_form.unchecked_solution`` (the planner's, FK-checked by the step's pass) against
+  ``closed_form``, also at the workspace boundary, a limit and out of reach (same error);
 - ``Hand.tip_geometry`` (one FK pass for c, d, n) against ``contact_points``,
   ``distal_direction`` and ``pad_normal``, and β against Pinocchio with ``np.cross``.
 
@@ -75,6 +80,168 @@ def test_one_grasp_is_the_batch_kernel_bit_for_bit(hand: go.Hand, start: go.Gras
         _assert_same(cones.pair_equilibrium(_row(fa, i), _row(fb, i), mu, r), batch.select(i))
     # the start is mirror-symmetric: several lines tie for the best; r = 0: all 16 are one line
     assert batch.holding[0].sum() > 1
+
+
+def _reference(fa: ContactFrame, fb: ContactFrame, mu: object, r: object) -> dict[str, np.ndarray]:
+    """The 16-line test in vectorised numpy (the kernel numba's replaced): every line, then the best."""
+    lam = np.arctan(np.broadcast_to(np.asarray(mu, dtype=float), fa.batch_shape))
+    rr = np.broadcast_to(np.asarray(r, dtype=float), fa.batch_shape)[..., None]
+    corners = []
+    for f in (fa, fb):
+        rt1, rt2 = rr * f.tangent1, rr * f.tangent2
+        lo, hi = f.point - rt1, f.point + rt1
+        corners.append(np.stack([lo - rt2, lo + rt2, hi - rt2, hi + rt2], axis=-2))
+    pa, pb = corners
+    d = (pb[..., None, :, :] - pa[..., :, None, :]).reshape(pa.shape[:-2] + (16, 3))
+    d0, d1, d2 = d[..., 0], d[..., 1], d[..., 2]
+    len2 = d0 * d0 + d1 * d1 + d2 * d2
+    k2 = np.cos(lam)[..., None] ** 2
+
+    def cos2(n: np.ndarray) -> np.ndarray:
+        q = d0 * n[..., None, 0] + d1 * n[..., None, 1] + d2 * n[..., None, 2]
+        return q * q / len2
+
+    qa, qb = cos2(fa.normal), cos2(fb.normal)
+    worst = np.minimum(qa, qb)
+    best = np.argmax(worst, axis=-1)
+    holds = np.take_along_axis(worst, best[..., None], -1)[..., 0] >= k2[..., 0]
+    db = np.take_along_axis(d, best[..., None, None], -2)[..., 0, :]
+
+    def angle(n: np.ndarray) -> np.ndarray:
+        e = np.stack([db[..., 1] * n[..., 2] - db[..., 2] * n[..., 1], db[..., 2] * n[..., 0] - db[..., 0] * n[..., 2],
+                      db[..., 0] * n[..., 1] - db[..., 1] * n[..., 0]], -1)  # fmt: skip
+        s = np.sqrt(e[..., 0] * e[..., 0] + e[..., 1] * e[..., 1] + e[..., 2] * e[..., 2])
+        return np.arctan2(s, np.abs(db[..., 0] * n[..., 0] + db[..., 1] * n[..., 1] + db[..., 2] * n[..., 2]))
+
+    margin = lam - np.maximum(angle(fa.normal), angle(fb.normal))
+    margin = np.where(holds, np.maximum(margin, 0.0), np.minimum(margin, np.nextafter(0.0, -1.0)))
+    return {
+        "points_a": pa, "points_b": pb, "in_cone_a": qa >= k2, "in_cone_b": qb >= k2,
+        "holding": (qa >= k2) & (qb >= k2), "margin": margin, "holds": holds, "best_line": best,
+        "friction_angle": lam,
+    }  # fmt: skip
+
+
+@pytest.mark.parametrize(("mu", "r"), [(0.6834, 0.0042), (0.3, 0.0), (1.7, 0.012), ("per grasp", 0.001)])
+def test_the_compiled_batch_is_the_numpy_reference_bit_for_bit(
+    hand: go.Hand, start: go.Grasp, mu: object, r: float
+) -> None:
+    Q = _configurations(hand, start, 500, seed=3)
+    if mu == "per grasp":
+        mu = np.random.default_rng(4).uniform(0.05, 2.0, len(Q))
+    frames = contact_frames(hand, Q)
+    batch = cones.pair_equilibrium(frames["A"], frames["B"], mu, r)
+    for name, ref in _reference(frames["A"], frames["B"], mu, r).items():
+        got = getattr(batch, name)
+        assert got.shape == ref.shape and got.dtype == ref.dtype, name
+        assert got.tobytes() == ref.tobytes(), name
+    assert 0 < batch.holds.sum() < len(Q)
+
+
+def test_a_short_or_non_finite_line_is_named_at_its_grasp(hand: go.Hand, start: go.Grasp) -> None:
+    Q = _configurations(hand, start, 3000, seed=5)
+    frames = contact_frames(hand, Q)
+    r = np.where(np.arange(len(Q)) == 2500, 0.0, 0.002)
+    for bad, value, length in ((2500, None, "0.0"), (2700, np.inf, "inf")):
+        point = frames["A"].point.copy()
+        if value is None:
+            point[bad] = frames["B"].point[bad]  # r = 0 there: all 16 lines of length 0
+        else:
+            point[bad, 1] = value  # not finite
+            point[2900, 0] = np.nan  # a later one: the first is named
+        a = ContactFrame._trusted(point, frames["A"].normal, frames["A"].tangent1, frames["A"].tangent2)
+        with pytest.raises(InvalidInput, match=rf"line of length {length} m at batch index \({bad},\), line 0$"):
+            cones.pair_equilibrium(a, frames["B"], 0.5, r)
+
+
+def test_the_kernel_compiles_without_a_writable_cache(monkeypatch: pytest.MonkeyPatch) -> None:
+    import numba
+
+    from graspopt.contact import lines
+
+    real = numba.njit
+    calls = []
+
+    def njit(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202 - as numba does when no cache location is writable
+        calls.append(kwargs.get("cache"))
+        if kwargs.get("cache"):
+            raise RuntimeError("cannot cache function '_batch': no locator available")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(numba, "njit", njit)
+    kernel = lines._compile()
+    assert calls == [True, False]
+    frames = contact_frames(go.load_hand("prototype"), np.zeros((4, 8)))
+    fa = [
+        np.ascontiguousarray(x.T)
+        for x in (frames["A"].point, frames["A"].tangent1, frames["A"].tangent2, frames["A"].normal)
+    ]
+    fb = [
+        np.ascontiguousarray(x.T)
+        for x in (frames["B"].point, frames["B"].tangent1, frames["B"].tangent2, frames["B"].normal)
+    ]
+    for x in fa + fb:
+        x.setflags(write=False)
+    out = [np.empty((4, 12)), np.empty((4, 12))] + [np.empty((4, 16), dtype=bool) for _ in range(3)]
+    out += [np.empty(4), np.empty(4, dtype=bool), np.empty(4, dtype=np.intp)]
+    assert kernel(*fa, *fb, np.array([0.5]), np.array([0.002]), 1e-18, -5e-324, *out) == (-1, -1)
+
+
+def test_the_batch_kernel_leaves_the_warning_filters_alone() -> None:
+    import warnings
+
+    from graspopt.contact import lines
+
+    before = list(warnings.filters)
+    lines._compile()
+    assert list(warnings.filters) == before
+
+
+def test_the_planners_pair_after_fk_is_equilibrium(hand: go.Hand, start: go.Grasp) -> None:
+    from graspopt.contact.equilibrium import PairAfterFK
+
+    Q = _configurations(hand, start, 20, seed=9)
+    for material in ("ecoflex-00-30", "dragon-skin-30"):
+        pair = PairAfterFK(hand, material, ("A", "B"))
+        for q in Q:
+            hand.tip_geometry(q)  # the planner's one FK pass of the step
+            got, ref = pair(), go.equilibrium(hand, q, material, fingers=("A", "B"))
+            assert (got.holds, got.margin, got.fingers, got.contact) == (
+                ref.holds,
+                ref.margin,
+                ref.fingers,
+                ref.contact,
+            )
+            _assert_same(got.pair, ref.pair)
+    with pytest.raises(InvalidInput, match="two distinct fingers"):
+        PairAfterFK(hand, "ecoflex-00-30", ("A", "A"))
+
+
+def test_the_planners_unchecked_solution_is_closed_forms(hand: go.Hand, start: go.Grasp) -> None:
+    from graspopt.solvers.closed_form import closed_form, unchecked_solution
+
+    rng = np.random.default_rng(13)
+    qs = _configurations(hand, start, 60, seed=13)
+    for f in hand.fingers:
+        for i, q in enumerate(qs):
+            point, omega = hand.contact_points(q)[f.name], hand.distal_angle(f, q)
+            if i % 3 == 1:  # beyond the workspace's edge (unreachable) or just inside it
+                point = point + rng.uniform(-0.05, 0.05, 3)
+            near = qs[(i + 7) % len(qs)]
+            try:
+                ref = closed_form(hand, f.name, point, omega, q_near=near).solution
+            except go.errors.GraspoptError as exc:
+                with pytest.raises(type(exc)) as raised:
+                    unchecked_solution(hand, f.name, point, omega, q_near=near)
+                assert str(raised.value) == str(exc)
+                continue
+            got = unchecked_solution(hand, f.name, point, omega, q_near=near)
+            assert got is not None and (got.reach, got.elbow, got.within_limits) == (
+                ref.reach,
+                ref.elbow,
+                ref.within_limits,
+            )
+            assert got.q.tobytes() == ref.q.tobytes()
 
 
 def test_a_short_line_is_named_as_by_the_batch_kernel() -> None:

@@ -37,7 +37,7 @@ def _modules_after(code: str) -> set[str]:
     return set(out.strip().splitlines()[-1].split())
 
 
-HEAVY = {"pinocchio", "casadi", "yourdfpy", "trimesh", "scipy", "matplotlib", "mujoco"}
+HEAVY = {"pinocchio", "casadi", "yourdfpy", "trimesh", "scipy", "matplotlib", "mujoco", "numba", "llvmlite"}
 
 
 def test_import_and_help_load_no_heavy_dependency() -> None:
@@ -55,7 +55,8 @@ def test_planning_loads_no_urdf_generator_plots_or_casadi() -> None:
     )
     loaded = _modules_after(code)
     assert "pinocchio" in loaded
-    assert loaded & {"yourdfpy", "trimesh", "scipy", "matplotlib", "casadi"} == set()
+    # numba compiles the batch kernels only: a plan's single configurations run without it
+    assert loaded & {"yourdfpy", "trimesh", "scipy", "matplotlib", "casadi", "numba"} == set()
 
 
 def test_lazy_exports_are_the_defining_modules_objects() -> None:

@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, fields
 from functools import cached_property
 from typing import Any
@@ -56,6 +56,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInput
+from . import lines
 from .frames import ContactFrame, as_batch_scalar
 
 __all__ = [
@@ -154,6 +155,13 @@ class PairEquilibrium:
             if isinstance(a, np.ndarray) and a.flags.writeable:
                 a.setflags(write=False)
 
+    @classmethod
+    def _trusted(cls, **arrays: np.ndarray) -> PairEquilibrium:
+        """Build from read-only arrays the kernel made (no ``__post_init__`` pass over the fields)."""
+        obj = object.__new__(cls)
+        obj.__dict__.update(arrays)
+        return obj
+
     @property
     def batch_shape(self) -> tuple[int, ...]:
         """The batch shape ``B``."""
@@ -203,41 +211,11 @@ class PairEquilibrium:
         return PairEquilibrium(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
 
 
-#: Grasps per block in :func:`_evaluate`. The kernel is memory-bound; blocks this size keep
-#: its temporaries (16 x 3 doubles per grasp each) in the CPU cache. Chosen by timing batches
-#: of 1e5 on a 2-core machine (1024 to 4096 are equally good there; 8192 is slower).
-_BLOCK = 2048
-
-
-def _cos2(d: np.ndarray, n: np.ndarray, len2: np.ndarray) -> np.ndarray:
-    """cos² of each line's angle to the normal, ``(d · n)² / |d|²``: one new array, updated in place.
-
-    ``d``: lines ``(3, 16, b)``; ``n``: normals ``(3, b)``; ``len2``: ``|d|²`` ``(16, b)``.
-    """
-    n0, n1, n2 = n
-    q = d[0] * n0
-    q += d[1] * n1
-    q += d[2] * n2
-    q *= q
-    q /= len2
-    return q
-
-
 def _columns(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
-    """``a`` broadcast to ``shape + (3,)`` as a contiguous ``(3, M)`` array (components first)."""
-    return np.ascontiguousarray(np.broadcast_to(a, shape + (3,)).reshape(-1, 3).T)
-
-
-def _corner_columns(c: np.ndarray, t1: np.ndarray, t2: np.ndarray, r: np.ndarray, out: np.ndarray) -> None:
-    """Interval points in ``(3, 4, m)`` layout, corner order of :data:`contact.CORNER_SIGNS`."""
-    rt1 = r * t1
-    rt2 = r * t2
-    lo = c - rt1
-    hi = c + rt1
-    np.subtract(lo, rt2, out=out[:, 0])  # (-, -)
-    np.add(lo, rt2, out=out[:, 1])  # (-, +)
-    np.subtract(hi, rt2, out=out[:, 2])  # (+, -)
-    np.add(hi, rt2, out=out[:, 3])  # (+, +)
+    """``a`` broadcast to ``shape + (3,)`` as a ``(3, M)`` array (components first; a view when it can be)."""
+    if a.shape == shape + (3,):
+        return a.reshape(-1, 3).T
+    return np.broadcast_to(a, shape + (3,)).reshape(-1, 3).T
 
 
 def _evaluate(
@@ -247,151 +225,67 @@ def _evaluate(
     radius: np.ndarray,
     shape: tuple[int, ...],
 ) -> PairEquilibrium:
-    """The 16-line test on broadcast, checked inputs.
+    """The 16-line test on broadcast, checked inputs: :func:`graspopt.contact.lines.grasp_lines`.
 
-    Works on the flattened batch in blocks of :data:`_BLOCK` grasps, components first
-    (``(3, 16, m)`` arrays, so numpy's inner loops run along the batch); no loop per grasp.
-    One grasp (batch shape ``()``) goes to :func:`_evaluate_one` (back here to name a short line).
+    One grasp (batch shape ``()``) runs it in CPython floats; a batch runs it compiled by numba
+    over the grasps, components first (``(3, M)`` views of the frames), no loop in Python.
     """
-    one = _evaluate_one(frame_a, frame_b, lam, radius) if shape == () else None
-    if one is not None:
-        return one
-    ca, t1a, t2a, na = (_columns(x, shape) for x in (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal))
-    cb, t1b, t2b, nb = (_columns(x, shape) for x in (frame_b.point, frame_b.tangent1, frame_b.tangent2, frame_b.normal))
-    lam_f = np.ascontiguousarray(np.broadcast_to(lam, shape)).reshape(-1)
-    r = np.ascontiguousarray(np.broadcast_to(radius, shape)).reshape(-1)
-    kappa2 = np.cos(lam_f) ** 2  # cos² λ
-    m = lam_f.shape[0]
-    pa = np.empty((3, 4, m))
-    pb = np.empty((3, 4, m))
-    in_a = np.empty((16, m), dtype=bool)
-    in_b = np.empty((16, m), dtype=bool)
-    best = np.empty(m, dtype=np.intp)
-    holds = np.empty(m, dtype=bool)
-    margin = np.empty(m)
-    for s in range(0, m, _BLOCK):
-        e = slice(s, s + _BLOCK)
-        _corner_columns(ca[:, e], t1a[:, e], t2a[:, e], r[e], pa[:, :, e])
-        _corner_columns(cb[:, e], t1b[:, e], t2b[:, e], r[e], pb[:, :, e])
-        d = pb[:, None, :, e] - pa[:, :, None, e]  # (3, 4 [i], 4 [j], b): line k = 4 i + j
-        d = d.reshape(3, 16, -1)
-        len2 = d[0] * d[0]
-        len2 += d[1] * d[1]
-        len2 += d[2] * d[2]
-        ok = (len2 >= MIN_LINE_LENGTH**2) & np.isfinite(len2)
-        if not ok.all():
-            line, col = (int(i[0]) for i in np.nonzero(~ok))
-            where = tuple(int(i) for i in np.unravel_index(s + col, shape))
-            raise InvalidInput(
-                f"expected interval points of A and B at least {MIN_LINE_LENGTH:g} m apart "
-                f"(and finite), got a line of length {float(np.sqrt(len2[line, col]))!r} m at "
-                f"batch index {where}, line {line}"
-            )
-        qa = _cos2(d, na[:, e], len2)
-        qb = _cos2(d, nb[:, e], len2)
-        k2 = kappa2[e]
-        np.greater_equal(qa, k2, out=in_a[:, e])
-        np.greater_equal(qb, k2, out=in_b[:, e])
-        worst = np.minimum(qa, qb)  # cos² of the larger of the two angles, per line
-        bi = np.argmax(worst, axis=0)
-        best[e] = bi
-        cols = np.arange(bi.shape[0])
-        # exact: holding.any() <=> max_k min(qa_k, qb_k) >= cos² λ
-        h = worst[bi, cols] >= k2
-        holds[e] = h
-        db = d[:, bi, cols]
-        mg = lam_f[e] - np.maximum(_angle(db, na[:, e]), _angle(db, nb[:, e]))
-        margin[e] = _sign_consistent(mg, h)
-    return PairEquilibrium(
-        points_a=pa.transpose(2, 1, 0).reshape(shape + (4, 3)),
-        points_b=pb.transpose(2, 1, 0).reshape(shape + (4, 3)),
-        normal_a=na.T.reshape(shape + (3,)),
-        normal_b=nb.T.reshape(shape + (3,)),
-        friction_angle=lam_f.reshape(shape),
-        in_cone_a=in_a.T.reshape(shape + (16,)),
-        in_cone_b=in_b.T.reshape(shape + (16,)),
-        holding=(in_a & in_b).T.reshape(shape + (16,)),
+    if shape == ():
+        fa = (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal)
+        fb = (frame_b.point, frame_b.tangent1, frame_b.tangent2, frame_b.normal)
+        out = lines.evaluate_one(fa, fb, float(lam), float(radius), MIN_LINE_LENGTH**2, _NEG_TINY)
+        r = radius.reshape(1)
+    else:
+        fa = tuple(_columns(x, shape) for x in (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal))
+        fb = tuple(_columns(x, shape) for x in (frame_b.point, frame_b.tangent1, frame_b.tangent2, frame_b.normal))
+        m = math.prod(shape)
+        lam_f = lam.reshape(1) if lam.size == 1 else np.ascontiguousarray(np.broadcast_to(lam, shape)).reshape(-1)
+        r = radius.reshape(1) if radius.size == 1 else np.ascontiguousarray(np.broadcast_to(radius, shape)).reshape(-1)
+        out = lines.evaluate(fa, fb, lam_f, r, m, MIN_LINE_LENGTH**2, _NEG_TINY)
+    if len(out) == 2:
+        raise _short_line(frame_a, frame_b, r, shape, *out)
+    if shape == ():
+        out = (*out[:5], np.array(out[5]), np.array(out[6]), np.array(out[7], dtype=np.intp))
+    for a in out:
+        a.setflags(write=False)
+    pa, pb, in_a, in_b, holding, margin, holds, best = out
+    friction = lam if lam.shape == shape else np.array(np.broadcast_to(lam, shape))
+    friction.setflags(write=False)
+    return PairEquilibrium._trusted(
+        points_a=pa.reshape(shape + (4, 3)),
+        points_b=pb.reshape(shape + (4, 3)),
+        normal_a=_full(frame_a.normal, shape),
+        normal_b=_full(frame_b.normal, shape),
+        friction_angle=friction,
+        in_cone_a=in_a.reshape(shape + (16,)),
+        in_cone_b=in_b.reshape(shape + (16,)),
+        holding=holding.reshape(shape + (16,)),
         margin=margin.reshape(shape),
         holds=holds.reshape(shape),
         best_line=best.reshape(shape),
     )
 
 
-def _corners_of(frame: ContactFrame, r: float) -> list[tuple[float, float, float]]:
-    """One fingertip's four interval points as floats, as :func:`_corner_columns` computes them."""
-    (c0, c1, c2), (a0, a1, a2), (b0, b1, b2) = frame.point.tolist(), frame.tangent1.tolist(), frame.tangent2.tolist()
-    u0, u1, u2 = r * a0, r * a1, r * a2  # r t1
-    v0, v1, v2 = r * b0, r * b1, r * b2  # r t2
-    l0, l1, l2 = c0 - u0, c1 - u1, c2 - u2
-    h0, h1, h2 = c0 + u0, c1 + u1, c2 + u2
-    return [
-        (l0 - v0, l1 - v1, l2 - v2),
-        (l0 + v0, l1 + v1, l2 + v2),
-        (h0 - v0, h1 - v1, h2 - v2),
-        (h0 + v0, h1 + v1, h2 + v2),
-    ]
+def _full(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """A frame's vectors ``a`` with the whole batch shape (a read-only view)."""
+    return a if a.shape[:-1] == shape else np.broadcast_to(a, shape + (3,))
 
 
-def _evaluate_one(
-    frame_a: ContactFrame, frame_b: ContactFrame, lam: np.ndarray, radius: np.ndarray
-) -> PairEquilibrium | None:
-    """The 16-line test of one grasp in plain floats: :func:`_evaluate`'s operations in its order.
-
-    For one grasp the batch kernel's cost is its per-call set-up (broadcasts, blocks,
-    transposes: about 100 numpy calls of about a microsecond each); the 16 lines in Python floats
-    take a seventh of that. Each number is the same IEEE operation on the same operands in the
-    same order as there (sums left to right, squares as products; the one transcendental,
-    atan2, is numpy's as there), so the two agree bit for bit
-    (``tests/test_fast_paths.py``). None when a line is too short or not finite: the batch
-    kernel then names it.
-    """
-    lam_f = np.reshape(lam, 1)
-    kappa2 = np.cos(lam_f) ** 2  # cos² λ, as the batch kernel computes it
-    k2 = float(kappa2[0])
-    r = float(radius)
-    pa, pb = _corners_of(frame_a, r), _corners_of(frame_b, r)
-    na0, na1, na2 = frame_a.normal.tolist()
-    nb0, nb1, nb2 = frame_b.normal.tolist()
-    shortest = MIN_LINE_LENGTH**2
-    in_a, in_b = [], []
-    best, bi, db = -1.0, 0, (0.0, 0.0, 0.0)
-    for x0, x1, x2 in pa:  # line k = 4 i + j
-        for y0, y1, y2 in pb:
-            d0, d1, d2 = y0 - x0, y1 - x1, y2 - x2
-            len2 = d0 * d0 + d1 * d1 + d2 * d2
-            if not (shortest <= len2 < math.inf):
-                return None
-            qa = d0 * na0 + d1 * na1 + d2 * na2
-            qa = qa * qa / len2
-            qb = d0 * nb0 + d1 * nb1 + d2 * nb2
-            qb = qb * qb / len2
-            in_a.append(qa >= k2)
-            in_b.append(qb >= k2)
-            worst = qa if qa < qb else qb  # cos² of the larger angle
-            if worst > best:  # the first of equal maxima, as np.argmax
-                best, bi, db = worst, len(in_a) - 1, (d0, d1, d2)
-    h = np.array([best >= k2])
-    d0, d1, d2 = db
-    sines, cosines = [], []
-    for n0, n1, n2 in ((na0, na1, na2), (nb0, nb1, nb2)):  # _angle of the best line
-        e0, e1, e2 = d1 * n2 - d2 * n1, d2 * n0 - d0 * n2, d0 * n1 - d1 * n0
-        sines.append(math.sqrt(e0 * e0 + e1 * e1 + e2 * e2))
-        cosines.append(abs(d0 * n0 + d1 * n1 + d2 * n2))
-    angles = np.arctan2(sines, cosines)
-    mg = lam_f - np.maximum(angles[:1], angles[1:])
-    in_cone_a, in_cone_b = np.array(in_a), np.array(in_b)
-    return PairEquilibrium(
-        points_a=np.array(pa),
-        points_b=np.array(pb),
-        normal_a=frame_a.normal,
-        normal_b=frame_b.normal,
-        friction_angle=lam_f.reshape(()),
-        in_cone_a=in_cone_a,
-        in_cone_b=in_cone_b,
-        holding=in_cone_a & in_cone_b,
-        margin=_sign_consistent(mg, h).reshape(()),
-        holds=h.reshape(()),
-        best_line=np.array(bi, dtype=np.intp),
+def _short_line(
+    frame_a: ContactFrame, frame_b: ContactFrame, r: np.ndarray, shape: tuple[int, ...], line: int, col: int
+) -> InvalidInput:
+    """The error naming line ``line`` of grasp ``col`` (flat index), too short or not finite."""
+    where = tuple(int(i) for i in np.unravel_index(col, shape))
+    rr = r[col if r.size > 1 else 0]
+    i, j = (int(x) for x in LINE_CORNERS[line])
+    pa, pb = (
+        f.broadcast_to(shape).interval_points(rr)[where] if shape else f.interval_points(rr) for f in (frame_a, frame_b)
+    )
+    d = pb[j] - pa[i]
+    length = float(np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]))
+    return InvalidInput(
+        f"expected interval points of A and B at least {MIN_LINE_LENGTH:g} m apart "
+        f"(and finite), got a line of length {length!r} m at batch index {where}, line {line}"
     )
 
 
@@ -447,6 +341,27 @@ def pair_equilibrium(
         ["frame_a", "frame_b", "friction coefficient", "clearance radius"],
     )
     return _evaluate(fa, fb, lam, r, shape)
+
+
+def prepared_pair(
+    friction_coefficient: float, clearance_radius: float
+) -> Callable[[ContactFrame, ContactFrame], PairEquilibrium]:
+    """:func:`pair_equilibrium` of one grasp at a time for fixed μ and r, their checks done once.
+
+    The returned function takes two contact frames of batch shape ``()`` (trusted: built by
+    :mod:`graspopt.contact.fingertips`) and gives what ``pair_equilibrium(a, b, μ, r)`` gives.
+    """
+    lam = friction_angle(friction_coefficient)
+    r = as_batch_scalar("clearance radius", clearance_radius, positive=False, unit="m")
+    if lam.ndim or r.ndim:
+        raise InvalidInput(
+            f"expected one friction coefficient and one clearance radius, got shapes {lam.shape}, {r.shape}"
+        )
+
+    def evaluate(frame_a: ContactFrame, frame_b: ContactFrame) -> PairEquilibrium:
+        return _evaluate(frame_a, frame_b, lam, r, ())
+
+    return evaluate
 
 
 @dataclass(frozen=True, eq=False)

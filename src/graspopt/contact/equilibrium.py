@@ -22,12 +22,12 @@ from ..errors import InvalidInput
 from ..model.grasp import check_hand
 from ..model.hand import Hand
 from ..model.objects import GraspedObject
-from .cones import PairEquilibrium, PairwiseEquilibrium, pair_equilibrium, pairwise_equilibrium
-from .fingertips import contact_frames
+from .cones import PairEquilibrium, PairwiseEquilibrium, pair_equilibrium, pairwise_equilibrium, prepared_pair
+from .fingertips import contact_frames, frames_after_fk
 from .materials import DEFAULT_OBJECT_MASS, Material, SoftContact, resolve_contact
 from .wrench import DEFAULT_GRAVITY_DIRECTION, WrenchEquilibrium, gravity_wrench, object_mass, wrench_equilibrium
 
-__all__ = ["GraspEquilibrium", "equilibrium"]
+__all__ = ["GraspEquilibrium", "PairAfterFK", "equilibrium"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -146,6 +146,31 @@ def equilibrium(
     if pair.batch_shape:
         pair = pair.select(0)
     return GraspEquilibrium(names, contact, *_scalars(res.holds, res.margin), pair, every, res)
+
+
+class PairAfterFK:
+    """``equilibrium(hand, q, contact, fingers=(a, b))`` for many ``q``, its checks done once.
+
+    Two fingers, no wrench: each call evaluates the 16 lines at the configuration of the
+    calling thread's last forward-kinematics pass on ``hand`` (:func:`~graspopt.contact.fingertips.frames_after_fk`),
+    the same numbers as :func:`equilibrium` at that configuration (``tests/test_fast_paths.py``).
+    The planner runs one pass per step for its contacts, β and this.
+    """
+
+    def __init__(self, hand: Hand, material: str | Material | SoftContact, fingers: Sequence[str]) -> None:
+        check_hand(hand)
+        self.contact = resolve_contact(material)
+        self.hand = hand
+        self.names = tuple(hand.finger(f).name for f in checks.names("fingers", fingers))
+        if len(self.names) != 2 or self.names[0] == self.names[1]:
+            raise InvalidInput(f"fingers: expected two distinct fingers, got {list(self.names)}")
+        self.pair = prepared_pair(self.contact.friction_coefficient, self.contact.clearance_radius)
+
+    def __call__(self) -> GraspEquilibrium:
+        """The equilibrium at this thread's last FK configuration of the hand."""
+        frames = frames_after_fk(self.hand, self.names)
+        pair = self.pair(frames[self.names[0]], frames[self.names[1]])
+        return GraspEquilibrium(self.names, self.contact, bool(pair.holds), float(pair.margin), pair, None)
 
 
 def _scalars(holds: np.ndarray, margin: np.ndarray) -> tuple[bool | np.ndarray, float | np.ndarray]:

@@ -129,6 +129,28 @@ def _frames_columns(tip: _FingerTip, q: np.ndarray) -> np.ndarray:
     return out
 
 
+def _from_placements(data: pin.Data, names: list[str], tips: list[_FingerTip]) -> dict[str, ContactFrame]:
+    """The contact frames from the joint placements of one forward-kinematics pass in ``data``."""
+    out = {}
+    for name, tip in zip(names, tips, strict=True):
+        placement = data.oMi[tip.joint_id]
+        cols = placement.rotation @ tip.local  # (3, 4): columns c - p, d, n, t2
+        cols[:, 0] += placement.translation
+        cols.setflags(write=False)
+        out[name] = ContactFrame._trusted(cols[:, 0], cols[:, 2], cols[:, 1], cols[:, 3])
+    return out
+
+
+def frames_after_fk(hand: Hand, fingers: tuple[str, ...]) -> dict[str, ContactFrame]:
+    """The contact frames at the configuration of this thread's last forward-kinematics pass on ``hand``.
+
+    For a caller that has just run one (:meth:`Hand.tip_geometry`, say) and wants the frames
+    of the same pass: what :func:`contact_frames` gives for that configuration, without a
+    second pass. ``fingers`` are names of the hand's fingers (not checked again).
+    """
+    return _from_placements(hand.data(), list(fingers), [_tip(hand, name) for name in fingers])
+
+
 def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None) -> dict[str, ContactFrame]:
     """The contact frames of the fingers at ``q``.
 
@@ -155,13 +177,7 @@ def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None
     if qq.ndim == 1:
         data = hand.data()  # this thread's: joint placements only, read right below
         pin.forwardKinematics(hand.model, data, qq)
-        for name, tip in zip(names, tips, strict=True):
-            placement = data.oMi[tip.joint_id]
-            cols = placement.rotation @ tip.local  # (3, 4): columns c - p, d, n, t2
-            cols[:, 0] += placement.translation
-            cols.setflags(write=False)
-            out[name] = ContactFrame._trusted(cols[:, 0], cols[:, 2], cols[:, 1], cols[:, 3])
-        return out
+        return _from_placements(data, names, tips)
     for name, tip in zip(names, tips, strict=True):
         cols = _frames_columns(tip, qq)
         cols.setflags(write=False)  # read-only already: _trusted keeps the views, copies nothing

@@ -90,8 +90,7 @@ def distal_angle_keeping_beta(
     """
     pf = hand.paper_finger(finger)
     c = np.asarray(contact, dtype=float)
-    R = pf.base_rotation
-    ex0, ey0, ez = R @ pf.e_x, R @ pf.e_y, R @ pf.e_z
+    ex0, ey0, ez = pf.world_axes
     rel = c - pf.base_translation
     theta1 = math.atan2(float(rel @ ey0), float(rel @ ex0))
     ex = reach * (math.cos(theta1) * ex0 + math.sin(theta1) * ey0)

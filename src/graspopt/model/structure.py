@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
@@ -92,6 +93,12 @@ class PaperFinger:
     def exact(self) -> bool:
         """Whether the finger has the paper's structure to round-off (the closed form is then exact)."""
         return self.axis_deviation <= EXACT_ANGLE and self.lateral_deviation <= _TOL
+
+    @cached_property
+    def world_axes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(e_x, e_y, e_z)`` in the world frame at θ1 = 0 (``base_rotation @ e``), computed once."""
+        R = self.base_rotation
+        return R @ self.e_x, R @ self.e_y, R @ self.e_z
 
 
 def line_angle(u: np.ndarray, v: np.ndarray) -> float:

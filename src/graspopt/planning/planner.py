@@ -22,13 +22,14 @@ from types import MappingProxyType
 import numpy as np
 
 from .. import checks
-from ..contact.equilibrium import GraspEquilibrium, equilibrium
+from ..contact.equilibrium import GraspEquilibrium, PairAfterFK, equilibrium
 from ..contact.materials import Material, SoftContact, resolve_contact
 from ..errors import GraspoptError, InvalidInput
 from ..model.grasp import Grasp, beta_of_tip, check_grasp, distal_angle_keeping_beta
 from ..model.hand import Hand
 from ..model.objects import Displacement
-from ..solvers.closed_form import closed_form
+from ..solvers.closed_form import closed_form, unchecked_solution
+from ..solvers.polish import check
 from .domain import Theta1Domain, analytic_domain
 
 __all__ = [
@@ -272,22 +273,35 @@ def _pick_solver(hand: Hand, grasp: Grasp, solver: str) -> str:
 
 
 def _closed_form_step(hand: Hand, grasp: Grasp, targets: Mapping[str, np.ndarray], com: np.ndarray, q_prev: np.ndarray):  # noqa: ANN202
+    """``(q, branches, tips)``: every finger by the closed form, checked by one FK pass (``tips``).
+
+    ``tips`` is :meth:`Hand.tip_geometry` at ``q``: the step records its contacts and β and
+    evaluates its equilibrium from the same pass.
+    """
     q = q_prev.copy()
     branches = {}
+    unchecked = []
     for f in grasp.fingers:
         finger = hand.finger(f)
         # Keep the reach branch of the previous step (θ1 continuity).
         pf = hand.paper_finger(f)
         theta1 = q_prev[finger.q_indices[0]]
-        front = pf.base_rotation @ pf.e_x
-        side = pf.base_rotation @ pf.e_y
+        front, side, _ = pf.world_axes
         e_x_prev = math.cos(theta1) * front + math.sin(theta1) * side
         reach = 1 if float((targets[f] - pf.base_translation) @ e_x_prev) >= 0.0 else -1
         omega = distal_angle_keeping_beta(hand, f, targets[f], com, grasp.betas[f], reach)
-        sol = closed_form(hand, f, targets[f], omega, q_near=q).solution
+        # An exact finger's FK check waits for the step's one FK pass below; others polish and check here.
+        sol = unchecked_solution(hand, f, targets[f], omega, q_near=q)
+        if sol is None:
+            sol = closed_form(hand, f, targets[f], omega, q_near=q).solution
+        else:
+            unchecked.append(finger)
         q = sol.apply(hand, q)
         branches[f] = (sol.reach, sol.elbow)
-    return q, branches
+    tips = hand.tip_geometry(q, grasp.fingers)
+    for finger in unchecked:  # closed_form's check (polish.fk_residual), from the same pass
+        check(math.dist(tips[finger.name][0].tolist(), targets[finger.name].tolist()), finger, targets[finger.name], 0)
+    return q, branches, tips
 
 
 def plan(
@@ -371,26 +385,26 @@ def plan(
     first = "min-beta-change" if redundancy == "min-beta-change" or (redundancy == "auto" and short) else "fixed-beta"
     fallback = redundancy == "auto" and first == "fixed-beta"
 
-    def solve_step(targets, com, q):  # noqa: ANN001, ANN202 - (q, branches, rule) or (None, why, best q)
+    def solve_step(targets, com, q):  # noqa: ANN001, ANN202 - (q, branches, tips or None, rule) or (None, why, None, best q)
         why, best = "", None
         if chosen == "closed-form" and first == "fixed-beta":
             try:
-                q_new, branches = _closed_form_step(hand, grasp, targets, com, q)
-                return q_new, branches, "fixed-beta"
+                return (*_closed_form_step(hand, grasp, targets, com, q), "fixed-beta")
             except GraspoptError as exc:
                 why = str(exc)
         else:
             result = problem(first).solve(targets, com, q)
             if result.success:
-                return result.q, dict.fromkeys(grasp.fingers), first
+                return result.q, dict.fromkeys(grasp.fingers), None, first
             why, best = result.message, result.q
         if fallback:  # fixed β met a limit (or the workspace's edge): keep β as close as the finger allows
             result = problem("min-beta-change").solve(targets, com, q)
             if result.success:
-                return result.q, dict.fromkeys(grasp.fingers), "min-beta-change"
+                return result.q, dict.fromkeys(grasp.fingers), None, "min-beta-change"
             why = f"{why}; with min-beta-change: {result.message}"
-        return None, why, best
+        return None, why, None, best
 
+    pair = PairAfterFK(hand, contact, grasp.fingers) if wrench is None and len(grasp.fingers) == 2 else None
     q = grasp.q.copy()
     solved: list[PlanStep] = []
     failed, reason, partial, lost = None, None, None, False
@@ -404,7 +418,7 @@ def plan(
         step = displacement.fraction(s)
         com = grasp.com + step.translation
         targets = {f: step.apply(grasp.contacts[f], grasp.com) for f in grasp.fingers}
-        q_new, branches, rule = solve_step(targets, com, q)
+        q_new, branches, tips, rule = solve_step(targets, com, q)
         if q_new is None:
             if adaptive and halvings < MAX_HALVINGS:
                 size, halvings = 0.5 * size, halvings + 1
@@ -418,7 +432,13 @@ def plan(
             break
         halvings = 0
         size = min(nominal, 2.0 * size)
-        tips = hand.tip_geometry(q_new, grasp.fingers)  # one FK pass: contacts and β from the same frames
+        if tips is None:
+            tips = hand.tip_geometry(q_new, grasp.fingers)
+        # one FK pass at q_new (this thread's, in tips): contacts, β and the equilibrium from the same frames
+        if pair is not None:
+            eq = pair()
+        else:
+            eq = equilibrium(hand, q_new, contact, fingers=grasp.fingers, wrench=wrench, obj=grasp.obj.moved_to(com))
         solved.append(
             PlanStep(
                 index=k,
@@ -434,9 +454,7 @@ def plan(
                     }
                 ),
                 branch=MappingProxyType(branches),
-                equilibrium=equilibrium(
-                    hand, q_new, contact, fingers=grasp.fingers, wrench=wrench, obj=grasp.obj.moved_to(com)
-                ),
+                equilibrium=eq,
                 theta1_in_domain=MappingProxyType(
                     {
                         f: d.sub_contains(q_new[hand.finger(f).q_indices[0]] - grasp.q[hand.finger(f).q_indices[0]])

@@ -739,6 +739,117 @@ def _checked(
     return sol, residual, steps
 
 
+def _solutions(
+    hand: Hand, s: _Solver, point: object, omega: object, q_near: object
+) -> tuple[np.ndarray, float, list[tuple[list[float], int, int, bool]], list[float]]:
+    """:func:`closed_form`'s inputs checked, and every branch that reaches the target with its cost.
+
+    Returns ``(point, omega reduced, solutions, costs)``: the reaching branches in
+    :data:`BRANCHES` order as ``(q, reach, elbow, within_limits)``, not checked by FK, and each
+    one's squared joint distance from the centre (``q_near`` clipped to the limits, or the
+    middle of the ranges).
+
+    Raises:
+        UnreachableTarget, InvalidInput: as :func:`closed_form`.
+    """
+    p = (
+        point
+        if type(point) is np.ndarray and point.dtype == np.float64
+        else checks.array("point", point, "a point (3,) [m]")
+    )
+    if p.shape != (3,):
+        raise InvalidInput(f"point: expected shape (3,), got {p.shape}; use closed_form_batch for (N, 3)")
+    om = omega if type(omega) is float else checks.real("omega", omega, "rad")
+    target = p.tolist()
+    if not (math.isfinite(om) and _finite(target)):
+        raise InvalidInput(f"point, omega: expected finite values, got {target} and {om}")
+    if not -math.pi <= om <= math.pi:
+        om = checks.reduce_angle(om)
+    if max(abs(target[0]), abs(target[1]), abs(target[2])) > MAX_COORDINATE:
+        raise _far(target)
+    if q_near is None:
+        centre = s.middle_f
+    else:
+        is_float_array = isinstance(q_near, np.ndarray) and q_near.dtype == np.float64
+        qn = q_near if is_float_array else checks.array("q_near", q_near, f"a configuration ({s.nq} values [rad])")
+        if qn.shape != (s.nq,) or not _finite(qn.tolist()):
+            _check_q_near(hand, s, qn, None)  # raises the documented InvalidInput
+        # Plain floats: clipping against numpy scalars made the whole kernel run on np.float64.
+        centre = [min(max(v, lo), hi) for v, lo, hi in zip(qn[s.q_cols].tolist(), s.lower_x, s.upper_x, strict=True)]
+    x, y, z = s.local(target)
+    solutions: list[tuple[list[float], int, int, bool]] = []
+    costs: list[float] = []
+    distance = math.inf
+    joints, kappas, r2s = s.kernel(_SCALAR, x, y, z, om, centre[0])
+    c0, c1, c2, c3 = centre
+    (lo0, hi0), (lo1, hi1), (lo2, hi2), (lo3, hi3) = s.limits_f
+    remainder = math.remainder
+    for b, (rs, es) in enumerate(BRANCHES):
+        kappa = kappas[b // 2]
+        if abs(kappa) > 1.0 + ACOS_TOLERANCE:
+            distance = min(distance, s.distance(kappa, r2s[b // 2]))
+            continue
+        # Each angle's 2π-representative nearest the centre (as _wrap_scalar, inlined).
+        t0, t1, t2, t3 = joints[b]
+        d0, d1, d2, d3 = (
+            remainder(t0 - c0, _TWO_PI),
+            remainder(t1 - c1, _TWO_PI),
+            remainder(t2 - c2, _TWO_PI),
+            remainder(t3 - c3, _TWO_PI),
+        )
+        qb = [c0 + d0, c1 + d1, c2 + d2, c3 + d3]
+        inside = lo0 <= qb[0] <= hi0 and lo1 <= qb[1] <= hi1 and lo2 <= qb[2] <= hi2 and lo3 <= qb[3] <= hi3
+        solutions.append((qb, rs, es, inside))
+        costs.append((qb[0] - c0) ** 2 + (qb[1] - c1) ** 2 + (qb[2] - c2) ** 2 + (qb[3] - c3) ** 2)
+    if not solutions:
+        raise UnreachableTarget(s.finger.name, p, distance, f"distal angle {om:.6f} rad = {math.degrees(om):.3f} deg")
+    return p, om, solutions, costs
+
+
+def _solution(s: _Solver, branch: tuple[list[float], int, int, bool]) -> FingerSolution:
+    """A branch ``(q, reach, elbow, within_limits)`` of :func:`_solutions` as a :class:`FingerSolution`."""
+    qb, rs, es, inside = branch
+    return FingerSolution._trusted(s.finger.name, s.finger.joint_names, np.array(qb), rs, es, inside)
+
+
+def _nearest(s: _Solver, solutions: list[tuple], costs: list[float], respect_limits: bool) -> int:
+    """Index of the branch nearest the centre among those within the limits (all, unless ``respect_limits``).
+
+    Raises:
+        OutsideJointLimits: no branch is within them; names the nearest branch's worst joint.
+    """
+    pool = [i for i, sol in enumerate(solutions) if sol[3] or not respect_limits]
+    if not pool:
+        nearest = _solution(s, solutions[min(range(len(solutions)), key=costs.__getitem__)])
+        raise _outside(
+            s, nearest, f"every branch leaves the limits; nearest is reach={nearest.reach:+d} elbow={nearest.elbow:+d}"
+        )
+    return min(pool, key=costs.__getitem__)
+
+
+def unchecked_solution(
+    hand: Hand, finger: str | Finger, point: object, omega: float, q_near: object = None
+) -> FingerSolution | None:
+    """The branch :func:`closed_form` chooses (``respect_limits=True``), before its FK check.
+
+    For a caller that runs one forward-kinematics pass over several fingers anyway (the
+    planner's step) and checks each answer there with :func:`graspopt.solvers.polish.check`:
+    an exact finger's answer is not changed by the check, only accepted or refused.
+
+    Returns:
+        The :class:`FingerSolution`, or None for a finger that is not exact (its answer is
+        polished on the true model: call :func:`closed_form`).
+
+    Raises:
+        As :func:`closed_form`, but never :class:`~graspopt.errors.SolverFailed`.
+    """
+    s = _solver(hand, finger)
+    if not s.exact:
+        return None
+    _, _, solutions, costs = _solutions(hand, s, point, omega, q_near)
+    return _solution(s, solutions[_nearest(s, solutions, costs, True)])
+
+
 def closed_form(
     hand: Hand, finger: str | Finger, point: object, omega: float, q_near: object = None, *, respect_limits: bool = True
 ) -> ClosedFormResult:
@@ -768,64 +879,9 @@ def closed_form(
             :data:`MAX_COORDINATE`.
     """
     s = _solver(hand, finger)
-    p = (
-        point
-        if type(point) is np.ndarray and point.dtype == np.float64
-        else checks.array("point", point, "a point (3,) [m]")
-    )
-    if p.shape != (3,):
-        raise InvalidInput(f"point: expected shape (3,), got {p.shape}; use closed_form_batch for (N, 3)")
-    om = omega if type(omega) is float else checks.real("omega", omega, "rad")
-    target = p.tolist()
-    if not (math.isfinite(om) and _finite(target)):
-        raise InvalidInput(f"point, omega: expected finite values, got {target} and {om}")
-    if not -math.pi <= om <= math.pi:
-        om = checks.reduce_angle(om)
-    if max(abs(target[0]), abs(target[1]), abs(target[2])) > MAX_COORDINATE:
-        raise _far(target)
-    if q_near is None:
-        centre = s.middle_f
-    else:
-        is_float_array = isinstance(q_near, np.ndarray) and q_near.dtype == np.float64
-        qn = q_near if is_float_array else checks.array("q_near", q_near, f"a configuration ({s.nq} values [rad])")
-        if qn.shape != (s.nq,) or not _finite(qn.tolist()):
-            _check_q_near(hand, s, qn, None)  # raises the documented InvalidInput
-        # Plain floats: clipping against numpy scalars made the whole kernel run on np.float64.
-        centre = [min(max(v, lo), hi) for v, lo, hi in zip(qn[s.q_cols].tolist(), s.lower_x, s.upper_x, strict=True)]
-    x, y, z = s.local(target)
-    solutions: list[FingerSolution] = []
-    costs: list[float] = []
-    distance = math.inf
-    joints, kappas, r2s = s.kernel(_SCALAR, x, y, z, om, centre[0])
-    c0, c1, c2, c3 = centre
-    (lo0, hi0), (lo1, hi1), (lo2, hi2), (lo3, hi3) = s.limits_f
-    remainder = math.remainder
-    for b, (rs, es) in enumerate(BRANCHES):
-        kappa = kappas[b // 2]
-        if abs(kappa) > 1.0 + ACOS_TOLERANCE:
-            distance = min(distance, s.distance(kappa, r2s[b // 2]))
-            continue
-        # Each angle's 2π-representative nearest the centre (as _wrap_scalar, inlined).
-        t0, t1, t2, t3 = joints[b]
-        d0, d1, d2, d3 = (
-            remainder(t0 - c0, _TWO_PI),
-            remainder(t1 - c1, _TWO_PI),
-            remainder(t2 - c2, _TWO_PI),
-            remainder(t3 - c3, _TWO_PI),
-        )
-        qb = [c0 + d0, c1 + d1, c2 + d2, c3 + d3]
-        inside = lo0 <= qb[0] <= hi0 and lo1 <= qb[1] <= hi1 and lo2 <= qb[2] <= hi2 and lo3 <= qb[3] <= hi3
-        solutions.append(FingerSolution._trusted(s.finger.name, s.finger.joint_names, np.array(qb), rs, es, inside))
-        costs.append((qb[0] - c0) ** 2 + (qb[1] - c1) ** 2 + (qb[2] - c2) ** 2 + (qb[3] - c3) ** 2)
-    if not solutions:
-        raise UnreachableTarget(s.finger.name, p, distance, f"distal angle {om:.6f} rad = {math.degrees(om):.3f} deg")
-    pool = [i for i, sol in enumerate(solutions) if sol.within_limits or not respect_limits]
-    if not pool:
-        nearest = solutions[min(range(len(solutions)), key=costs.__getitem__)]
-        raise _outside(
-            s, nearest, f"every branch leaves the limits; nearest is reach={nearest.reach:+d} elbow={nearest.elbow:+d}"
-        )
-    chosen, residual, steps = _checked(hand, s, solutions[min(pool, key=costs.__getitem__)], p, om)
+    p, om, raw, costs = _solutions(hand, s, point, omega, q_near)
+    solutions = [_solution(s, b) for b in raw]
+    chosen, residual, steps = _checked(hand, s, solutions[_nearest(s, raw, costs, respect_limits)], p, om)
     if respect_limits and not chosen.within_limits:  # polishing moved it past a limit
         raise _outside(s, chosen, "the answer polished on the true model leaves the limits")
     return ClosedFormResult(

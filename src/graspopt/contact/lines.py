@@ -1,0 +1,251 @@
+"""The compiled 16-line kernel of :mod:`graspopt.contact.cones` (numba), one grasp or a batch.
+
+The one implementation of the two-finger test: :func:`graspopt.contact.cones.pair_equilibrium`
+calls it for one grasp and for every batch. The arithmetic is the numpy kernel's that it
+replaced, operation for operation (sums left to right, squares as products, libm's ``cos``,
+``sqrt`` and ``atan2``, no fused multiply-add: numba compiles without ``fastmath``), so its
+answers are those numbers bit for bit; ``tests/test_fast_paths.py`` checks that against a
+numpy reference written in the test.
+
+Compilation: numba compiles the kernel on first use in a process and caches the machine code
+(``cache=True``): next to this file in ``__pycache__``, or, where the install is read-only,
+in numba's user-wide cache directory (``NUMBA_CACHE_DIR`` if the user set it). Nothing here
+sets an environment variable or any other process-wide state. The first call of a process
+with a warm cache costs the numba import and the cache load (``studies/bench_equilibrium.py``
+prints it as ``first_call_s``), a cold cache the compilation.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import warnings
+
+import numpy as np
+
+__all__ = ["evaluate", "evaluate_one", "grasp_lines"]
+
+#: Grasps per block: the first short line is looked for block by block, the lowest line of
+#: the first block that has one (the order in which the numpy kernel, in blocks of 2048, named it).
+_BLOCK = 2048
+
+_KERNEL = None
+_LOCK = threading.Lock()
+
+
+def grasp_lines(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, r, shortest, neg_tiny, pa, pb, ina, inb, hold):  # noqa: ANN001, ANN201
+    """The 16-line test of one grasp: the one implementation, run by CPython or compiled by numba.
+
+    Every vector is 3 numbers in the world frame: floats in CPython, array views when compiled.
+
+    Args:
+        ca: A's contact point [m].
+        t1a: A's tangent t1.
+        t2a: A's tangent t2.
+        na: A's pad normal.
+        cb: B's contact point [m].
+        t1b: B's tangent t1.
+        t2b: B's tangent t2.
+        nb: B's pad normal.
+        lam: λ = atan μ [rad].
+        r: The clearance radius [m].
+        shortest: The least squared line length [m²].
+        neg_tiny: The margin of a failing grasp whose float margin rounded to >= 0.
+        pa: Written: A's interval points, 12 numbers, corner-major ((4, 3) flat) [m].
+        pb: Written: B's.
+        ina: Written: per line k = 4 i + j, whether it lies in A's cone (16).
+        inb: Written: in B's cone.
+        hold: Written: in both.
+
+    Returns:
+        ``(bad, margin, holds, best)``: ``bad`` the lowest line shorter than ``sqrt(shortest)``
+        or not finite (-1: none; the rest is then meaningless), the grasp's margin [rad],
+        whether it holds, the best line (the first of equal ones, as ``np.argmax``).
+    """
+    ck = math.cos(lam)
+    k2 = ck * ck  # cos² λ
+    for i in range(3):  # interval points (-,-), (-,+), (+,-), (+,+) on (t1, t2), corner-major
+        u, v = r * t1a[i], r * t2a[i]
+        lo, hi = ca[i] - u, ca[i] + u
+        pa[i], pa[3 + i], pa[6 + i], pa[9 + i] = lo - v, lo + v, hi - v, hi + v
+        u, v = r * t1b[i], r * t2b[i]
+        lo, hi = cb[i] - u, cb[i] + u
+        pb[i], pb[3 + i], pb[6 + i], pb[9 + i] = lo - v, lo + v, hi - v, hi + v
+    na0, na1, na2 = na[0], na[1], na[2]
+    nb0, nb1, nb2 = nb[0], nb[1], nb[2]
+    best, bi = -1.0, 0
+    b0, b1, b2 = 0.0, 0.0, 0.0
+    for i in range(4):  # line k = 4 i + j
+        for j in range(4):
+            k = 4 * i + j
+            d0 = pb[3 * j] - pa[3 * i]
+            d1 = pb[3 * j + 1] - pa[3 * i + 1]
+            d2 = pb[3 * j + 2] - pa[3 * i + 2]
+            len2 = d0 * d0 + d1 * d1 + d2 * d2
+            if not (len2 >= shortest and len2 < math.inf):
+                return k, 0.0, False, 0
+            qa = d0 * na0 + d1 * na1 + d2 * na2
+            qa = qa * qa / len2
+            qb = d0 * nb0 + d1 * nb1 + d2 * nb2
+            qb = qb * qb / len2
+            ina[k] = qa >= k2
+            inb[k] = qb >= k2
+            hold[k] = qa >= k2 and qb >= k2
+            worst = qa if qa <= qb else qb  # cos² of the larger angle (np.minimum)
+            if worst > best:  # the first of equal maxima, as np.argmax
+                best, bi = worst, k
+                b0, b1, b2 = d0, d1, d2
+    # exact: some line holds <=> max_k min(qa_k, qb_k) >= cos² λ
+    h = best >= k2
+    # the best line's angle to n_A and n_B, atan2(|d × n|, |d · n|): accurate at every angle
+    e0, e1, e2 = b1 * na2 - b2 * na1, b2 * na0 - b0 * na2, b0 * na1 - b1 * na0
+    ang_a = math.atan2(math.sqrt(e0 * e0 + e1 * e1 + e2 * e2), abs(b0 * na0 + b1 * na1 + b2 * na2))
+    e0, e1, e2 = b1 * nb2 - b2 * nb1, b2 * nb0 - b0 * nb2, b0 * nb1 - b1 * nb0
+    ang_b = math.atan2(math.sqrt(e0 * e0 + e1 * e1 + e2 * e2), abs(b0 * nb0 + b1 * nb1 + b2 * nb2))
+    x = lam - (ang_a if ang_a >= ang_b else ang_b)  # np.maximum
+    # holds == (margin >= 0): a disagreement (round-off level) becomes 0 or the largest negative
+    if h:
+        x = x if x >= 0.0 else 0.0
+    else:
+        x = x if x <= neg_tiny else neg_tiny
+    return -1, x, h, bi
+
+
+def _batch(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, radius, shortest, neg_tiny, pa, pb, ina, inb, hold, mg, hd, bl):  # noqa: ANN001, ANN202, D103 - compiled by _compiled
+    wide_l = lam.shape[0] > 1
+    wide_r = radius.shape[0] > 1
+    bad_line, bad_col = 16, -1
+    m = ca.shape[1]
+    for s in range(0, m, _BLOCK):
+        for g in range(s, min(m, s + _BLOCK)):
+            bad, x, h, bi = grasp_lines(
+                (ca[0, g], ca[1, g], ca[2, g]), (t1a[0, g], t1a[1, g], t1a[2, g]),
+                (t2a[0, g], t2a[1, g], t2a[2, g]), (na[0, g], na[1, g], na[2, g]),
+                (cb[0, g], cb[1, g], cb[2, g]), (t1b[0, g], t1b[1, g], t1b[2, g]),
+                (t2b[0, g], t2b[1, g], t2b[2, g]), (nb[0, g], nb[1, g], nb[2, g]),
+                lam[g] if wide_l else lam[0], radius[g] if wide_r else radius[0], shortest, neg_tiny,
+                pa[g], pb[g], ina[g], inb[g], hold[g],
+            )  # fmt: skip
+            if bad >= 0:
+                if bad < bad_line:
+                    bad_line, bad_col = bad, g
+                continue
+            mg[g] = x
+            hd[g] = h
+            bl[g] = bi
+        if bad_col >= 0:
+            return bad_line, bad_col
+    return -1, -1
+
+
+def _signature():  # noqa: ANN202
+    """The kernel's one signature: read-only inputs of any layout (views are not copied), C-contiguous outputs."""
+    from numba import types as t
+
+    vec_in = t.Array(t.float64, 2, "A", readonly=True)
+    out = (t.float64[:, ::1],) * 2 + (t.boolean[:, ::1],) * 3 + (t.float64[::1], t.boolean[::1], t.intp[::1])
+    scalars_in = (t.Array(t.float64, 1, "A", readonly=True),) * 2 + (t.float64,) * 2
+    return t.UniTuple(t.int64, 2)(*((vec_in,) * 8 + scalars_in + out))
+
+
+def _compiled():  # noqa: ANN202
+    """The batch kernel, compiled (numba imported, the cache read or written) on first use, under a lock."""
+    global _KERNEL
+    if _KERNEL is None:
+        with _LOCK:
+            if _KERNEL is None:
+                _KERNEL = _compile()
+    return _KERNEL
+
+
+def _compile():  # noqa: ANN202
+    # numba's import adds entries to the process's warning filters (numpy "size changed",
+    # RankWarning "always"): the library leaves them as they were.
+    with warnings.catch_warnings():
+        import numba  # lazily: `import graspopt` and single calls never load it
+        import numba.extending
+
+    numba.extending.register_jitable(grasp_lines)  # compiled inline where _batch calls it
+    options = {"nogil": True, "error_model": "numpy"}  # no division is by zero: |d|² >= shortest > 0
+    try:
+        return numba.njit(_signature(), cache=True, **options)(_batch)
+    except RuntimeError:  # no cache location is writable (read-only install and home): this process only
+        return numba.njit(_signature(), cache=False, **options)(_batch)
+
+
+def evaluate(
+    frame_a: tuple[np.ndarray, ...],
+    frame_b: tuple[np.ndarray, ...],
+    lam: np.ndarray,
+    radius: np.ndarray,
+    m: int,
+    shortest: float,
+    neg_tiny: float,
+) -> tuple[np.ndarray, ...] | tuple[int, int]:
+    """The compiled kernel on a batch of ``m`` grasps.
+
+    Args:
+        frame_a: A's ``(c, t1, t2, n)``, each ``(3, m)`` [m, unit], world frame, components first.
+        frame_b: B's, the same.
+        lam: λ = atan μ, ``(m,)`` or ``(1,)`` [rad].
+        radius: r, ``(m,)`` or ``(1,)`` [m].
+        m: The number of grasps.
+        shortest: The least squared line length [m²].
+        neg_tiny: The margin of a failing grasp whose float margin rounded to >= 0.
+
+    Returns:
+        ``(points_a (m, 4, 3), points_b, in_cone_a (m, 16), in_cone_b, holding, margin (m,),
+        holds (m,), best_line (m,))``, or ``(line, grasp)`` of the first line shorter than
+        ``sqrt(shortest)`` or not finite: the lowest such line of the first block of
+        :data:`_BLOCK` grasps that has one, its first grasp.
+    """
+    pa = np.empty((m, 12))
+    pb = np.empty((m, 12))
+    flags = np.empty((3, m, 16), dtype=bool)
+    mg = np.empty(m)
+    hd = np.empty(m, dtype=bool)
+    bl = np.empty(m, dtype=np.intp)
+    line, col = _compiled()(*frame_a, *frame_b, lam, radius, shortest, neg_tiny, pa, pb, *flags, mg, hd, bl)
+    if col >= 0:
+        return line, col
+    return pa.reshape(m, 4, 3), pb.reshape(m, 4, 3), flags[0], flags[1], flags[2], mg, hd, bl
+
+
+def evaluate_one(
+    frame_a: tuple[np.ndarray, ...],
+    frame_b: tuple[np.ndarray, ...],
+    lam: float,
+    r: float,
+    shortest: float,
+    neg_tiny: float,
+) -> tuple:
+    """:func:`grasp_lines` of one grasp in CPython floats (no numba: a single call never imports it).
+
+    Args:
+        frame_a: A's ``(c, t1, t2, n)``, each ``(3,)``, world frame.
+        frame_b: B's.
+        lam: λ [rad].
+        r: The clearance radius [m].
+        shortest: The least squared line length [m²].
+        neg_tiny: See :func:`evaluate`.
+
+    Returns:
+        ``(points_a (4, 3), points_b, in_cone_a (16,), in_cone_b, holding, margin, holds,
+        best_line)`` (the last three Python numbers), or ``(line, 0)`` for a short line.
+    """
+    pa, pb = [0.0] * 12, [0.0] * 12
+    ina, inb, hold = [False] * 16, [False] * 16, [False] * 16
+    a, b = [v.tolist() for v in frame_a], [v.tolist() for v in frame_b]
+    bad, x, h, bi = grasp_lines(*a, *b, lam, r, shortest, neg_tiny, pa, pb, ina, inb, hold)
+    if bad >= 0:
+        return bad, 0
+    return (
+        np.array(pa).reshape(4, 3),
+        np.array(pb).reshape(4, 3),
+        np.array(ina),
+        np.array(inb),
+        np.array(hold),
+        x,
+        h,
+        bi,
+    )
