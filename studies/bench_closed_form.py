@@ -18,6 +18,10 @@ Prints, for one finger (default: the prototype's finger A):
   needs (3 ``np.sqrt``, 7 ``np.arctan2``, 1 ``np.tan``), vectorised by numpy on arrays of the
   solver's chunk size, and ``ratio_to_floor`` = batch / floor (issue 12's goal: <= 3).
 
+``--old REV``: the single call of the package at git revision REV (``studies/old_code.py``)
+and of this one on the same targets, interleaved in this process, CPU time of the thread,
+medians: ``old_single_call_us`` / ``new_single_call_us``.
+
 Targets: ``--n-unique`` (default 20 000) configurations drawn uniformly within the joint limits
 (seed ``--seed``) give, through Pinocchio FK, contact points and distal angles; the batch tiles
 them up to ``--n`` (the numpy kernel's cost does not depend on the values). Each timing is the
@@ -35,8 +39,10 @@ import json
 import math
 import os
 import platform
+import sys
 import time
 from collections.abc import Sequence
+from importlib import import_module
 
 import numpy as np
 import pinocchio as pin
@@ -180,6 +186,32 @@ def transcendental_floor_ns(n: int, repeat: int, seed: int) -> float:
     return best_time(passes, repeat) / (chunks * m) * 1e9
 
 
+def old_and_new_single_us(rev: str, args: argparse.Namespace, n_calls: int) -> dict[str, object]:
+    """µs of thread CPU time per single call with q_near, the package at ``rev`` and this one, interleaved."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import old_code
+
+    figures = {}
+    for tag, pkg in (("old", old_code.load(rev)), ("new", graspopt)):
+        go = import_module(pkg.__name__)
+        cf = import_module(pkg.__name__ + ".solvers.closed_form")
+        hand = go.load_hand(args.hand)
+        finger = args.finger or hand.fingers[0].name
+        qs, points, omegas = make_targets(hand, finger, n_calls, args.seed)
+
+        def singles(cf=cf, hand=hand, finger=finger, qs=qs, points=points, omegas=omegas) -> float:  # noqa: ANN001
+            t0 = time.thread_time()
+            for i in range(len(qs)):
+                cf.closed_form(hand, finger, points[i], omegas[i], q_near=qs[i])
+            return (time.thread_time() - t0) / len(qs) * 1e6
+
+        figures[f"{tag}_single_call_us"] = singles
+    out = old_code.interleaved(figures, args.repeat)
+    out["old_over_new"] = out["old_single_call_us"] / out["new_single_call_us"]
+    out["old_rev"] = rev
+    return out
+
+
 def run(args: argparse.Namespace) -> dict[str, object]:
     hand = load_hand(args.hand)
     finger = args.finger or hand.fingers[0].name
@@ -301,12 +333,19 @@ def main(argv: Sequence[str] | None = None) -> dict[str, object]:
     parser.add_argument("--repeat", type=int, default=5, help="best of this many runs (default 5)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--json", action="store_true", help="print the figures as JSON on the last line")
+    parser.add_argument("--old", metavar="REV", default=None, help="also time single calls of the package at git REV")
     args = parser.parse_args(argv)
     for key in ("n", "n_unique", "n_single", "n_iterative", "repeat"):
         if getattr(args, key) < 1:
             parser.error(f"--{key.replace('_', '-')}: expected >= 1, got {getattr(args, key)}")
     fig = run(args)
     print(table(fig))
+    if args.old:
+        fig["old_and_new"] = ab = old_and_new_single_us(args.old, args, min(args.n_single, 1000))
+        print(
+            f"  single call with q_near, old ({args.old}) against new, same process, thread CPU time: "
+            f"old {ab['old_single_call_us']:.2f} us, new {ab['new_single_call_us']:.2f} us ({ab['old_over_new']:.2f}x)"
+        )
     if args.json:
         print(json.dumps(fig))
     return fig

@@ -17,7 +17,15 @@ within ±``--spread`` rad of the start and inside its limits):
 
 Each figure is the fastest of ``--repeat`` runs (after one warm-up), divided by the batch
 size. The baseline's results are checked against the batch's on the same configurations.
-The goal of the issue is ``with_fk <= 2 µs`` per grasp for a batch of 10^5.
+The goal of the issue is ``with_fk <= 2 µs`` per grasp for a batch of 10^5 (issue 12: 0.3 µs;
+one configuration <= 5 µs).
+
+- ``first_call_s``: a fresh interpreter's first batch call, less its second: numba's import
+  and the kernel's compilation (``first_call_cold_s``, the cache emptied first into a
+  temporary ``NUMBA_CACHE_DIR`` of the child only) or its cache load (``first_call_s``);
+- ``--old REV``: the same figures of the package at git revision REV (``studies/old_code.py``),
+  interleaved with the current one's in this process, CPU time of the thread, medians:
+  ``old_*`` / ``new_*`` keys and their ratio.
 
 Usage::
 
@@ -32,9 +40,12 @@ import json
 import math
 import os
 import platform
+import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
+from importlib import import_module
 
 import numpy as np
 import pinocchio as pin
@@ -82,6 +93,54 @@ def pinocchio_frames(hand: Hand, data: pin.Data, axes: dict[str, np.ndarray], q:
         d = d / np.linalg.norm(d)
         n = np.cross(joint.rotation @ axes[f.name], d)
         out[f.name] = ContactFrame(c, n / np.linalg.norm(n), d)
+    return out
+
+
+_FIRST_CALL = """
+import time, numpy as np, graspopt
+hand = graspopt.load_hand("prototype")
+Q = np.tile(graspopt.initial_grasp(hand, graspopt.Sphere()).q, (10, 1))
+times = []
+for _ in range(2):
+    t0 = time.perf_counter()
+    graspopt.equilibrium(hand, Q, "dragon-skin-30")
+    times.append(time.perf_counter() - t0)
+print(times[0] - times[1])
+"""
+
+
+def first_call_s(cold: bool) -> float:
+    """A fresh interpreter's first batch equilibrium less its second [s] (numba import, compile or cache load)."""
+    env = dict(os.environ)
+    with tempfile.TemporaryDirectory() as cache:
+        if cold:  # the child's cache only: an empty directory of its own
+            env["NUMBA_CACHE_DIR"] = cache
+        done = subprocess.run([sys.executable, "-c", _FIRST_CALL], capture_output=True, text=True, env=env, check=True)
+    return float(done.stdout.strip().splitlines()[-1])
+
+
+def old_and_new(rev: str, n: int, repeat: int, spread: float, seed: int, material: str) -> dict:
+    """Single call and batch with FK of the package at ``rev`` and of this one, interleaved (thread CPU time)."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import old_code
+
+    figures = {}
+    for tag, pkg in (("old", old_code.load(rev)), ("new", graspopt)):
+        go = import_module(pkg.__name__)
+        hand = go.load_hand("prototype")
+        q0 = go.initial_grasp(hand, go.Sphere()).q
+        contact = go.resolve_contact(material)
+        Q = configurations(hand, q0, n, spread, seed)
+        figures[f"{tag}_single_call_us"] = lambda go=go, h=hand, q=q0, c=contact: old_code.thread_us(
+            lambda: go.equilibrium(h, q, c), 1000
+        )
+        figures[f"{tag}_us_per_grasp_with_fk"] = lambda go=go, h=hand, Q=Q, c=contact: (
+            old_code.thread_us(lambda: go.equilibrium(h, Q, c), 1) / len(Q)
+        )
+    out = old_code.interleaved(figures, repeat)
+    for key in ("single_call_us", "us_per_grasp_with_fk"):
+        out[f"old_over_new_{key}"] = out[f"old_{key}"] / out[f"new_{key}"]
+    out["old_rev"] = rev
     return out
 
 
@@ -162,6 +221,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--material", default="dragon-skin-30")
     p.add_argument("--json", action="store_true", help="print a JSON object on the last line")
+    p.add_argument("--old", metavar="REV", default=None, help="also time the package at git revision REV")
+    p.add_argument(
+        "--first-call",
+        choices=("both", "warm", "none"),
+        default="both",
+        help="fresh-interpreter first batch call: cold cache (compile) and warm (cache load), warm only, or none",
+    )
     p.add_argument(
         "--nfinger", type=int, default=0, metavar="N", help="also time n = 2, 3, 4 (bench_wrench.py), batch N"
     )
@@ -194,6 +260,23 @@ def main(argv: list[str] | None = None) -> int:
         f"  baseline agrees with the batch: {res['baseline_agrees']} "
         f"(max margin difference {res['baseline_max_margin_difference_rad']:.2e} rad)"
     )
+    if args.first_call != "none":
+        if args.first_call == "both":
+            res["first_call_cold_s"] = first_call_s(cold=True)
+            print(
+                f"  first batch call of a process, cold cache (numba import + compile): "
+                f"{res['first_call_cold_s']:.2f} s"
+            )
+        res["first_call_s"] = first_call_s(cold=False)
+        print(f"  first batch call of a process, warm cache (numba import + cache load): {res['first_call_s']:.2f} s")
+    if args.old:
+        res["old_and_new"] = ab = old_and_new(args.old, args.n, args.repeat, args.spread, args.seed, args.material)
+        print(f"  old ({args.old}) against new, same process, thread CPU time, medians of {args.repeat}:")
+        for key, unit in (("single_call_us", "µs/call"), ("us_per_grasp_with_fk", "µs/grasp with FK")):
+            print(
+                f"    {key:24s} old {ab['old_' + key]:9.3f}  new {ab['new_' + key]:9.3f} {unit}"
+                f"  ({ab['old_over_new_' + key]:.2f}x)"
+            )
     if args.nfinger:  # issue 11 §4: the n-finger model beside the 16-line figure, same process
         sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
         import bench_wrench

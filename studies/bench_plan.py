@@ -16,6 +16,10 @@
   run: ``tasks_casadi_ipopt_s``, ``plan_step_casadi_ipopt_us``. CPU times (of the thread) are
   printed beside the wall times (``*_cpu_s``, ``*_cpu_us``): the machine is shared.
 
+``--old REV``: the closed-form plan step of the package at git revision REV
+(``studies/old_code.py``) and of this one, interleaved in this process, CPU time of the thread
+(the step as above), medians: ``old_plan_step_closed_form_us`` / ``new_plan_step_closed_form_us``.
+
 Goals (issue 5 §5): all tasks <= 1 s with the closed form, <= 5 s with CasADi; one boundary
 <= 20 ms. Issue 12: a closed-form step <= 50 µs, a CasADi step <= 0.3 ms, the tasks with CasADi
 <= 0.6 s.
@@ -29,10 +33,12 @@ import argparse
 import contextlib
 import functools
 import json
+import os
 import statistics
 import sys
 import time
 from collections.abc import Iterator
+from importlib import import_module
 
 import pinocchio as pin
 
@@ -102,11 +108,42 @@ def plan_step_us(hand, grasp, solver: str, k: int, repeat: int) -> tuple[float, 
     return 1e6 * statistics.median(wall), 1e6 * statistics.median(cpu)
 
 
+def old_and_new_step_us(rev: str, k: int, repeat: int) -> dict:
+    """The closed-form plan step [µs of thread CPU time] of the package at ``rev`` and of this one, interleaved."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import old_code
+
+    import graspopt
+
+    figures = {}
+    for tag, pkg in (("old", old_code.load(rev)), ("new", graspopt)):
+        go = import_module(pkg.__name__)
+        planner = import_module(pkg.__name__ + ".planning.planner")
+        hand = go.load_hand("prototype")
+        grasp = go.initial_grasp(hand, go.Sphere())
+        motion = go.Displacement(translation=(0.0, 0.0, 0.010), rotation_vector=(0.0, 0.26, 0.0))  # task d
+
+        def step(planner=planner, hand=hand, grasp=grasp, motion=motion) -> float:  # noqa: ANN001
+            spent = []
+            for n in (2 * k, k):
+                t0 = time.thread_time()
+                planner.plan(hand, grasp, motion, "ecoflex-00-30", solver="closed-form", steps=n)
+                spent.append(time.thread_time() - t0)
+            return (spent[0] - spent[1]) / k * 1e6
+
+        figures[f"{tag}_plan_step_closed_form_us"] = step
+    out = old_code.interleaved(figures, repeat)
+    out["old_over_new"] = out["old_plan_step_closed_form_us"] / out["new_plan_step_closed_form_us"]
+    out["old_rev"] = rev
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3, help="repetitions; the best is reported")
     parser.add_argument("--boundaries", type=int, default=5, help="continuation boundaries timed per solver")
     parser.add_argument("--json", action="store_true")
+    parser.add_argument("--old", metavar="REV", default=None, help="also time the step of the package at git REV")
     args = parser.parse_args(argv)
 
     hand = load_hand("prototype")
@@ -185,6 +222,13 @@ def main(argv: list[str] | None = None) -> int:
         f"one continuation boundary at 0.01 deg: default (SQP, IPOPT fallback) {boundary_ms['auto']:.1f} ms "
         f"(goal <= 20 ms); IPOPT only {boundary_ms['ipopt']:.1f} ms, SQP only {boundary_ms['sqp']:.1f} ms"
     )
+    if args.old:
+        summary["old_and_new"] = ab = old_and_new_step_us(args.old, 100, 2 * args.repeat + 1)
+        print(
+            f"closed-form plan step, old ({args.old}) against new, same process, thread CPU time: "
+            f"old {ab['old_plan_step_closed_form_us']:.1f} us, new {ab['new_plan_step_closed_form_us']:.1f} us "
+            f"({ab['old_over_new']:.2f}x)"
+        )
     if args.json:
         print(json.dumps(summary))
     return 0

@@ -139,7 +139,7 @@ def test_study_command_line_softer_loses_later(fig7: ModuleType, tmp_path: Path,
 
 def test_bench_smoke(capsys) -> None:  # noqa: ANN001
     bench = load_study("bench_equilibrium")
-    assert bench.main(["--n", "300", "--repeat", "1", "--baseline-n", "20", "--json"]) == 0
+    assert bench.main(["--n", "300", "--repeat", "1", "--baseline-n", "20", "--first-call", "warm", "--json"]) == 0
     res = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     for key in (
         "us_per_grasp_with_fk",
@@ -151,4 +151,6 @@ def test_bench_smoke(capsys) -> None:  # noqa: ANN001
         assert res[key] > 0.0
     assert res["n"] == 300 and res["baseline_n"] == 20
     assert res["baseline_agrees"] is True
+    # issue 12: the fresh interpreter's first batch call (numba: import, cache load) is printed
+    assert res["first_call_s"] > 0.0
     assert res["baseline_max_margin_difference_rad"] < 1e-12

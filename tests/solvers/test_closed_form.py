@@ -621,7 +621,7 @@ def test_results_are_frozen() -> None:
 def test_benchmark_script_smoke(capsys: pytest.CaptureFixture[str]) -> None:
     """studies/bench_closed_form.py runs end to end on a tiny batch (it is not a timed test)."""
     bench = runpy.run_path(str(REPO / "studies" / "bench_closed_form.py"))
-    bench["main"](["--n", "2000", "--n-single", "50", "--n-iterative", "5", "--repeat", "1", "--json"])
+    bench["main"](["--n", "2000", "--n-single", "50", "--n-iterative", "5", "--repeat", "1", "--json", "--old", "HEAD"])
     out = capsys.readouterr().out.strip().splitlines()
     figures = json.loads(out[-1])
     for key in (
@@ -634,3 +634,5 @@ def test_benchmark_script_smoke(capsys: pytest.CaptureFixture[str]) -> None:
     ):
         assert math.isfinite(figures[key]) and figures[key] > 0, key
     assert figures["n"] == 2000 and figures["iterative_converged"] == 5
+    ab = figures["old_and_new"]  # the package at HEAD beside this one, interleaved in one process
+    assert ab["old_rev"] == "HEAD" and ab["old_single_call_us"] > 0 and ab["new_single_call_us"] > 0

@@ -231,21 +231,17 @@ def _evaluate(
     over the grasps, components first (``(3, M)`` views of the frames), no loop in Python.
     """
     if shape == ():
-        fa = (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal)
-        fb = (frame_b.point, frame_b.tangent1, frame_b.tangent2, frame_b.normal)
-        out = lines.evaluate_one(fa, fb, float(lam), float(radius), MIN_LINE_LENGTH**2, _NEG_TINY)
-        r = radius.reshape(1)
-    else:
-        fa = tuple(_columns(x, shape) for x in (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal))
-        fb = tuple(_columns(x, shape) for x in (frame_b.point, frame_b.tangent1, frame_b.tangent2, frame_b.normal))
-        m = math.prod(shape)
-        lam_f = lam.reshape(1) if lam.size == 1 else np.ascontiguousarray(np.broadcast_to(lam, shape)).reshape(-1)
-        r = radius.reshape(1) if radius.size == 1 else np.ascontiguousarray(np.broadcast_to(radius, shape)).reshape(-1)
-        out = lines.evaluate(fa, fb, lam_f, r, m, MIN_LINE_LENGTH**2, _NEG_TINY)
+        va = [v.tolist() for v in (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal)]
+        vb = [v.tolist() for v in (frame_b.point, frame_b.tangent1, frame_b.tangent2, frame_b.normal)]
+        return _one(va, vb, frame_a.normal, frame_b.normal, lam, radius, lambda: (frame_a, frame_b))
+    fa = tuple(_columns(x, shape) for x in (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal))
+    fb = tuple(_columns(x, shape) for x in (frame_b.point, frame_b.tangent1, frame_b.tangent2, frame_b.normal))
+    m = math.prod(shape)
+    lam_f = lam.reshape(1) if lam.size == 1 else np.ascontiguousarray(np.broadcast_to(lam, shape)).reshape(-1)
+    r = radius.reshape(1) if radius.size == 1 else np.ascontiguousarray(np.broadcast_to(radius, shape)).reshape(-1)
+    out = lines.evaluate(fa, fb, lam_f, r, m, MIN_LINE_LENGTH**2, _NEG_TINY)
     if len(out) == 2:
         raise _short_line(frame_a, frame_b, r, shape, *out)
-    if shape == ():
-        out = (*out[:5], np.array(out[5]), np.array(out[6]), np.array(out[7], dtype=np.intp))
     for a in out:
         a.setflags(write=False)
     pa, pb, in_a, in_b, holding, margin, holds, best = out
@@ -263,6 +259,41 @@ def _evaluate(
         margin=margin.reshape(shape),
         holds=holds.reshape(shape),
         best_line=best.reshape(shape),
+    )
+
+
+def _one(
+    va: list[list[float]],
+    vb: list[list[float]],
+    normal_a: np.ndarray,
+    normal_b: np.ndarray,
+    lam: np.ndarray,
+    radius: np.ndarray,
+    frames: Callable[[], tuple[ContactFrame, ContactFrame]],
+) -> PairEquilibrium:
+    """The 16-line test of one grasp in CPython floats: ``va`` = A's (c, t1, t2, n) as lists, ``vb`` B's.
+
+    ``frames()`` gives the two frames, for the message of a short line only.
+    """
+    out = lines.evaluate_one(va, vb, float(lam), float(radius), MIN_LINE_LENGTH**2, _NEG_TINY)
+    if len(out) == 2:
+        raise _short_line(*frames(), radius.reshape(1), (), *out)
+    pa, pb, in_a, in_b, holding, x, h, bi = out
+    margin, holds, best = np.array(x), np.array(h), np.array(bi, dtype=np.intp)
+    for a in (pa, pb, in_a, in_b, holding, margin, holds, best, lam):
+        a.setflags(write=False)
+    return PairEquilibrium._trusted(
+        points_a=pa,
+        points_b=pb,
+        normal_a=normal_a,
+        normal_b=normal_b,
+        friction_angle=lam,
+        in_cone_a=in_a,
+        in_cone_b=in_b,
+        holding=holding,
+        margin=margin,
+        holds=holds,
+        best_line=best,
     )
 
 
@@ -345,11 +376,12 @@ def pair_equilibrium(
 
 def prepared_pair(
     friction_coefficient: float, clearance_radius: float
-) -> Callable[[ContactFrame, ContactFrame], PairEquilibrium]:
+) -> Callable[[np.ndarray, np.ndarray], PairEquilibrium]:
     """:func:`pair_equilibrium` of one grasp at a time for fixed μ and r, their checks done once.
 
-    The returned function takes two contact frames of batch shape ``()`` (trusted: built by
-    :mod:`graspopt.contact.fingertips`) and gives what ``pair_equilibrium(a, b, μ, r)`` gives.
+    The returned function takes A's and B's contact frames as ``(3, 4)`` columns c [m], t1, n,
+    t2 (world frame; :func:`graspopt.contact.fingertips.columns_after_fk`, trusted) and gives
+    what ``pair_equilibrium`` gives for those frames, μ and r.
     """
     lam = friction_angle(friction_coefficient)
     r = as_batch_scalar("clearance radius", clearance_radius, positive=False, unit="m")
@@ -358,8 +390,13 @@ def prepared_pair(
             f"expected one friction coefficient and one clearance radius, got shapes {lam.shape}, {r.shape}"
         )
 
-    def evaluate(frame_a: ContactFrame, frame_b: ContactFrame) -> PairEquilibrium:
-        return _evaluate(frame_a, frame_b, lam, r, ())
+    def evaluate(cols_a: np.ndarray, cols_b: np.ndarray) -> PairEquilibrium:
+        (ca, t1a, na, t2a), (cb, t1b, nb, t2b) = cols_a.T.tolist(), cols_b.T.tolist()
+
+        def frames() -> tuple[ContactFrame, ContactFrame]:
+            return tuple(ContactFrame._trusted(c[:, 0], c[:, 2], c[:, 1], c[:, 3]) for c in (cols_a, cols_b))
+
+        return _one([ca, t1a, t2a, na], [cb, t1b, t2b, nb], cols_a[:, 2], cols_b[:, 2], lam, r, frames)
 
     return evaluate
 

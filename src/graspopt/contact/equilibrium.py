@@ -23,7 +23,7 @@ from ..model.grasp import check_hand
 from ..model.hand import Hand
 from ..model.objects import GraspedObject
 from .cones import PairEquilibrium, PairwiseEquilibrium, pair_equilibrium, pairwise_equilibrium, prepared_pair
-from .fingertips import contact_frames, frames_after_fk
+from .fingertips import columns_after_fk, columns_at, contact_frames
 from .materials import DEFAULT_OBJECT_MASS, Material, SoftContact, resolve_contact
 from .wrench import DEFAULT_GRAVITY_DIRECTION, WrenchEquilibrium, gravity_wrench, object_mass, wrench_equilibrium
 
@@ -128,8 +128,13 @@ def equilibrium(
         raise InvalidInput(f"fingers: expected at least two grasping fingers, got {list(names)}")
     if len(set(names)) != len(names):
         raise InvalidInput(f"fingers: expected two distinct fingers, got {list(names)}")
-    frames = contact_frames(hand, q, names)
     mu, r = contact.friction_coefficient, contact.clearance_radius
+    if wrench is None and len(names) == 2:
+        qq = hand.check_q(q, batch=True)
+        if qq.ndim == 1:  # one configuration: the columns of one FK pass, no ContactFrame objects
+            pair = prepared_pair(mu, r)(*columns_at(hand, qq, names))
+            return GraspEquilibrium(names, contact, bool(pair.holds), float(pair.margin), pair, None)
+    frames = contact_frames(hand, q, names)
     w = _external_wrench(wrench, frames, names, obj, mass, gravity_direction)
     if w is not None or len(names) > 2:
         grip = grip_force if grip_force is not None else contact.grip_force
@@ -168,8 +173,7 @@ class PairAfterFK:
 
     def __call__(self) -> GraspEquilibrium:
         """The equilibrium at this thread's last FK configuration of the hand."""
-        frames = frames_after_fk(self.hand, self.names)
-        pair = self.pair(frames[self.names[0]], frames[self.names[1]])
+        pair = self.pair(*columns_after_fk(self.hand, self.names))
         return GraspEquilibrium(self.names, self.contact, bool(pair.holds), float(pair.margin), pair, None)
 
 

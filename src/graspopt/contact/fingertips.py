@@ -129,26 +129,41 @@ def _frames_columns(tip: _FingerTip, q: np.ndarray) -> np.ndarray:
     return out
 
 
+def _columns_of(data: pin.Data, tip: _FingerTip) -> np.ndarray:
+    """A finger's contact frame from the joint placements in ``data``: ``(3, 4)`` columns c [m], d = t1, n, t2."""
+    placement = data.oMi[tip.joint_id]
+    cols = placement.rotation @ tip.local  # (3, 4): columns c - p, d, n, t2
+    cols[:, 0] += placement.translation
+    cols.setflags(write=False)
+    return cols
+
+
 def _from_placements(data: pin.Data, names: list[str], tips: list[_FingerTip]) -> dict[str, ContactFrame]:
     """The contact frames from the joint placements of one forward-kinematics pass in ``data``."""
     out = {}
     for name, tip in zip(names, tips, strict=True):
-        placement = data.oMi[tip.joint_id]
-        cols = placement.rotation @ tip.local  # (3, 4): columns c - p, d, n, t2
-        cols[:, 0] += placement.translation
-        cols.setflags(write=False)
+        cols = _columns_of(data, tip)
         out[name] = ContactFrame._trusted(cols[:, 0], cols[:, 2], cols[:, 1], cols[:, 3])
     return out
 
 
-def frames_after_fk(hand: Hand, fingers: tuple[str, ...]) -> dict[str, ContactFrame]:
+def columns_after_fk(hand: Hand, fingers: tuple[str, ...]) -> list[np.ndarray]:
     """The contact frames at the configuration of this thread's last forward-kinematics pass on ``hand``.
 
     For a caller that has just run one (:meth:`Hand.tip_geometry`, say) and wants the frames
-    of the same pass: what :func:`contact_frames` gives for that configuration, without a
-    second pass. ``fingers`` are names of the hand's fingers (not checked again).
+    of the same pass, without a second: per finger the ``(3, 4)`` columns c [m], t1 (= d),
+    n, t2 (world frame) of what :func:`contact_frames` gives for that configuration, the same
+    numbers. ``fingers`` are names of the hand's fingers (not checked again).
     """
-    return _from_placements(hand.data(), list(fingers), [_tip(hand, name) for name in fingers])
+    data = hand.data()
+    return [_columns_of(data, _tip(hand, name)) for name in fingers]
+
+
+def columns_at(hand: Hand, q: np.ndarray, fingers: tuple[str, ...]) -> list[np.ndarray]:
+    """:func:`columns_after_fk` after one forward-kinematics pass at ``q`` (``(nq,)``, checked) [rad]."""
+    data = hand.data()  # this thread's: joint placements only, read right below
+    pin.forwardKinematics(hand.model, data, q)
+    return [_columns_of(data, _tip(hand, name)) for name in fingers]
 
 
 def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None) -> dict[str, ContactFrame]:

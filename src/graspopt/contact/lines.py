@@ -212,18 +212,13 @@ def evaluate(
 
 
 def evaluate_one(
-    frame_a: tuple[np.ndarray, ...],
-    frame_b: tuple[np.ndarray, ...],
-    lam: float,
-    r: float,
-    shortest: float,
-    neg_tiny: float,
+    va: list[list[float]], vb: list[list[float]], lam: float, r: float, shortest: float, neg_tiny: float
 ) -> tuple:
     """:func:`grasp_lines` of one grasp in CPython floats (no numba: a single call never imports it).
 
     Args:
-        frame_a: A's ``(c, t1, t2, n)``, each ``(3,)``, world frame.
-        frame_b: B's.
+        va: A's ``(c, t1, t2, n)``, each 3 floats, world frame.
+        vb: B's.
         lam: λ [rad].
         r: The clearance radius [m].
         shortest: The least squared line length [m²].
@@ -235,8 +230,7 @@ def evaluate_one(
     """
     pa, pb = [0.0] * 12, [0.0] * 12
     ina, inb, hold = [False] * 16, [False] * 16, [False] * 16
-    a, b = [v.tolist() for v in frame_a], [v.tolist() for v in frame_b]
-    bad, x, h, bi = grasp_lines(*a, *b, lam, r, shortest, neg_tiny, pa, pb, ina, inb, hold)
+    bad, x, h, bi = grasp_lines(*va, *vb, lam, r, shortest, neg_tiny, pa, pb, ina, inb, hold)
     if bad >= 0:
         return bad, 0
     return (

@@ -296,7 +296,7 @@ def _closed_form_step(hand: Hand, grasp: Grasp, targets: Mapping[str, np.ndarray
             sol = closed_form(hand, f, targets[f], omega, q_near=q).solution
         else:
             unchecked.append(finger)
-        q = sol.apply(hand, q)
+        q[list(finger.q_indices)] = sol.q  # FingerSolution.apply, on the step's own copy
         branches[f] = (sol.reach, sol.elbow)
     tips = hand.tip_geometry(q, grasp.fingers)
     for finger in unchecked:  # closed_form's check (polish.fk_residual), from the same pass

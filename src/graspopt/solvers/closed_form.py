@@ -880,7 +880,8 @@ def closed_form(
     """
     s = _solver(hand, finger)
     p, om, raw, costs = _solutions(hand, s, point, omega, q_near)
-    solutions = [_solution(s, b) for b in raw]
+    name, joints = s.finger.name, s.finger.joint_names
+    solutions = [FingerSolution._trusted(name, joints, np.array(qb), r, e, ok) for qb, r, e, ok in raw]
     chosen, residual, steps = _checked(hand, s, solutions[_nearest(s, raw, costs, respect_limits)], p, om)
     if respect_limits and not chosen.within_limits:  # polishing moved it past a limit
         raise _outside(s, chosen, "the answer polished on the true model leaves the limits")
