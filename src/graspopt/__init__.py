@@ -6,8 +6,8 @@ One subpackage per stage; data flows one way, each stage imports only from those
 
     model      urdf_checks, urdf_rules -> hand (Pinocchio), locking, tips, generator,
                structure, chain -> kinematics / symbolic, objects, grasp
-    contact    materials -> frames, affine -> cones (16-line test), wrench (n fingers, loads)
-               -> fingertips -> equilibrium
+    contact    materials -> frames, affine -> lines (16-line kernel) -> cones (16-line test),
+               wrench (n fingers, loads) -> fingertips -> equilibrium
     solvers    closed_form (eqs. 1-10), polish, nlp (CasADi), crossval
     planning   start (initial grasp), synthesis, ring -> planner -> domain, continuation
                -> calibration, tasks
