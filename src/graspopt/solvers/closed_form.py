@@ -204,11 +204,6 @@ def _where_array(condition: np.ndarray, a: object, b: np.ndarray) -> np.ndarray:
     return np.where(condition, a, b) if condition.any() else b
 
 
-def _signed(sign: int, v):  # noqa: ANN001, ANN202
-    """``sign * v`` for an axis sign of ±1, without a product (floats or arrays)."""
-    return v if sign > 0 else -v
-
-
 def _sincos_array(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``(sin a, cos a)`` from the half-angle tangent t: ``2t / (1 + t²)``, ``(1 − t²) / (1 + t²)``.
 
@@ -322,6 +317,7 @@ class _Solver:
             and ``−1`` (i = 1).
         """
         L2, L3, L4 = self.L2, self.L3, self.L4
+        s2, s3, s4 = self.s2, self.s3, self.s4
         rho = xp.sqrt(x * x + y * y)
         psi = xp.where(rho < AXIS_TOLERANCE, theta1_ref, xp.atan2(y, x))  # eq. (10) as atan2
         sin_w, cos_w = xp.sincos(omega)
@@ -344,9 +340,10 @@ class _Solver:
             for elbow in (1.0, -1.0):
                 # Flexion lowers in-plane angles: branch a (elbow +1) has δ = −acos κ < 0.
                 phi2, delta = (base + gamma, -acos_k) if elbow > 0 else (base - gamma, acos_k)
-                t2 = _signed(self.s2, self.psi2 - phi2)
-                t3 = _signed(self.s3, (self.psi3 - self.psi2) - delta)
-                t4 = _signed(self.s4, psi43 + (phi2 + delta))  # eq. (8), corrected
+                # s_k (...) for an axis sign of ±1: a negation, not a product (inlined: 12 a target)
+                t2 = self.psi2 - phi2 if s2 > 0 else -(self.psi2 - phi2)
+                t3 = (self.psi3 - self.psi2) - delta if s3 > 0 else -((self.psi3 - self.psi2) - delta)
+                t4 = psi43 + (phi2 + delta) if s4 > 0 else -(psi43 + (phi2 + delta))  # eq. (8), corrected
                 joints.append((t1, t2, t3, t4))
             kappas.append(kappa)
             r2s.append(r2)
