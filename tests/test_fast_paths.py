@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pinocchio as pin
@@ -188,13 +190,14 @@ def test_the_kernel_compiles_without_a_writable_cache(monkeypatch: pytest.Monkey
 
 
 def test_the_batch_kernel_leaves_the_warning_filters_alone() -> None:
-    import warnings
-
-    from graspopt.contact import lines
-
-    before = list(warnings.filters)
-    lines._compile()
-    assert list(warnings.filters) == before
+    # a fresh interpreter, numpy imported (it adds filters of its own): numba's first import adds none
+    code = (
+        "import warnings\nfrom graspopt.contact import lines\nbefore = list(warnings.filters)\n"
+        "lines._compiled()\nimport sys\nassert 'numba' in sys.modules\n"
+        "assert list(warnings.filters) == before, [f for f in warnings.filters if f not in before]\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
 
 
 def test_the_planners_pair_after_fk_is_equilibrium(hand: go.Hand, start: go.Grasp) -> None:

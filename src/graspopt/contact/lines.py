@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import math
 import threading
-import warnings
 
 import numpy as np
 
@@ -159,11 +158,10 @@ def _compiled():  # noqa: ANN202
 
 
 def _compile():  # noqa: ANN202
-    # numba's import adds entries to the process's warning filters (numpy "size changed",
-    # RankWarning "always"): the library leaves them as they were.
-    with warnings.catch_warnings():
-        import numba  # lazily: `import graspopt` and single calls never load it
-        import numba.extending
+    # numba's import changes no warning filter once numpy is imported (numpy's own import adds
+    # its "size changed" and RankWarning filters): tests/test_fast_paths.py checks it.
+    import numba  # lazily: `import graspopt` and single calls never load it
+    import numba.extending
 
     numba.extending.register_jitable(grasp_lines)  # compiled inline where _batch calls it
     options = {"nogil": True, "error_model": "numpy"}  # no division is by zero: |d|² >= shortest > 0
