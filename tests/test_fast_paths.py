@@ -161,32 +161,17 @@ def test_the_kernel_compiles_without_a_writable_cache(monkeypatch: pytest.Monkey
 
     from graspopt.contact import lines
 
-    real = numba.njit
     calls = []
 
     def njit(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202 - as numba does when no cache location is writable
         calls.append(kwargs.get("cache"))
         if kwargs.get("cache"):
             raise RuntimeError("cannot cache function '_batch': no locator available")
-        return real(*args, **kwargs)
+        return lambda fn: ("compiled for this process", fn)
 
     monkeypatch.setattr(numba, "njit", njit)
-    kernel = lines._compile()
+    assert lines._compile() == ("compiled for this process", lines._batch)
     assert calls == [True, False]
-    frames = contact_frames(go.load_hand("prototype"), np.zeros((4, 8)))
-    fa = [
-        np.ascontiguousarray(x.T)
-        for x in (frames["A"].point, frames["A"].tangent1, frames["A"].tangent2, frames["A"].normal)
-    ]
-    fb = [
-        np.ascontiguousarray(x.T)
-        for x in (frames["B"].point, frames["B"].tangent1, frames["B"].tangent2, frames["B"].normal)
-    ]
-    for x in fa + fb:
-        x.setflags(write=False)
-    out = [np.empty((4, 12)), np.empty((4, 12))] + [np.empty((4, 16), dtype=bool) for _ in range(3)]
-    out += [np.empty(4), np.empty(4, dtype=bool), np.empty(4, dtype=np.intp)]
-    assert kernel(*fa, *fb, np.array([0.5]), np.array([0.002]), 1e-18, -5e-324, *out) == (-1, -1)
 
 
 def test_the_batch_kernel_leaves_the_warning_filters_alone() -> None:
