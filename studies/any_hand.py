@@ -99,11 +99,12 @@ def motions(grasp: go.Grasp) -> list[tuple[str, go.Displacement]]:
     return out
 
 
-def check(hand: go.Hand, grasp: go.Grasp, disp: go.Displacement, p: go.Plan) -> tuple[bool, float]:
-    """Whether every step passes the FK, limit and equilibrium checks; the largest contact error."""
+def check(hand: go.Hand, grasp: go.Grasp, disp: go.Displacement, p: go.Plan) -> tuple[bool, float, str]:
+    """Whether every step passes the FK, limit and equilibrium checks; the largest contact error;
+    the first check that failed ("" if none)."""
     data = hand.model.createData()
     worst = 0.0
-    ok = True
+    failing = []
     for s in p.steps:
         pin.framesForwardKinematics(hand.model, data, s.q)
         step = disp.fraction(s.fraction)
@@ -111,10 +112,13 @@ def check(hand: go.Hand, grasp: go.Grasp, disp: go.Displacement, p: go.Plan) -> 
             target = step.apply(grasp.contacts[f], grasp.com)
             err = float(np.linalg.norm(data.oMf[hand.finger(f).contact_frame_id].translation - target))
             worst = max(worst, err)
-            ok &= err <= CONTACT_TOL
-        ok &= bool(np.all((s.q >= hand.lower - 1e-9) & (s.q <= hand.upper + 1e-9)))
-        ok &= bool(go.equilibrium(hand, s.q, MATERIAL, fingers=grasp.fingers).holds)
-    return ok, worst
+            if err > CONTACT_TOL:
+                failing.append("contact")
+        if not np.all((s.q >= hand.lower - 1e-9) & (s.q <= hand.upper + 1e-9)):
+            failing.append("limits")
+        if not go.equilibrium(hand, s.q, MATERIAL, fingers=grasp.fingers).holds:
+            failing.append("equilibrium")
+    return not failing, worst, (failing[0] if failing else "")
 
 
 def run(names: list[str], n_motions: int) -> dict:
@@ -139,7 +143,8 @@ def run(names: list[str], n_motions: int) -> dict:
         for label, disp in motions(grasp)[:n_motions]:
             t1 = time.perf_counter()
             p = go.plan(hand, grasp, disp, MATERIAL)
-            checked, worst = check(hand, grasp, disp, p)
+            checked, worst, failing = check(hand, grasp, disp, p)
+            stopped = p.stopped_because if not p.ok else (None if checked else f"check: {failing}")
             results.append(
                 {
                     "motion": label,
@@ -153,6 +158,8 @@ def run(names: list[str], n_motions: int) -> dict:
                     "min_margin": min((float(s.equilibrium.margin) for s in p.steps), default=float("nan")),
                     "seconds": time.perf_counter() - t1,
                     "reason": p.reason,
+                    "stopped_because": stopped,
+                    "failed_attempts": p.failed_attempts,
                 }
             )
         done = sum(r["completes"] for r in results)
@@ -205,7 +212,7 @@ def main(argv: list[str] | None = None) -> int:
             rows.append([h["hand"], h["object"], "no", "-", "-", "-", "-", syn["reason"][:60]])
             continue
         done = sum(r["completes"] for r in h["motions"])
-        failed = [r["motion"] for r in h["motions"] if not r["completes"]]
+        failed = [f"{r['motion']}: {r['stopped_because']}" for r in h["motions"] if not r["completes"]]
         rows.append(
             [
                 h["hand"],
@@ -220,7 +227,7 @@ def main(argv: list[str] | None = None) -> int:
         )
     print(
         table(
-            ["hand", "object", "grasp", "synthesis [s]", "margin [deg]", "motions complete", "rate", "incomplete"],
+            ["hand", "object", "grasp", "synthesis [s]", "margin [deg]", "complete", "rate", "stopped because"],
             rows,
         )
     )

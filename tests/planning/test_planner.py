@@ -16,8 +16,15 @@ from graspopt.interface.report import achieved_motion
 from graspopt.model.generator import PROTOTYPE
 from graspopt.model.hand import load_hand
 from graspopt.model.objects import Displacement, Sphere
-from graspopt.planning.planner import DEFAULT_STEP_ANGLE, DEFAULT_STEP_LENGTH, default_steps, plan
+from graspopt.planning.planner import (
+    DEFAULT_STEP_ANGLE,
+    DEFAULT_STEP_LENGTH,
+    MAX_FAILED_ATTEMPTS,
+    default_steps,
+    plan,
+)
 from graspopt.planning.start import initial_grasp
+from graspopt.planning.stops import STOP_CAUSES
 
 from helpers import MATERIALS, beta_by_fk, fk, rodrigues
 
@@ -151,7 +158,10 @@ def test_adaptive_steps_and_the_min_beta_fallback_reach_further_and_report_it(ha
     d = Displacement(translation=(0.200, 0.0, 0.0))
     fixed = plan(hand, g, d, "ecoflex-00-30", steps=40, redundancy="fixed-beta", adaptive=False)
     adaptive = plan(hand, g, d, "ecoflex-00-30", steps=40)
-    assert adaptive.status == "failed" and "of the nominal step" in adaptive.reason
+    assert adaptive.status == "failed"
+    assert "of the nominal step" in adaptive.reason or "MAX_FAILED_ATTEMPTS" in adaptive.reason
+    assert adaptive.stopped_because in STOP_CAUSES and fixed.stopped_because == "workspace-edge"
+    assert 0 < adaptive.failed_attempts <= MAX_FAILED_ATTEMPTS
     assert adaptive.fraction_reached > fixed.fraction_reached == fixed.steps[-1].fraction
     fractions = [s.fraction for s in adaptive.steps]
     assert fractions == sorted(fractions) and any(abs(f * 40 - round(f * 40)) > 1e-9 for f in fractions)  # halved

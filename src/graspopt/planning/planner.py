@@ -35,6 +35,7 @@ from .domain import Theta1Domain, analytic_domain
 __all__ = [
     "DEFAULT_STEP_ANGLE",
     "DEFAULT_STEP_LENGTH",
+    "MAX_FAILED_ATTEMPTS",
     "MAX_PLAN_BYTES",
     "MAX_STEPS",
     "Plan",
@@ -55,6 +56,15 @@ REDUNDANCY = ("auto", "fixed-beta", "min-beta-change")
 #: plan ends (adaptive steps): down to 1/16 of the default 1 mm / 1° step. After a success the
 #: step doubles back towards its nominal size.
 MAX_HALVINGS = 4
+
+#: Most failed step attempts one plan may spend, halvings included (each attempt is a bounded
+#: solve: IPOPT capped at 100 iterations, its restarts and the min-β-change fallback at 50-100
+#: each). Without it a motion that succeeds only at 1/16 of the step and fails at every larger
+#: size crawls for 16 cycles of fail-and-halve per nominal step (a 5 mm plan on the Allegro ran
+#: for more than 10 minutes so). Chosen: 40 — 8 full halving sequences; no plan of
+#: studies/any_hand.py that completes spends more than 15 (/work/notes/complete.md). A plan that
+#: reaches it ends with ``stopped_because == "work-cap"``.
+MAX_FAILED_ATTEMPTS = 40
 
 #: Most steps one plan may have: 100 m of 1 mm steps, or 278 turns of 1° steps — far beyond
 #: an in-hand motion (at most ``MAX_TRANSLATION`` = 1 m), and about 90 s of closed-form
@@ -154,6 +164,12 @@ class Plan:
         fraction_reached: Fraction of the displacement the last solved step reached, in [0, 1]
             (1 when ``status == "ok"``).
         redundancy: The redundancy rule asked for (:func:`plan`).
+        stopped_because: Why the plan stopped short, one word of
+            :data:`graspopt.planning.stops.STOP_CAUSES` (``"impossible-motion"``,
+            ``"joint-limit"``, ``"workspace-edge"``, ``"equilibrium-margin"``, ``"beta"``,
+            ``"solver"``, ``"equilibrium-lost"``, ``"work-cap"``), or None when ``"ok"``.
+        failed_attempts: Step attempts that failed (each then retried at half size), at most
+            :data:`MAX_FAILED_ATTEMPTS`.
     """
 
     grasp: Grasp
@@ -170,6 +186,8 @@ class Plan:
     seconds: float
     fraction_reached: float = 0.0
     redundancy: str = "auto"
+    stopped_because: str | None = None
+    failed_attempts: int = 0
 
     @property
     def ok(self) -> bool:
@@ -304,6 +322,28 @@ def _closed_form_step(hand: Hand, grasp: Grasp, targets: Mapping[str, np.ndarray
     return q, branches, tips
 
 
+def _stop_cause(hand, grasp, displacement, q, com, reached, outcome):  # noqa: ANN001, ANN202
+    """The cause word of a failed plan (:mod:`graspopt.planning.stops`) and a note for its reason.
+
+    A motion some finger provably cannot follow from the last solved configuration, else the
+    failed step's own cause.
+    """
+    from .stops import first_order_gap, impossible_fingers, step_cause
+
+    gaps = first_order_gap(hand, grasp, displacement, q, com, reached)
+    bad = impossible_fingers(gaps)
+    if bad:
+        parts = ", ".join(f"{f!r} ({100 * gaps[f]:.1f} % of its contact's velocity)" for f in bad)
+        return "impossible-motion", (
+            f"; the motion is impossible for this grasp: the contact of {parts} would have to leave the "
+            "surface its joints reach (contact Jacobian of rank < 3)"
+        )
+    first, fallback = outcome
+    cause = step_cause(hand, fallback) if fallback is not None else "solver"
+    # the fallback's own cause, unless it merely did not converge: then the first rule's
+    return (cause if cause != "solver" else step_cause(hand, first)), ""
+
+
 def plan(
     hand: Hand,
     grasp: Grasp,
@@ -385,23 +425,25 @@ def plan(
     first = "min-beta-change" if redundancy == "min-beta-change" or (redundancy == "auto" and short) else "fixed-beta"
     fallback = redundancy == "auto" and first == "fixed-beta"
 
+    outcome: list[object] = [None, None]  # the last failed attempt's outcomes: first rule, fallback
+
     def solve_step(targets, com, q):  # noqa: ANN001, ANN202 - (q, branches, tips or None, rule) or (None, why, None, best q)
         why, best = "", None
         if chosen == "closed-form" and first == "fixed-beta":
             try:
                 return (*_closed_form_step(hand, grasp, targets, com, q), "fixed-beta")
             except GraspoptError as exc:
-                why = str(exc)
+                why, outcome[:] = str(exc), [exc, None]
         else:
             result = problem(first).solve(targets, com, q)
             if result.success:
                 return result.q, dict.fromkeys(grasp.fingers), None, first
-            why, best = result.message, result.q
+            why, best, outcome[:] = result.message, result.q, [result, None]
         if fallback:  # fixed β met a limit (or the workspace's edge): keep β as close as the finger allows
             result = problem("min-beta-change").solve(targets, com, q)
             if result.success:
                 return result.q, dict.fromkeys(grasp.fingers), None, "min-beta-change"
-            why = f"{why}; with min-beta-change: {result.message}"
+            why, outcome[1] = f"{why}; with min-beta-change: {result.message}", result
         return None, why, None, best
 
     pair = PairAfterFK(hand, contact, grasp.fingers) if wrench is None and len(grasp.fingers) == 2 else None
@@ -409,7 +451,7 @@ def plan(
     solved: list[PlanStep] = []
     failed, reason, partial, lost = None, None, None, False
     nominal = 1.0 / n
-    size, reached, halvings = nominal, 0.0, 0
+    size, reached, halvings, attempts, cause = nominal, 0.0, 0, 0, None
     while reached < 1.0:
         s = min(1.0, reached + size)
         if 1.0 - s < 1e-12:
@@ -420,11 +462,22 @@ def plan(
         targets = {f: step.apply(grasp.contacts[f], grasp.com) for f in grasp.fingers}
         q_new, branches, tips, rule = solve_step(targets, com, q)
         if q_new is None:
-            if adaptive and halvings < MAX_HALVINGS:
+            attempts += 1
+            capped = attempts >= MAX_FAILED_ATTEMPTS
+            if adaptive and halvings < MAX_HALVINGS and not capped:
                 size, halvings = 0.5 * size, halvings + 1
                 continue
             failed, partial, reason = k, rule, branches
-            if adaptive:
+            com_at = grasp.com + displacement.fraction(reached).translation
+            cause, note = _stop_cause(hand, grasp, displacement, q, com_at, reached, outcome)
+            reason += note
+            if capped and adaptive:
+                cause = "work-cap"
+                reason += (
+                    f" (the plan spent its MAX_FAILED_ATTEMPTS = {MAX_FAILED_ATTEMPTS} failed step attempts; "
+                    f"it stopped at {100 * reached:.2f} % of the motion)"
+                )
+            elif adaptive:
                 reason += (
                     f" (the step from {100 * reached:.2f} % of the motion failed at every size down to "
                     f"1/{2**MAX_HALVINGS} of the nominal step)"
@@ -469,7 +522,7 @@ def plan(
         eq = solved[-1].equilibrium
         if not bool(eq.holds):
             # The object would drop here: later steps would plan a motion nobody can execute.
-            failed, lost = k, True
+            failed, lost, cause = k, True, "equilibrium-lost"
             why = "no line lies in both friction cones" if eq.wrench is None else "no forces in the cones hold the load"
             reason = f"equilibrium lost at step {k}: {why} (margin {math.degrees(float(eq.margin)):.3f} deg)"
             break
@@ -493,4 +546,6 @@ def plan(
         seconds=time.perf_counter() - t0,
         fraction_reached=solved[-1].fraction if solved else 0.0,
         redundancy=redundancy,
+        stopped_because=cause,
+        failed_attempts=attempts,
     )
