@@ -131,13 +131,13 @@ def run(names: list[str], n_motions: int) -> dict:
         except go.GraspoptError as exc:
             rows.append({"hand": name, "object": obj.label, "synthesis": {"ok": False, "reason": f"load: {exc}"}})
             continue
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         try:
             grasp = go.synthesize_grasp(hand, obj, MATERIAL)
         except go.GraspoptError as exc:
             rows.append({"hand": name, "object": obj.label, "synthesis": {"ok": False, "reason": str(exc)}})
             continue
-        seconds = time.perf_counter() - t0
+        seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
         rep = grasp.synthesis
         results = []
         for label, disp in motions(grasp)[:n_motions]:
@@ -170,6 +170,8 @@ def run(names: list[str], n_motions: int) -> dict:
                 "synthesis": {
                     "ok": True,
                     "seconds": seconds,
+                    "cpu_seconds": cpu,
+                    "room": rep.room,
                     "fingers": list(rep.fingers),
                     "margin": rep.margin,
                     "measure": rep.measure,
@@ -195,6 +197,15 @@ def run(names: list[str], n_motions: int) -> dict:
     }
 
 
+def stops(results: list[dict]) -> str:
+    """The incomplete motions grouped by why they stopped: ``cause: motion, motion; ...``."""
+    by: dict[str, list[str]] = {}
+    for r in results:
+        if not r["completes"]:
+            by.setdefault(r["stopped_because"] or r["status"], []).append(r["motion"].replace(" 5 mm", ""))
+    return "; ".join(f"{cause}: {', '.join(m)}" for cause, m in by.items()) or "-"
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
@@ -212,22 +223,21 @@ def main(argv: list[str] | None = None) -> int:
             rows.append([h["hand"], h["object"], "no", "-", "-", "-", "-", syn["reason"][:60]])
             continue
         done = sum(r["completes"] for r in h["motions"])
-        failed = [f"{r['motion']}: {r['stopped_because']}" for r in h["motions"] if not r["completes"]]
         rows.append(
             [
                 h["hand"],
                 h["object"],
-                "+".join(syn["fingers"]),
-                f"{syn['seconds']:.2f}",
+                "+".join(syn["fingers"]) + (" (room)" if syn["room"] > 0 else " (no room)"),
+                f"{syn['seconds']:.2f} / {syn['cpu_seconds']:.2f}",
                 f"{math.degrees(syn['margin']):.1f}",
                 f"{done}/{len(h['motions'])}",
                 f"{100 * h['completion_rate']:.0f} %",
-                ", ".join(failed) or "-",
+                stops(h["motions"]),
             ]
         )
     print(
         table(
-            ["hand", "object", "grasp", "synthesis [s]", "margin [deg]", "complete", "rate", "stopped because"],
+            ["hand", "object", "grasp", "synthesis wall / cpu [s]", "margin [deg]", "done", "rate", "stopped because"],
             rows,
         )
     )

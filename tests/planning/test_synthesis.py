@@ -147,3 +147,15 @@ def test_an_impossible_motion_is_a_plan_status_with_a_reason_never_nan(allegro):
     assert p.status == "failed" and p.reason and 0.0 <= p.fraction_reached < 1.0
     assert all(np.isfinite(s.q).all() and math.isfinite(float(s.equilibrium.margin)) for s in p.steps)
     assert p.best_partial is None or np.isfinite(p.best_partial).all()
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_partial_sort_of_the_starts_is_numpys_stable_sort(seed) -> None:
+    from graspopt.planning.synthesis.starts import _best_first
+
+    rng = np.random.default_rng(seed)
+    score = rng.random(20_000)
+    if seed % 2:
+        score = np.round(score, 2)  # many ties: broken by index, as the stable sort does
+    k = int(rng.integers(1, 3000))
+    assert np.array_equal(np.array(list(_best_first(score, k))), np.argsort(score, kind="stable"))

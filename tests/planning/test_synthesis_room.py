@@ -7,6 +7,8 @@ contact 5 mm along each axis from the synthesised grasp.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -14,7 +16,7 @@ import pytest
 import graspopt as go
 from graspopt.contact.materials import resolve_contact
 from graspopt.planning.synthesis.problem import ROOM_DIRECTIONS
-from graspopt.planning.synthesis.synthesize import LIMIT_MARGIN, ROOM, _problem
+from graspopt.planning.synthesis.synthesize import LIMIT_MARGIN, MOTION_MARGIN, ROOM, _problem
 
 MATERIAL = "ecoflex-00-30"
 SPHERE = go.Sphere(diameter=0.060)
@@ -106,3 +108,27 @@ def test_room_that_no_grasp_keeps_falls_back_to_the_grasp_without_it_and_says_so
 def test_bad_room_is_invalid_input(allegro, bad):
     with pytest.raises(go.InvalidInput, match="room"):
         go.synthesize_grasp(allegro, SPHERE, MATERIAL, room=bad)
+
+
+def test_the_room_grasp_keeps_the_motion_margin_by_the_16_line_test(allegro, room_grasp):
+    g = room_grasp
+    eq = go.equilibrium(allegro, g.q, MATERIAL, fingers=g.fingers)  # the independent path
+    assert eq.holds and float(eq.margin) >= MOTION_MARGIN - 1e-9 and g.synthesis.room == ROOM
+    assert f"{math.degrees(MOTION_MARGIN):g} deg of margin" in g.synthesis.why
+    more = math.radians(8.0)
+    g = go.synthesize_grasp(allegro, SPHERE, MATERIAL, fingers=("middle", "thumb"), motion_margin=more)
+    margin = float(go.equilibrium(allegro, g.q, MATERIAL, fingers=g.fingers).margin)
+    assert margin >= more - 1e-9 if g.synthesis.room > 0 else "without room" in g.synthesis.why
+
+
+def test_a_motion_margin_no_grasp_keeps_falls_back_to_the_grasp_with_min_margin(proto):
+    lam = resolve_contact(MATERIAL).friction_angle  # within 1e-4 rad of λ: below the smooth test's 0.1°
+    g = go.synthesize_grasp(proto, go.Sphere(diameter=0.070), MATERIAL, motion_margin=lam - 1e-4, seed=3)
+    assert g.synthesis.room == 0.0 and "without room" in g.synthesis.why
+    assert go.equilibrium(proto, g.q, MATERIAL, fingers=g.fingers).holds
+
+
+@pytest.mark.parametrize("bad", [-0.1, 1.0, float("nan"), True])
+def test_bad_motion_margin_is_invalid_input(allegro, bad):
+    with pytest.raises(go.InvalidInput, match="motion_margin"):
+        go.synthesize_grasp(allegro, SPHERE, MATERIAL, motion_margin=bad)

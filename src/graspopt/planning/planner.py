@@ -35,6 +35,7 @@ from .domain import Theta1Domain, analytic_domain
 __all__ = [
     "DEFAULT_STEP_ANGLE",
     "DEFAULT_STEP_LENGTH",
+    "GROW_AFTER",
     "MAX_FAILED_ATTEMPTS",
     "MAX_PLAN_BYTES",
     "MAX_STEPS",
@@ -53,9 +54,14 @@ SOLVERS = ("auto", "closed-form", "casadi")
 REDUNDANCY = ("auto", "fixed-beta", "min-beta-change")
 
 #: A step that fails is retried at half its size, at most this many times in a row before the
-#: plan ends (adaptive steps): down to 1/16 of the default 1 mm / 1° step. After a success the
-#: step doubles back towards its nominal size.
+#: plan ends (adaptive steps): down to 1/16 of the default 1 mm / 1° step. After successes the
+#: step doubles back towards its nominal size (:data:`GROW_AFTER`).
 MAX_HALVINGS = 4
+
+#: A halved step grows back (doubles, up to the nominal size) after this many successes in a row
+#: at its size. Chosen: 2 — growing after every success made a step that holds only at 1/16 fail
+#: at 1/8 after each success, one wasted failure per success.
+GROW_AFTER = 2
 
 #: Most failed step attempts one plan may spend, halvings included (each attempt is a bounded
 #: solve: IPOPT capped at 100 iterations, its restarts and the min-β-change fallback at 50-100
@@ -322,6 +328,23 @@ def _closed_form_step(hand: Hand, grasp: Grasp, targets: Mapping[str, np.ndarray
     return q, branches, tips
 
 
+#: A min-β-change step the solver did not certify optimal (e.g. IPOPT's iteration cap) is kept when
+#: every constraint is met to the problem's tolerance at its point — the contacts on their targets,
+#: the joints in their limits, the equilibrium row held — and no joint moved more than this from
+#: the previous step [rad]: its objective (β's change) is a preference, not a requirement. Chosen:
+#: twice :data:`graspopt.solvers.nlp.RESTART_MOVE`, so that a jump to another branch is never kept.
+FEASIBLE_MOVE = 0.16
+
+
+def _feasible(result, q_prev: np.ndarray) -> bool:  # noqa: ANN001
+    """Whether an uncertified min-β-change result is a valid step (:data:`FEASIBLE_MOVE`)."""
+    return (
+        result.status not in ("casadi_error", "non_finite_iterate", "empty_bounds", "theta1_outside_limits")
+        and not result.violated
+        and float(np.max(np.abs(result.q - q_prev))) <= FEASIBLE_MOVE
+    )
+
+
 def _stop_cause(hand, grasp, displacement, q, com, reached, outcome):  # noqa: ANN001, ANN202
     """The cause word of a failed plan (:mod:`graspopt.planning.stops`) and a note for its reason.
 
@@ -373,7 +396,8 @@ def plan(
             squeeze), ``"gravity"`` (the object's weight at the step's centre of mass) or a
             ``(6,)`` wrench [N, N m] (:func:`graspopt.contact.equilibrium.equilibrium`).
             A step that fails is retried at half its size, up to :data:`MAX_HALVINGS` times in a
-            row (adaptive steps); after a success the step size doubles back to the nominal one.
+            row (adaptive steps); after :data:`GROW_AFTER` successes in a row the step size doubles
+            back towards the nominal one.
         redundancy: ``"fixed-beta"`` (the paper's rule: β kept exactly), ``"min-beta-change"``
             (the CasADi step keeps β as close as the finger allows;
             :mod:`graspopt.solvers.nlp.step`) or ``"auto"`` (default): fixed β when every
@@ -436,12 +460,12 @@ def plan(
                 why, outcome[:] = str(exc), [exc, None]
         else:
             result = problem(first).solve(targets, com, q)
-            if result.success:
+            if result.success or (first == "min-beta-change" and _feasible(result, q)):
                 return result.q, dict.fromkeys(grasp.fingers), None, first
             why, best, outcome[:] = result.message, result.q, [result, None]
         if fallback:  # fixed β met a limit (or the workspace's edge): keep β as close as the finger allows
             result = problem("min-beta-change").solve(targets, com, q)
-            if result.success:
+            if result.success or _feasible(result, q):
                 return result.q, dict.fromkeys(grasp.fingers), None, "min-beta-change"
             why, outcome[1] = f"{why}; with min-beta-change: {result.message}", result
         return None, why, None, best
@@ -451,7 +475,7 @@ def plan(
     solved: list[PlanStep] = []
     failed, reason, partial, lost = None, None, None, False
     nominal = 1.0 / n
-    size, reached, halvings, attempts, cause = nominal, 0.0, 0, 0, None
+    size, reached, halvings, attempts, streak, cause = nominal, 0.0, 0, 0, 0, None
     while reached < 1.0:
         s = min(1.0, reached + size)
         if 1.0 - s < 1e-12:
@@ -462,7 +486,7 @@ def plan(
         targets = {f: step.apply(grasp.contacts[f], grasp.com) for f in grasp.fingers}
         q_new, branches, tips, rule = solve_step(targets, com, q)
         if q_new is None:
-            attempts += 1
+            attempts, streak = attempts + 1, 0
             capped = attempts >= MAX_FAILED_ATTEMPTS
             if adaptive and halvings < MAX_HALVINGS and not capped:
                 size, halvings = 0.5 * size, halvings + 1
@@ -483,8 +507,9 @@ def plan(
                     f"1/{2**MAX_HALVINGS} of the nominal step)"
                 )
             break
-        halvings = 0
-        size = min(nominal, 2.0 * size)
+        halvings, streak = 0, streak + 1
+        if streak >= GROW_AFTER:  # grow back only after GROW_AFTER successes in a row at this size
+            size, streak = min(nominal, 2.0 * size), 0
         if tips is None:
             tips = hand.tip_geometry(q_new, grasp.fingers)
         # one FK pass at q_new (this thread's, in tips): contacts, β and the equilibrium from the same frames

@@ -7,8 +7,10 @@ position) from seeded starts (:mod:`~graspopt.planning.synthesis.starts`: sample
 nearly pinch the object) and keeps the grasp with the largest measure
 (:class:`SynthesisWeights`): equilibrium margin, distance to the joint limits, contact-Jacobian
 conditioning — and, by default, 5 mm of motion room: every contact must also be reachable at
-c ± :data:`~graspopt.planning.synthesis.synthesize.ROOM` along each world axis (falling back,
-said in ``why``, to the grasp without room where none keeps it). Every accepted grasp is
+c ± :data:`~graspopt.planning.synthesis.synthesize.ROOM` along each world axis, with
+:data:`~graspopt.planning.synthesis.synthesize.MOTION_MARGIN` (5°) of equilibrium margin (falling
+back, said in ``why``, to the grasp without room where none keeps both). Each start is solved
+without room first and the room NLP from that grasp, in one pass. Every accepted grasp is
 checked by independent paths: Pinocchio FK puts each
 contact on the surface to :data:`~graspopt.planning.synthesis.synthesize.ACCEPT_TOLERANCE`,
 and :func:`graspopt.equilibrium` (the 16-line test) holds with the asked margin.
@@ -26,6 +28,7 @@ from .synthesize import (
     CLEARANCE,
     FACING_TOLERANCE,
     LIMIT_MARGIN,
+    MOTION_MARGIN,
     ROOM,
     PairOutcome,
     SynthesisReport,
@@ -37,6 +40,7 @@ __all__ = [
     "CLEARANCE",
     "FACING_TOLERANCE",
     "LIMIT_MARGIN",
+    "MOTION_MARGIN",
     "ROOM",
     "PairOutcome",
     "SynthesisReport",

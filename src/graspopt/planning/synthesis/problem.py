@@ -96,6 +96,12 @@ _IPOPT = {
     "show_eval_warnings": False,
 }
 
+#: IPOPT settings of the NLP with room, which is solved from a grasp without room (a warm start):
+#: a small initial barrier and bound push keep IPOPT near that start. Measured on both Allegros
+#: (60 mm sphere, the 6 room solves of a search): with IPOPT's defaults every one of the left
+#: hand's ran out of its 100 iterations; with these 3 of 6 converged in 22-65 iterations.
+_ROOM_IPOPT = {"ipopt.mu_init": 1e-3, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
+
 #: Sharpness of the soft minimum over joints in the limits term L (module docstring). Chosen:
 #: 10 — a joint at its bound pulls L down by about a tenth even among eight joints at mid-range
 #: (the mean alone let the optimiser park distal joints on their bounds, where no motion is left).
@@ -257,7 +263,8 @@ class SynthesisNLP:
         self.row_names = tuple(names)
         self._lbg, self._ubg = np.array(lbg), np.array(ubg)
         self.lower, self.upper = lo, hi
-        self._solver = ca.nlpsol("graspopt_synthesis", "ipopt", {"x": z, "p": p, "f": -measure, "g": g_all}, _IPOPT)
+        options = dict(_IPOPT, **_ROOM_IPOPT) if self.has_room else _IPOPT
+        self._solver = ca.nlpsol("graspopt_synthesis", "ipopt", {"x": z, "p": p, "f": -measure, "g": g_all}, options)
         self._report = ca.Function("synthesis_report", [z, p], [g_all, ca.vertcat(margin, limits, cond, room, measure)])
         self.n_fixed = n_fixed
 

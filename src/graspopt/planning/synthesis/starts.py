@@ -19,6 +19,7 @@ the distances between contacts whose pads face each other within 45°
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,6 +66,25 @@ def _samples(hand: Hand, finger: str, q_rest: np.ndarray, limit_margin: float, n
     return x, np.asarray(frame.point), np.asarray(frame.normal)
 
 
+def _best_first(score: np.ndarray, k: int) -> Iterator[int]:
+    """The flat indices of ``score`` in the order of a stable ascending sort, lazily.
+
+    The best ``k`` are sorted first (``argpartition``, every index tied with the k-th included,
+    then a stable sort of those, which breaks ties by index as the full stable sort does); the rest
+    are sorted only if the caller walks past them. The order equals
+    ``np.argsort(score, kind="stable")`` (tests/planning/test_synthesis.py) at a fraction of its
+    cost: the full sort of a pair's 160 000 combinations takes about 30 ms.
+    """
+    if k >= score.size:
+        yield from np.argsort(score, kind="stable").tolist()
+        return
+    cut = score[np.argpartition(score, k)[:k]].max()
+    head = np.flatnonzero(score <= cut)  # in index order
+    yield from head[np.argsort(score[head], kind="stable")].tolist()
+    rest = np.flatnonzero(score > cut)
+    yield from rest[np.argsort(score[rest], kind="stable")].tolist()
+
+
 def pair_starts(
     hand: Hand,
     fingers: tuple[str, str],
@@ -99,7 +119,7 @@ def pair_starts(
     score = ((dist - size) / size) ** 2 + (1.0 - cos_a) + (1.0 - cos_b)
     opposed = (cos_a >= math.cos(OPPOSED)) & (cos_b >= math.cos(OPPOSED))
     bounds = (float(dist[opposed].min()), float(dist[opposed].max())) if opposed.any() else None
-    order = np.argsort(score, axis=None, kind="stable")
+    order = _best_first(score.reshape(-1), n_starts * samples)
     used_a: set[int] = set()
     used_b: set[int] = set()
     z0, scores = [], []

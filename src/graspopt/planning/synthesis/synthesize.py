@@ -19,13 +19,14 @@ from ...errors import GraspNotFound, GraspoptError, HandModelError, InvalidInput
 from ...model.grasp import Grasp, assemble_grasp, distinct_fingers
 from ...model.hand import Hand
 from ...model.objects import Cube, GraspedObject, Sphere
-from .problem import LIMIT_SHARPNESS, SynthesisNLP
+from .problem import LIMIT_SHARPNESS, ROOM_DIRECTIONS, SynthesisNLP
 from .starts import OPPOSED, pair_starts
 
 __all__ = [
     "CLEARANCE",
     "FACING_TOLERANCE",
     "LIMIT_MARGIN",
+    "MOTION_MARGIN",
     "ROOM",
     "PairOutcome",
     "SynthesisReport",
@@ -54,6 +55,13 @@ CLEARANCE = 0.002
 #: turns move a 60 mm sphere's contacts 2.6 mm). Without it the Allegro's thumb contact sat on
 #: its workspace's edge and 6/10 motions stopped there (/work/notes/room.md has the runs).
 ROOM = 0.005
+
+#: Least equilibrium margin of a grasp that keeps the motion room [rad]. Chosen: 5°, the study's
+#: turns. Without it the room grasps sat on the smooth equilibrium constraint (0.1° of margin
+#: on the Allegro and the TriFinger: 5/10 and 2/10 motions complete in studies/any_hand.py);
+#: with 2° both complete 10/10, the Allegro's plans halving 35 times; with 5° 10/10 and 10/10
+#: with no halving (/work/notes/complete.md).
+MOTION_MARGIN = math.radians(5.0)
 
 #: The object's half-width must be at least this many clearance radii r: the contact patch
 #: (Hertz radius r) must be small against the object for the soft-contact model to hold, and
@@ -230,6 +238,7 @@ def synthesize_grasp(
     clearance: float = CLEARANCE,
     rest: object = None,
     room: float = ROOM,
+    motion_margin: float = MOTION_MARGIN,
 ) -> Grasp:
     """A two-finger grasp of ``obj`` found by optimisation (:mod:`graspopt.planning.synthesis`).
 
@@ -254,6 +263,11 @@ def synthesize_grasp(
             along ±x, ±y, ±z inside the limit margin (auxiliary joint values witness it,
             ``grasp.synthesis.room_q``); 0 turns it off (a smaller NLP). Where no grasp keeps
             the room, the grasp without it is returned and ``grasp.synthesis.why`` says so.
+        motion_margin: Least equilibrium margin asked together with the room [rad] (default
+            :data:`MOTION_MARGIN`; at least ``min_margin``; unused with ``room=0``). The search
+            solves every start without room, then with room from that grasp, both with this
+            margin; the fallback is the best grasp without room, and, where no grasp keeps this
+            margin at all, the best grasp of a second search with ``min_margin``.
 
     Returns:
         The :class:`~graspopt.Grasp`, with ``grasp.synthesis`` the :class:`SynthesisReport`.
@@ -282,6 +296,12 @@ def synthesize_grasp(
     if not (isinstance(room, (int, float)) and not isinstance(room, bool) and 0.0 <= room < 0.1):
         raise InvalidInput(f"room: expected a distance in [0, 0.1) m, got {room!r} (e.g. 0.005 for 5 mm)")
     names = _check(hand, obj, fingers, seed, float(min_margin), contact)
+    mm = motion_margin
+    if isinstance(mm, bool) or not isinstance(mm, (int, float)) or not 0.0 <= mm < contact.friction_angle:
+        raise InvalidInput(
+            f"motion_margin: expected a value in [0, {contact.friction_angle:.6f}) rad (the friction angle), "
+            f"got {motion_margin!r}"
+        )
     q_rest = np.clip(0.0, hand.lower, hand.upper) if rest is None else hand.check_q(rest)
     kind = "sphere" if isinstance(obj, Sphere) else "cube"
     size = obj.diameter if isinstance(obj, Sphere) else obj.size
@@ -303,16 +323,19 @@ def synthesize_grasp(
         seeded.append((pair, pair_starts(hand, pair, kind, size, q_rest, limit_margin, samples, starts, rng)))
     seeded.sort(key=lambda ps: ps[1].scores[0])
     fallback = ""
-    for room_d in [float(room), 0.0] if room > 0 else [0.0]:
-        setting = (hand, obj, kind, half, edge, size, contact, q_rest, facing_tolerance, clearance)
-        outcomes, best, best_residual = _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room_d)
-        if best is not None:
-            break
-        if room_d > 0:
-            fallback = (
-                f"; no grasp keeps {1e3 * room_d:g} mm of motion room (best residual {best_residual:.2e}): "
-                "the grasp without room"
-            )
+    setting = (hand, obj, kind, half, edge, size, contact, q_rest, facing_tolerance, clearance)
+    room_margin = max(float(min_margin), float(motion_margin)) if room > 0 else float(min_margin)
+    found = _search(seeded, setting, room_margin, limit_margin, weights, max_pairs, float(room))
+    outcomes, best, best_residual = found[float(room)]
+    if best is None and room > 0:
+        outcomes, best, best_residual = found[0.0]
+        if best is None and room_margin > min_margin:  # no grasp keeps the motion margin: search again without
+            again = _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, 0.0)
+            outcomes, best, best_residual = again[0.0]
+        fallback = (
+            f"; no grasp keeps {1e3 * room:g} mm of motion room with {math.degrees(room_margin):g} deg of margin "
+            f"(best residual {found[float(room)][2]:.2e}): the grasp without room"
+        )
     if best is None:
         raise _not_found(pairs, seeded, obj, size, best_residual)
     measure, q, placed, pair, terms, room_q = best
@@ -332,7 +355,8 @@ def synthesize_grasp(
         why += "; next " + ", ".join(f"{'+'.join(o.fingers)} {o.measure:.4f}" for o in others)
     elif len(pairs) > 1:
         why += "; the only pair that holds the object"
-    why += fallback if fallback else (f"; keeps {1e3 * room:g} mm of motion room" if room > 0 else "")
+    kept = f"; keeps {1e3 * room:g} mm of motion room and {math.degrees(room_margin):g} deg of margin"
+    why += fallback if fallback else (kept if room > 0 else "")
     report = SynthesisReport(
         fingers=pair,
         measure=measure,
@@ -352,53 +376,130 @@ def synthesize_grasp(
     return replace(grasp, synthesis=report)
 
 
-def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room_d):  # noqa: ANN001, ANN202
-    """Solve the pairs in ``seeded`` (best sampled first) at motion room ``room_d`` [m]."""
+def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room):  # noqa: ANN001, ANN202
+    """Solve the pairs in ``seeded`` (best sampled first), without and with motion room, in one pass.
+
+    First every pair's starts without room (the smaller NLP, margin >= ``min_margin`` [rad]).
+    Then, pairs taken by their best grasp's measure, the room NLP (``room`` [m]) from the
+    :data:`ROOM_STARTS` best grasps of the pair, its auxiliary joints started by :func:`_aux_start`
+    (a few Gauss-Newton steps to ``c ± room``), so it starts next to feasible. A pair whose best
+    grasp without room measures less than the best room grasp found is not solved with room: its
+    room grasps, a subset of its grasps, cannot measure more at the optimum. Returns
+    ``{room: (outcomes, best, best residual), 0.0: (...)}`` (one entry if ``room == 0``).
+    """
     hand, obj, kind, half, edge, size, contact, q_rest, facing_tolerance, clearance = setting
-    outcomes: list[PairOutcome] = []
-    best: tuple | None = None
-    best_residual = math.inf
+    rooms = [0.0, room] if room > 0 else [0.0]
+    outcomes: dict[float, list[PairOutcome]] = {r: [] for r in rooms}
+    best: dict[float, tuple | None] = dict.fromkeys(rooms)
+    best_residual = dict.fromkeys(rooms, math.inf)
+
+    def attempt(pair, nlp, r, start, geometry, helper):  # noqa: ANN001, ANN202
+        """One solve, accepted (every row to ACCEPT_TOLERANCE) and scored by independent paths."""
+        p = nlp.parameters(q_rest, contact, float(min_margin), *geometry, weights.as_tuple(), r)
+        z, _ = nlp.solve(start, p, limit_margin)
+        viol, _terms = nlp.violations(z, p, limit_margin)
+        worst = float(viol.max(initial=0.0))
+        if worst > ACCEPT_TOLERANCE:
+            return worst, None
+        q = q_rest.copy()
+        q[nlp.q_indices] = z[: len(nlp.q_indices)]
+        placed = obj.moved_to(z[len(nlp.q_indices) : len(nlp.q_indices) + 3])
+        if kind == "cube":
+            placed = replace(placed, rotation=nlp.cube_axes(z, helper))
+        scored = _score(hand, placed, q, pair, contact, weights, float(min_margin), nlp)
+        if scored is None:
+            return worst, None
+        return worst, (scored[0], q, placed, scored[1], nlp.room_configurations(z, q), z, geometry, helper)
+
+    def record(r, pair, tried, residual, found, why=""):  # noqa: ANN001, ANN202
+        best_residual[r] = min(best_residual[r], residual)
+        if found is None:
+            outcomes[r].append(PairOutcome(pair, False, None, None, residual, tried, why or "no start reached a grasp"))
+            return
+        outcomes[r].append(PairOutcome(pair, True, found[0], found[3][0], 0.0, tried, ""))
+        if best[r] is None or found[0] > best[r][0]:
+            best[r] = (found[0], found[1], found[2], pair, found[3], found[4])
+
+    solved = []  # (pair, fixed points, its grasps without room, best first)
     for rank, (pair, ps) in enumerate(seeded):
+        why_not = ""
         if ps.max_distance < size:
             why_not = f"not solved: contacts never {1e3 * size:g} mm apart (at most {1e3 * ps.max_distance:.0f})"
-            outcomes.append(PairOutcome(pair, False, None, None, math.inf, 0, why_not))
-            continue
-        if rank >= max_pairs:
+        elif rank >= max_pairs:
             why_not = f"not solved: its best sampled pinch ranks {rank + 1}"
-            outcomes.append(PairOutcome(pair, False, None, None, math.inf, 0, why_not))
+        if why_not:
+            for r in rooms:
+                outcomes[r].append(PairOutcome(pair, False, None, None, math.inf, 0, why_not))
             continue
         fixed = _fixed_points(hand, pair, q_rest)
-        nlp = _problem(hand, pair, kind, contact, len(fixed), room_d > 0)
-        found = None
-        residual = math.inf
-        nx = len(nlp.q_indices)
+        nlp0 = _problem(hand, pair, kind, contact, len(fixed), False)
+        nx = len(nlp0.q_indices)
+        grasps, residual = [], math.inf
         for z0 in ps.z0:
             helper = _helper(z0[nx + 3 :]) if kind == "cube" else np.zeros(3)
-            geometry = (half, edge, facing_tolerance, clearance, helper, fixed)
-            p = nlp.parameters(q_rest, contact, float(min_margin), *geometry, weights.as_tuple(), room_d)
-            z, _ = nlp.solve(z0, p, limit_margin)
-            viol, _terms = nlp.violations(z, p, limit_margin)
-            worst = float(viol.max(initial=0.0))
+            worst, got = attempt(pair, nlp0, 0.0, z0, (half, edge, facing_tolerance, clearance, helper, fixed), helper)
             residual = min(residual, worst)
-            if worst > ACCEPT_TOLERANCE:
+            if got is not None:
+                grasps.append(got)
+        grasps.sort(key=lambda g: -g[0])
+        record(0.0, pair, len(ps.z0), residual, grasps[0] if grasps else None)
+        solved.append((pair, fixed, grasps, len(ps.z0)))
+    if room > 0:
+        for pair, fixed, grasps, tried in sorted(solved, key=lambda s: -(s[2][0][0] if s[2] else -math.inf)):
+            if not grasps:
+                record(room, pair, tried, math.inf, None)
                 continue
-            q = q_rest.copy()
-            q[nlp.q_indices] = z[:nx]
-            placed = obj.moved_to(z[nx : nx + 3])
-            if kind == "cube":
-                placed = replace(placed, rotation=nlp.cube_axes(z, helper))
-            scored = _score(hand, placed, q, pair, contact, weights, float(min_margin), nlp)
-            if scored is not None and (found is None or scored[0] > found[0]):
-                found = (scored[0], q, placed, scored[1], nlp.room_configurations(z, q))
-        best_residual = min(best_residual, residual)
-        if found is None:
-            outcomes.append(PairOutcome(pair, False, None, None, residual, len(ps.z0), "no start reached a grasp"))
-            continue
-        measure, q, placed, terms, room_q = found
-        outcomes.append(PairOutcome(pair, True, measure, terms[0], 0.0, len(ps.z0), ""))
-        if best is None or measure > best[0]:
-            best = (measure, q, placed, pair, terms, room_q)
-    return outcomes, best, best_residual
+            if best[room] is not None and grasps[0][0] <= best[room][0]:
+                why = f"not solved with room: its best grasp without room measures {grasps[0][0]:.4f}"
+                record(room, pair, 0, math.inf, None, why)
+                continue
+            nlp = _problem(hand, pair, kind, contact, len(fixed), True)
+            found, residual = None, math.inf
+            for _m, q, _placed, _terms, _rq, z, geometry, helper in grasps[:ROOM_STARTS]:
+                start = _aux_start(hand, nlp, z, q, room, limit_margin)
+                worst, got = attempt(pair, nlp, room, start, geometry, helper)
+                residual = min(residual, worst)
+                if got is not None and (found is None or got[0] > found[0]):
+                    found = got
+            record(room, pair, min(len(grasps), ROOM_STARTS), residual, found)
+    return {r: (outcomes[r], best[r], best_residual[r]) for r in rooms}
+
+
+#: Grasps without room (the best of a pair's starts) from which the room NLP is solved, per pair.
+#: Chosen: 2 — on the Allegro 4 of 11 room solves from every start succeeded, each failure costing
+#: IPOPT's 100 iterations (~0.1 s); the room grasp chosen came from the best or second-best start.
+ROOM_STARTS = 2
+
+#: Gauss-Newton steps of :func:`_aux_start` per auxiliary configuration.
+AUX_START_STEPS = 2
+
+
+def _aux_start(hand: Hand, nlp: SynthesisNLP, z: np.ndarray, q: np.ndarray, room: float, limit_margin: float):  # noqa: ANN202
+    """A start of the room NLP from a grasp ``z`` = (x, m[, e]) of the NLP without room, at joints ``q``.
+
+    Each auxiliary configuration starts from the grasp's joints moved by :data:`AUX_START_STEPS`
+    damped Gauss-Newton steps of the finger's contact towards ``c ± room`` (Pinocchio FK, central
+    differences in the finger's independent joints), clipped inside the limit margin.
+    """
+    from ..stops import _jacobian
+
+    lo, hi = hand.lower, hand.upper
+    delta = limit_margin * (hi - lo)
+    tips = hand.contact_points(q)
+    blocks = []
+    for f in nlp.fingers:
+        idx = list(hand.finger(f).q_indices)
+        for direction in ROOM_DIRECTIONS:
+            target = tips[f] + room * direction
+            qk = q.copy()
+            for _ in range(AUX_START_STEPS):
+                err = target - hand.contact_points(qk)[f]
+                jac = _jacobian(hand, f, qk)
+                step = jac.T @ np.linalg.solve(jac @ jac.T + 1e-6 * np.eye(3), err)
+                qk[idx] = np.clip(qk[idx] + step, lo[idx] + delta[idx], hi[idx] - delta[idx])
+            blocks.append(qk[idx])
+    base = len(nlp.q_indices) + nlp.n_object
+    return np.concatenate([z[:base], *blocks])
 
 
 def _helper(e: np.ndarray) -> np.ndarray:
