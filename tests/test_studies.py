@@ -151,3 +151,14 @@ def test_any_hand_study_smoke(capsys) -> None:
     assert row["synthesis"]["ok"] and len(row["motions"]) == 2
     assert all(m["completes"] and m["max_contact_error"] <= 1e-6 for m in row["motions"])
     assert data["overall_completion_rate"] == 1.0
+    assert all(m["stopped_because"] is None for m in row["motions"])
+
+
+def test_any_hand_study_names_an_impossible_motion(capsys) -> None:
+    """Planar three-joint fingers: +x completes, +y (out of the fingers' plane) is impossible by name."""
+    code, out = run_study("any_hand.py", ["--hands", "gen-3-joint", "--motions", "3", "--json"], capsys)
+    assert code == 0
+    (row,) = json.loads(out)["hands"]
+    by = {m["motion"]: m for m in row["motions"]}
+    assert by["+x 5 mm"]["completes"] and by["+x 5 mm"]["stopped_because"] is None
+    assert not by["+y 5 mm"]["completes"] and by["+y 5 mm"]["stopped_because"] == "impossible-motion"

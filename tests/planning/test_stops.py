@@ -84,3 +84,17 @@ def test_the_work_of_a_plan_is_capped(monkeypatch) -> None:
     assert "MAX_FAILED_ATTEMPTS = 3" in p.reason
     p = go.plan(hand, g, d, MATERIAL, steps=40, adaptive=False)  # fixed steps: one failure ends it
     assert p.failed_attempts == 1 and p.stopped_because == "workspace-edge"
+
+
+def test_an_uncertified_min_beta_change_step_is_kept_only_when_feasible_and_near() -> None:
+    class Result:  # the three StepResult fields planner._feasible reads
+        def __init__(self, status, violated, q):
+            self.status, self.violated, self.q = status, violated, q
+
+    q0 = np.zeros(4)
+    near = q0 + 0.5 * planner.FEASIBLE_MOVE
+    far = q0 + 2.0 * planner.FEASIBLE_MOVE
+    assert planner._feasible(Result("Maximum_Iterations_Exceeded", (), near), q0)
+    assert not planner._feasible(Result("Maximum_Iterations_Exceeded", ("position[A]",), near), q0)
+    assert not planner._feasible(Result("Maximum_Iterations_Exceeded", (), far), q0)  # another branch
+    assert not planner._feasible(Result("casadi_error", (), near), q0)
