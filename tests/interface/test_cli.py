@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -110,7 +111,8 @@ def test_plan_unreachable_exits_1_naming_the_step_and_distance(capsys) -> None:
     lines = err.strip().splitlines()
     assert len(lines) == 1
     assert lines[0].startswith("graspopt: error: stopped at ")
-    assert "% of the motion (step " in lines[0] and "40 nominal steps) and failed: finger '" in lines[0]
+    assert "% of the motion (step " in lines[0]
+    assert re.search(r"40 nominal steps\) and failed \((work-cap|workspace-edge)\): finger '", lines[0]), lines[0]
     assert "mm outside the workspace" in lines[0]
     # --json still prints the (failed) plan for machines
     code, out, err = run(capsys, "plan", "--translate", "200", "0", "0", "--steps", "40", "--json")
@@ -118,6 +120,7 @@ def test_plan_unreachable_exits_1_naming_the_step_and_distance(capsys) -> None:
     data = json.loads(out)
     assert data["status"] == "failed" and data["failed_step"] == len(data["steps"]) + 1
     assert "mm outside the workspace" in data["reason"]
+    assert data["stopped_because"] in ("work-cap", "workspace-edge") and data["failed_attempts"] >= 1
 
 
 def test_unknown_material_exits_1_listing_the_known_ones(capsys) -> None:

@@ -356,7 +356,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             ""
             if p.status == "equilibrium-lost"
             else f"stopped at {100 * p.fraction_reached:.1f} % of the motion (step {p.failed_step}, "
-            f"{p.n_steps} nominal steps) and failed: "
+            f"{p.n_steps} nominal steps) and failed ({p.stopped_because}): "
         )
         print(f"graspopt: error: {where}{p.reason}", file=sys.stderr)
         return 1

@@ -52,6 +52,8 @@ def plan_json(p: Plan) -> dict:
         "reason": p.reason,
         "n_steps": p.n_steps,
         "fraction_reached": p.fraction_reached,
+        "stopped_because": p.stopped_because,
+        "failed_attempts": p.failed_attempts,
         "redundancy": p.redundancy,
         "seconds": p.seconds,
         "theta1_domain": {
