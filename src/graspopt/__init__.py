@@ -9,7 +9,7 @@ One subpackage per stage; data flows one way, each stage imports only from those
     contact    materials -> frames, affine -> lines (16-line kernel) -> cones (16-line test),
                wrench (n fingers, loads) -> fingertips -> equilibrium
     solvers    closed_form (eqs. 1-10), polish, nlp (CasADi), crossval
-    planning   start (initial grasp), synthesis, ring -> planner -> domain, continuation
+    planning   start (initial grasp), synthesis, ring -> planner (stops) -> domain, continuation
                -> calibration, tasks
     interface  cli, options, outputs, report, plots, progress
     sim        MuJoCo re-runs of the plans (the ``sim`` extra); uses planning, not interface
