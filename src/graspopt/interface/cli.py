@@ -530,9 +530,11 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--object", default="sphere:70", help="sphere:MM | cube:MM (default sphere:70)")
         _json_arg(p)
 
-    p = sub.add_parser("grasp", help="synthesise a two-finger grasp of an object (any hand)")
+    p = sub.add_parser("grasp", help="synthesise a grasp of an object by two to four fingers (any hand)")
     grasp_args(p)
-    p.add_argument("--fingers", nargs=2, default=None, metavar=("A", "B"), help="the two fingers (default: best pair)")
+    p.add_argument(
+        "--fingers", nargs="+", default=None, metavar="NAME", help="two to four fingers (default: best pair or set)"
+    )
     p.add_argument("--seed", type=int, default=0, help="seed of the starts (default 0)")
     p.set_defaults(func=_cmd_grasp)
 

@@ -127,15 +127,27 @@ class SynthesisNLP:
         contact: The soft contact (r [m] of the clearance boxes).
         n_fixed: Number of fixed points (other fingers, palm) that must stay outside the object.
         room: Build the motion-room rows and auxiliary variables (module docstring).
+        equilibrium: None for two fingers (the smooth 16-line test, contacts a half-width
+            apart), or a form whose ``build`` adds the equilibrium rows, variables and its own
+            distance rows instead
+            (:class:`~graspopt.planning.synthesis.nfinger.ForceEquilibrium`: n fingers, a load).
 
     Attributes:
         row_names: A name per constraint row (for the residual reports).
     """
 
     def __init__(
-        self, hand: Hand, fingers: Sequence[str], kind: str, contact: SoftContact, n_fixed: int, room: bool = False
+        self,
+        hand: Hand,
+        fingers: Sequence[str],
+        kind: str,
+        contact: SoftContact,
+        n_fixed: int,
+        room: bool = False,
+        equilibrium: object = None,
     ) -> None:
         self.hand = hand
+        self.form = equilibrium
         self.has_room = bool(room)
         self.fingers = tuple(fingers)
         self.kind = kind
@@ -235,24 +247,28 @@ class SynthesisNLP:
         for i in range(n_fixed):
             add(f"clear[fixed {i}]", outside(fixed[3 * i : 3 * i + 3]), 0.0)
         pairs = [(geo[a], geo[b]) for a in range(len(geo)) for b in range(a + 1, len(geo))]
-        for ga, gb in pairs:  # the half-width apart: no two box corners nearly meet (module doc)
-            w = gb.c - ga.c
-            add("apart", (ca.dot(w, w) - size**2) / size**2, 0.0)
-        eq = some_line_sx(pairs, contact.clearance_radius, thr)
-        add("equilibrium", eq, 0.0)
+        if equilibrium is None:
+            for ga, gb in pairs:  # the half-width apart: no two box corners nearly meet (module doc)
+                w = gb.c - ga.c
+                add("apart", (ca.dot(w, w) - size**2) / size**2, 0.0)
+            eq = some_line_sx(pairs, contact.clearance_radius, thr)
+            add("equilibrium", eq, 0.0)
+            margin = (eq + thr - c2lam) / s2lam
+            form_z, form_p = ca.SX(0, 1), ca.SX(0, 1)
+        else:
+            margin, form_z, form_p = equilibrium.build(geo, m, size, add)
 
         mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
         room = 1.0 - ((x - ca.DM(mid)) / ca.DM(half)) ** 2
         limits = -ca.log(ca.sum1(ca.exp(-LIMIT_SHARPNESS * room)) / nx) / LIMIT_SHARPNESS
-        margin = (eq + thr - c2lam) / s2lam
         cond = ca.sum1(ca.vertcat(*conditioning)) / len(conditioning)
         room = ca.sum1(ca.vertcat(*reach)) / len(reach)
         measure = weights[0] * margin + weights[1] * limits + weights[2] * cond + weights[3] * room
         z = ca.vertcat(x, m, e) if kind == "cube" else ca.vertcat(x, m)
-        z = ca.vertcat(z, *aux)
+        z = ca.vertcat(z, *aux, form_z)
         #: Object variables after the joints: m (3), and for a cube its face normal e (3).
         self.n_object = 6 if kind == "cube" else 3
-        p = ca.vertcat(q_rest, thr, c2lam, s2lam, size, edge, cos_face, clear, helper, fixed, weights, room_d)
+        p = ca.vertcat(q_rest, thr, c2lam, s2lam, size, edge, cos_face, clear, helper, fixed, weights, room_d, form_p)
         g_all = ca.vertcat(*rows)
         self.row_names = tuple(names)
         self._lbg, self._ubg = np.array(lbg), np.array(ubg)
@@ -321,17 +337,25 @@ class SynthesisNLP:
         for idx in self.aux_indices:
             lbx.append(lo[idx] + delta[idx])
             ubx.append(hi[idx] - delta[idx])
+        if self.form is not None:
+            lbx.append(self.form.bounds()[0])
+            ubx.append(self.form.bounds()[1])
         return np.concatenate(lbx), np.concatenate(ubx)
 
     def with_aux(self, z0: np.ndarray) -> np.ndarray:
-        """``z0`` = (x, m[, e]) completed by auxiliary joints that start at the grasp's own."""
+        """``z0`` = (x, m[, e]) completed by auxiliary joints that start at the grasp's own.
+
+        With an equilibrium form, its variables follow, from the form's ``start()``.
+        """
         z0 = np.asarray(z0, dtype=float)
         nx = len(self.q_indices)
         base = nx + self.n_object
-        if not self.has_room or len(z0) > base:
+        if (not self.has_room and self.form is None) or len(z0) > base:
             return z0
         pos = {i: k for k, i in enumerate(self.q_indices)}
-        return np.concatenate([z0[:base], *[z0[[pos[i] for i in idx]] for idx in self.aux_indices]])
+        aux = [z0[[pos[i] for i in idx]] for idx in self.aux_indices]
+        form = [self.form.start()] if self.form is not None else []
+        return np.concatenate([z0[:base], *aux, *form])
 
     def room_configurations(self, z: np.ndarray, q: np.ndarray) -> dict[str, np.ndarray]:
         """Per finger, its auxiliary configurations ``(6, nq)`` (rows as :data:`ROOM_DIRECTIONS`).

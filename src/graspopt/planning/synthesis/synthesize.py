@@ -64,6 +64,9 @@ MIN_SIZE_IN_CLEARANCE_RADII = 3.0
 #: (scaled rows: ~m/m, rad-like) and every contact lies on the surface to this [m].
 ACCEPT_TOLERANCE = 1e-8
 
+#: The most fingers one synthesised grasp takes (three and four: :mod:`.sets`).
+MAX_FINGERS = 4
+
 
 @dataclass(frozen=True)
 class SynthesisWeights:
@@ -200,10 +203,10 @@ def _check(hand: Hand, obj: object, fingers: Sequence[str] | None, seed: object,
             f"min_margin: expected a value in [0, {lam:.6f}) rad (the friction angle), got {min_margin!r}"
         )
     names = distinct_fingers(hand, fingers) if fingers is not None else None
-    if names is not None and len(names) != 2:
+    if names is not None and not 2 <= len(names) <= MAX_FINGERS:
         raise InvalidInput(
-            f"fingers: grasp synthesis takes two fingers (the 16-line equilibrium test is a two-finger test), "
-            f"got {len(names)} ({', '.join(names)})"
+            f"fingers: grasp synthesis takes two to {MAX_FINGERS} distinct fingers, "
+            f"got {len(names)} ({', '.join(names) or 'none'})"
         )
     for f in names or [f.name for f in hand.fingers]:
         try:
@@ -225,27 +228,34 @@ def synthesize_grasp(
     max_pairs: int = 3,
     min_margin: float = 0.0,
     weights: SynthesisWeights | None = None,
-    facing_tolerance: float = FACING_TOLERANCE,
+    facing_tolerance: float | None = None,
     limit_margin: float = LIMIT_MARGIN,
     clearance: float = CLEARANCE,
     rest: object = None,
     room: float = ROOM,
+    wrench: str | None = None,
 ) -> Grasp:
-    """A two-finger grasp of ``obj`` found by optimisation (:mod:`graspopt.planning.synthesis`).
+    """A grasp of ``obj`` by two to four fingers, found by optimisation (:mod:`graspopt.planning.synthesis`).
 
     Args:
         hand: The hand.
         obj: A :class:`~graspopt.Sphere` or :class:`~graspopt.Cube` (its ``com`` and a cube's
             ``rotation`` are ignored: the synthesis places and turns it).
         material: Fingertip material (name or :class:`Material`) or a resolved contact.
-        fingers: The two grasping fingers, or None to try every pair and keep the best.
+        fingers: The grasping fingers: two (the 16-line test's NLP), three or four (a sphere:
+            the force form of :mod:`~graspopt.planning.synthesis.nfinger`, confirmed by
+            :func:`graspopt.equilibrium` with these fingers), or None: every pair, and on a
+            hand of three fingers or more the best sets of three and four, which replace the
+            best pair only when they clearly beat it (:mod:`~graspopt.planning.synthesis.sets`).
         seed: Seed of the sampled starts (the result is a function of it).
         starts: Starts solved per pair.
         samples: Poses sampled per finger for the starts.
         max_pairs: With ``fingers=None``, how many pairs (best sampled pinch first) are solved.
         min_margin: Least equilibrium margin of the grasp [rad].
         weights: The measure's weights (:class:`SynthesisWeights`).
-        facing_tolerance: Largest angle between pad normal and inward surface normal [rad].
+        facing_tolerance: Largest angle between pad normal and inward surface normal [rad]
+            (None: :data:`FACING_TOLERANCE` for pairs,
+            :data:`~graspopt.planning.synthesis.sets.SET_FACING_TOLERANCE` for three or four fingers).
         limit_margin: Fraction of each joint's range kept free at both ends.
         clearance: Least distance of the other finger points from the surface [m].
         rest: The configuration of the joints that do not grasp [rad] (default: each joint at
@@ -254,6 +264,9 @@ def synthesize_grasp(
             along ±x, ±y, ±z inside the limit margin (auxiliary joint values witness it,
             ``grasp.synthesis.room_q``); 0 turns it off (a smaller NLP). Where no grasp keeps
             the room, the grasp without it is returned and ``grasp.synthesis.why`` says so.
+        wrench: None (no load: the paper's squeeze) or ``"gravity"`` (the solid sphere's weight
+            at its centre, :func:`graspopt.equilibrium`'s default density and grip force; a
+            sphere, any finger set through the force form).
 
     Returns:
         The :class:`~graspopt.Grasp`, with ``grasp.synthesis`` the :class:`SynthesisReport`.
@@ -267,6 +280,11 @@ def synthesize_grasp(
     t0 = time.perf_counter()
     contact = resolve_contact(material)
     weights = SynthesisWeights() if weights is None else weights
+    set_facing = facing_tolerance
+    if facing_tolerance is None:
+        from .sets import SET_FACING_TOLERANCE as set_facing
+
+        facing_tolerance = FACING_TOLERANCE
     if not isinstance(weights, SynthesisWeights):
         raise InvalidInput(f"weights: expected a SynthesisWeights, got {type(weights).__name__}")
     for name, v, lo, hi in (
@@ -283,6 +301,9 @@ def synthesize_grasp(
         raise InvalidInput(f"room: expected a distance in [0, 0.1) m, got {room!r} (e.g. 0.005 for 5 mm)")
     names = _check(hand, obj, fingers, seed, float(min_margin), contact)
     q_rest = np.clip(0.0, hand.lower, hand.upper) if rest is None else hand.check_q(rest)
+    opts = dict(seed=seed, starts=starts, samples=samples, min_margin=float(min_margin), weights=weights, t0=t0)
+    opts.update(facing_tolerance=set_facing, limit_margin=limit_margin, clearance=clearance)
+    opts.update(q_rest=q_rest, room=room, wrench=wrench)
     kind = "sphere" if isinstance(obj, Sphere) else "cube"
     size = obj.diameter if isinstance(obj, Sphere) else obj.size
     half = 0.5 * size
@@ -297,6 +318,11 @@ def synthesize_grasp(
             f"(clearance radius {1e3 * contact.clearance_radius:.2f} mm)",
             f"make the object at least {least:.1f} mm wide, or use a harder material",
         )
+    if wrench is not None or (names is not None and len(names) > 2):
+        from . import sets  # three or four fingers, or a load: the force form
+
+        return sets.synthesize_set(hand, obj, contact, names or tuple(f.name for f in hand.fingers), opts)
+    with_sets = names is None and len(hand.fingers) > 2
     seeded = []
     for k, pair in enumerate(pairs):
         rng = np.random.default_rng([int(seed), k])
@@ -314,6 +340,10 @@ def synthesize_grasp(
                 "the grasp without room"
             )
     if best is None:
+        if with_sets:
+            from . import sets
+
+            return sets.prefer_set(hand, obj, contact, None, _not_found(pairs, seeded, obj, size, best_residual), opts)
         raise _not_found(pairs, seeded, obj, size, best_residual)
     measure, q, placed, pair, terms, room_q = best
     ranked = sorted(outcomes, key=lambda o: -(o.measure if o.measure is not None else -math.inf))
@@ -348,8 +378,12 @@ def synthesize_grasp(
         pairs=tuple(ranked),
         why=why,
     )
-    grasp = assemble_grasp(hand, placed, q, pair)
-    return replace(grasp, synthesis=report)
+    grasp = replace(assemble_grasp(hand, placed, q, pair), synthesis=report)
+    if with_sets:
+        from . import sets
+
+        return sets.prefer_set(hand, obj, contact, grasp, None, opts)
+    return grasp
 
 
 def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room_d):  # noqa: ANN001, ANN202
@@ -408,13 +442,14 @@ def _helper(e: np.ndarray) -> np.ndarray:
     return out
 
 
-def _score(hand, moved, q, pair, contact, weights, min_margin, nlp):  # noqa: ANN001, ANN202
-    """The measure by independent numeric paths (FK, 16-line test), or None if it fails them."""
+def _score(hand, moved, q, pair, contact, weights, min_margin, nlp, wrench=None):  # noqa: ANN001, ANN202
+    """The measure by independent numeric paths (FK, :func:`equilibrium` with ``pair``'s fingers), or None."""
     c = hand.contact_points(q)
     if max(abs(float(moved.surface_distance(c[f]))) for f in pair) > ACCEPT_TOLERANCE:
         return None
+    load = {} if wrench is None else {"wrench": wrench, "obj": moved}
     try:
-        eq = equilibrium(hand, q, contact, fingers=pair)
+        eq = equilibrium(hand, q, contact, fingers=pair, **load)
     except GraspoptError:
         return None
     margin = float(eq.margin)
