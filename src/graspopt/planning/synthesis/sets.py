@@ -55,6 +55,7 @@ from .synthesize import (
     _CACHE,
     _CACHE_LOCK,
     ACCEPT_TOLERANCE,
+    MAX_FINGERS,
     PairOutcome,
     SynthesisReport,
     _fixed_points,
@@ -322,6 +323,11 @@ def synthesize_set(hand: Hand, obj: Sphere, contact: SoftContact, fingers: tuple
         GraspNotFound: no start reached a grasp that equilibrium() confirms (best residual, hint).
         InvalidInput: a cube, or a wrench other than None / "gravity".
     """
+    if len(fingers) > MAX_FINGERS:
+        raise InvalidInput(
+            f"fingers: name two to {MAX_FINGERS} fingers with a wrench (this hand has {len(fingers)}: "
+            f"{', '.join(fingers)})"
+        )
     _options(hand, obj, "sphere" if isinstance(obj, Sphere) else "cube", opts)
     candidates = _candidates(hand, obj, [tuple(fingers)], opts)
     outcomes, best, residual, room_kept = _best_of(hand, obj, contact, candidates, opts)
