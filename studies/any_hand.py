@@ -46,7 +46,9 @@ _L4 = HandParameters().l4
 
 #: The hands: name -> (load_hand source, load_hand keywords, object). Generated hands cover a
 #: wrist to lock, a mimic-coupled distal joint, three-joint fingers, a thumb opposing two fingers,
-#: a tip on the joint with an offset and axes rounded to 4 decimals (issue 10 §4).
+#: a tip on the joint with an offset and axes rounded to 4 decimals (issue 10 §4); the last three
+#: rows are three- and four-finger grasps (:data:`FINGERS`): the Allegro's tripod and all four
+#: fingers, and a generated thumb opposing three fingers.
 HANDS = {
     "prototype": ("prototype", {}, go.Sphere(diameter=0.060)),
     "allegro-right": ("allegro-right", {}, go.Sphere(diameter=0.060)),
@@ -74,6 +76,17 @@ HANDS = {
         {"tips": {f"f{k}": f"finger_tip_link_{k}" for k in (0, 120, 240)}},
         go.Sphere(diameter=0.060),
     ),
+    "allegro-tripod": ("allegro-right", {}, go.Sphere(diameter=0.060)),
+    "allegro-four": ("allegro-right", {}, go.Sphere(diameter=0.060)),
+    "gen-thumb-three": (HandParameters(name="thumb_three", n_fingers=4, thumb=True), {}, go.Sphere(diameter=0.060)),
+}
+
+#: The rows that name their fingers (three and four: issue 10 §2); every other row lets the
+#: synthesis choose (``fingers=None``).
+FINGERS = {
+    "allegro-tripod": ("index", "middle", "thumb"),
+    "allegro-four": ("index", "middle", "ring", "thumb"),
+    "gen-thumb-three": ("A", "B", "C", "D"),
 }
 
 
@@ -129,7 +142,7 @@ def run(names: list[str], n_motions: int) -> dict:
             continue
         t0 = time.perf_counter()
         try:
-            grasp = go.synthesize_grasp(hand, obj, MATERIAL)
+            grasp = go.synthesize_grasp(hand, obj, MATERIAL, fingers=FINGERS.get(name))
         except go.GraspoptError as exc:
             rows.append({"hand": name, "object": obj.label, "synthesis": {"ok": False, "reason": str(exc)}})
             continue
@@ -165,6 +178,9 @@ def run(names: list[str], n_motions: int) -> dict:
                     "seconds": seconds,
                     "fingers": list(rep.fingers),
                     "margin": rep.margin,
+                    "confirmed": bool(
+                        go.equilibrium(hand, grasp.q, MATERIAL, fingers=grasp.fingers).margin >= rep.margin - 1e-12
+                    ),
                     "measure": rep.measure,
                     "why": rep.why,
                 },

@@ -108,7 +108,7 @@ def test_impossible_objects_and_fingers_raise_named_errors(allegro, proto):
 
 def test_bad_arguments_raise_invalid_input(allegro):
     s = go.Sphere(diameter=0.06)
-    with pytest.raises(go.InvalidInput, match="two to 4 distinct fingers, got 1"):
+    with pytest.raises(go.InvalidInput, match="two fingers or more, at most 4, got 1"):
         go.synthesize_grasp(allegro, s, MATERIAL, fingers=("index",))
     with pytest.raises(go.InvalidInput, match="more than once"):
         go.synthesize_grasp(allegro, s, MATERIAL, fingers=("index", "index"))

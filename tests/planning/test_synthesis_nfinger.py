@@ -247,16 +247,16 @@ def test_bad_finger_sets_and_loads_raise_named_errors(allegro):
     s = go.Sphere(diameter=0.06)
     with pytest.raises(go.InvalidInput, match="'index' more than once"):
         go.synthesize_grasp(allegro, s, MATERIAL, fingers=("index", "thumb", "index"))
-    with pytest.raises(go.InvalidInput, match="two to 4 distinct fingers, got 1"):
+    with pytest.raises(go.InvalidInput, match="two fingers or more, at most 4, got 1"):
         go.synthesize_grasp(allegro, s, MATERIAL, fingers=("thumb",))
-    with pytest.raises(go.InvalidInput, match="two to 4 distinct fingers, got 0"):
+    with pytest.raises(go.InvalidInput, match="two fingers or more, at most 4, got 0"):
         go.synthesize_grasp(allegro, s, MATERIAL, fingers=())
     with pytest.raises(go.InvalidInput, match="takes a Sphere.*give two fingers"):
         go.synthesize_grasp(allegro, go.Cube(size=0.05), MATERIAL, fingers=TRIPOD)
     with pytest.raises(go.InvalidInput, match="wrench: synthesis takes None"):
         go.synthesize_grasp(allegro, s, MATERIAL, fingers=TRIPOD, wrench="up")
     five = go.load_hand(HandParameters(name="five", n_fingers=5))
-    with pytest.raises(go.InvalidInput, match="two to 4 distinct fingers, got 5"):
+    with pytest.raises(go.InvalidInput, match="two fingers or more, at most 4, got 5"):
         go.synthesize_grasp(five, s, MATERIAL, fingers=[f.name for f in five.fingers])
     with pytest.raises(go.InvalidInput, match="two to 4 fingers with a wrench"):
         go.synthesize_grasp(five, s, MATERIAL, wrench="gravity")

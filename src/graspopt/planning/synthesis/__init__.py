@@ -19,7 +19,14 @@ every pair (the ``max_pairs`` best sampled pinches are solved) and ``grasp.synth
 says why the chosen one won. A grasp that cannot exist raises
 :class:`~graspopt.errors.GraspNotFound` with the best residual and what to change.
 
-Not here yet: three- and four-finger grasps (they need issue 11's n-finger equilibrium test).
+Three and four fingers (:mod:`~graspopt.planning.synthesis.sets`, a sphere; and any finger set
+against the object's weight, ``wrench="gravity"``): the same NLP with the n-finger equilibrium
+of :mod:`graspopt.contact.wrench` written as force rows (:mod:`~graspopt.planning.synthesis.nfinger`:
+per fingertip a force at a corner of its clearance box inside the model's pyramid shrunk by the
+margin, force and torque balance); every grasp is confirmed by :func:`graspopt.equilibrium` with
+those fingers. ``fingers=None`` on a hand of three fingers or more also solves the best-started
+set, which replaces the best pair only when its measure beats the pair's by
+:data:`~graspopt.planning.synthesis.sets.SET_ADVANTAGE`.
 """
 
 from .synthesize import (

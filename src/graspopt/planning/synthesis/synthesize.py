@@ -205,7 +205,7 @@ def _check(hand: Hand, obj: object, fingers: Sequence[str] | None, seed: object,
     names = distinct_fingers(hand, fingers) if fingers is not None else None
     if names is not None and not 2 <= len(names) <= MAX_FINGERS:
         raise InvalidInput(
-            f"fingers: grasp synthesis takes two to {MAX_FINGERS} distinct fingers, "
+            f"fingers: grasp synthesis takes two fingers or more, at most {MAX_FINGERS}, "
             f"got {len(names)} ({', '.join(names) or 'none'})"
         )
     for f in names or [f.name for f in hand.fingers]:
