@@ -23,7 +23,8 @@ margin. (Confirming every start costs one n-finger branch and bound each, 0.1-0.
 
 **Choosing between pairs and sets** (``fingers=None`` on a hand of three fingers or more,
 :func:`prefer_set`): the pairs are searched exactly as before; then the :data:`MAX_SETS`
-best-started sets of three and four fingers. A set replaces the best pair only when its measure
+best-started sets of three and four fingers (:data:`CHOOSE_STARTS` starts, at the room the pair
+kept). A set replaces the best pair only when its measure
 beats the pair's by :data:`SET_ADVANTAGE` (or when no pair holds the object), and
 ``grasp.synthesis.why`` says which won and by how much; otherwise the pair's grasp is returned
 unchanged (its ``why`` says the best set's measure). Two-finger hands (the prototype) never get
@@ -63,6 +64,7 @@ from .synthesize import (
 )
 
 __all__ = [
+    "CHOOSE_STARTS",
     "MAX_SETS",
     "SET_ADVANTAGE",
     "SET_FACING_TOLERANCE",
@@ -76,6 +78,10 @@ __all__ = [
 #: Chosen: 1, the best-started set: the choice then costs one set's search beside the pairs' (each set
 #: costs 1-3 s on the Allegro, and a set rarely beats a pair by :data:`SET_ADVANTAGE`).
 MAX_SETS = 1
+#: With ``fingers=None``, the starts of the set's search (at most ``starts``). Chosen: 3, half
+#: the default: the set is a challenger to a grasp already found (on the Allegro, 5-6 of 6 tripod
+#: starts reach a grasp), and the choice should not cost more than the pairs' search.
+CHOOSE_STARTS = 3
 #: Largest angle between a pad normal and the inward surface normal for three or four fingers
 #: [rad] (the default when ``facing_tolerance`` is not given). Chosen: 25°. Fingers that stand
 #: side by side cannot all face a small sphere's centre: on the Allegro and the 60 mm sphere,
@@ -228,10 +234,10 @@ def _candidates(hand, obj, sets, opts):  # noqa: ANN001, ANN202
     return out
 
 
-def _best_of(hand, obj, contact, candidates, opts):  # noqa: ANN001, ANN202
-    """(outcomes, best, residual, room kept) with the room fallback of the pairs' search."""
+def _best_of(hand, obj, contact, candidates, opts, fallback=True):  # noqa: ANN001, ANN202
+    """(outcomes, best, residual, room kept), with the room fallback of the pairs' search if ``fallback``."""
     room = float(opts["room"])
-    for room_d in [room, 0.0] if room > 0 else [0.0]:
+    for room_d in [room, 0.0] if room > 0 and fallback else [room]:
         outcomes, best, residual = _search(hand, obj, contact, candidates, opts, room_d)
         if best is not None:
             return outcomes, best, residual, room_d
@@ -348,16 +354,22 @@ def prefer_set(
     """``fingers=None`` on a hand of three fingers or more: the best pair, or a set that clearly wins.
 
     ``pair`` is the pairs' search's grasp (None with ``error``, its GraspNotFound). The
-    :data:`MAX_SETS` best-started sets of three and four fingers are solved; a set wins when its
-    measure is at least the pair's plus :data:`SET_ADVANTAGE`, or when no pair holds.
+    :data:`MAX_SETS` best-started sets of three and four fingers are solved from
+    :data:`CHOOSE_STARTS` starts, at the motion room the pair kept (no fallback: a set that
+    replaces the pair keeps as much room; with no pair, the room and its fallback as usual); a set
+    wins when its measure is at least the pair's plus :data:`SET_ADVANTAGE`, or when no pair holds.
     """
     if not isinstance(obj, Sphere):
         if error is not None:
             raise error
         return pair
     _options(hand, obj, "sphere", opts)
+    # compared at the room the pair kept (no fallback), from CHOOSE_STARTS starts
+    opts = dict(opts, starts=min(int(opts["starts"]), CHOOSE_STARTS))
+    if pair is not None:
+        opts["room"] = float(pair.synthesis.room)
     candidates = _candidates(hand, obj, every_set(hand, (3, 4)), opts)[:MAX_SETS]
-    outcomes, best, _residual, room_kept = _best_of(hand, obj, contact, candidates, opts)
+    outcomes, best, _residual, room_kept = _best_of(hand, obj, contact, candidates, opts, fallback=pair is None)
     if pair is None:
         if best is None:
             raise error
