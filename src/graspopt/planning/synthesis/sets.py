@@ -13,7 +13,8 @@ a sample whose pad faces a sphere of radius R touching it at c implies the centr
 For the first finger's samples (the anchors), every other finger takes the sample whose implied
 centre lies nearest (plus a penalty for a contact within R of one already chosen); the
 anchors with the smallest summed squared distance (over R²) start, the centre at the mean of
-the implied centres, each fingertip at a seeded corner of its box.
+the implied centres (starts whose centres lie within R/2 of a better one's are skipped:
+:data:`DIVERSE`), each fingertip at a seeded corner of its box.
 
 **Which start's grasp**: the accepted solutions (every NLP row within
 :data:`~graspopt.planning.synthesis.synthesize.ACCEPT_TOLERANCE`) are ranked by the NLP's own
@@ -65,6 +66,7 @@ from .synthesize import (
 
 __all__ = [
     "CHOOSE_STARTS",
+    "DIVERSE",
     "MAX_SETS",
     "SET_ADVANTAGE",
     "SET_FACING_TOLERANCE",
@@ -114,6 +116,13 @@ class SetStarts:
     max_distance: float
 
 
+#: The starts' sphere centres keep at least this many radii apart [-]. Chosen: 1/2. The best
+#: scores cluster around one pose; spread starts find room where the clustered ones do not
+#: (Allegro, four fingers, 60 mm, seed 0: 0 of 6 clustered starts kept 5 mm of room, 12 did not
+#: either; spread, the grasp keeps it; seeds 1 and 2 keep it either way, same margins).
+DIVERSE = 0.5
+
+
 def set_starts(
     hand: Hand,
     fingers: tuple[str, ...],
@@ -141,13 +150,18 @@ def set_starts(
         score += d2[np.arange(samples), best]
         pick.append(best)
         chosen_c.append(drawn[j][1][best])
-    order = np.argsort(score, kind="stable")[:n_starts]
-    z0, corners = [], []
-    for a in order:
-        xs = [drawn[j][0][pick[j][a]] for j in range(len(fingers))]
+    z0, corners, order, chosen_m = [], [], [], []
+    for a in np.argsort(score, kind="stable"):  # best first, centres DIVERSE apart (distinct starts)
         m0 = np.mean([centres[j][pick[j][a]] for j in range(len(fingers))], axis=0)
+        if any(np.linalg.norm(m0 - m) < DIVERSE * radius for m in chosen_m):
+            continue
+        chosen_m.append(m0)
+        order.append(a)
+        xs = [drawn[j][0][pick[j][a]] for j in range(len(fingers))]
         z0.append(np.concatenate([*xs, m0]))
-        corners.append(tuple(int(k) for k in rng.integers(0, 4, len(fingers))))
+        if len(z0) == n_starts:
+            break
+    corners = [tuple(int(k) for k in rng.integers(0, 4, len(fingers))) for _ in z0]
     spread = np.linalg.norm(drawn[0][1][:, None] - drawn[1][1][None], axis=-1)
     return SetStarts(tuple(z0), tuple(corners), tuple(float(score[a]) for a in order), float(spread.max()))
 
