@@ -151,3 +151,12 @@ def test_any_hand_study_smoke(capsys) -> None:
     assert row["synthesis"]["ok"] and len(row["motions"]) == 2
     assert all(m["completes"] and m["max_contact_error"] <= 1e-6 for m in row["motions"])
     assert data["overall_completion_rate"] == 1.0
+
+
+def test_bench_synthesis_sets_smoke(capsys) -> None:
+    """One three-finger case: cold and warm timings beside the pair baseline, and a confirmed grasp."""
+    code, out = run_study("bench_synthesis_sets.py", ["--cases", "thumb-three-tripod", "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    row = data["cases"]["thumb-three-tripod"]
+    assert row["warm"]["confirmed"] and row["warm"]["cpu_s"] > 0 and data["baseline_pair"]["cold"]["wall_s"] > 0

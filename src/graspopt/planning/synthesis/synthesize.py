@@ -273,9 +273,12 @@ def synthesize_grasp(
 
     Raises:
         GraspNotFound: no start reached a grasp (the message names the best residual and what
-            to change: the object's size against what the pair spans, or other fingers).
+            to change: the object's size against what the pair or set spans, or other fingers);
+            for three or four fingers, none that :func:`graspopt.equilibrium` confirms.
         HandModelError: a hand with fewer than two fingers, or a finger without a pad normal.
-        InvalidInput: bad arguments (object type, fingers, seed, margins).
+        InvalidInput: bad arguments (object type, fingers: fewer than two, more than four or one
+            named twice, seed, margins); a cube with three or four fingers or a wrench; a wrench
+            other than None and "gravity".
     """
     t0 = time.perf_counter()
     contact = resolve_contact(material)
