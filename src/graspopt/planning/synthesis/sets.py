@@ -26,7 +26,8 @@ margin. (Confirming every start costs one n-finger branch and bound each, 0.1-0.
 :func:`prefer_set`): the pairs are searched exactly as before; then the :data:`MAX_SETS`
 best-started sets of three and four fingers (:data:`CHOOSE_STARTS` starts, at the room the pair
 kept). A set replaces the best pair only when its measure
-beats the pair's by :data:`SET_ADVANTAGE` (or when no pair holds the object), and
+beats the pair's by :data:`SET_ADVANTAGE` with no less equilibrium margin (or when no pair
+holds the object), and
 ``grasp.synthesis.why`` says which won and by how much; otherwise the pair's grasp is returned
 unchanged (its ``why`` says the best set's measure). Two-finger hands (the prototype) never get
 here: their synthesis, and the paper's start, do not change.
@@ -87,15 +88,21 @@ CHOOSE_STARTS = 3
 #: Largest angle between a pad normal and the inward surface normal for three or four fingers
 #: [rad] (the default when ``facing_tolerance`` is not given). Chosen: 25°. Fingers that stand
 #: side by side cannot all face a small sphere's centre: on the Allegro and the 60 mm sphere,
-#: 0 of 6 four-finger starts reached a grasp at the pairs' 10°, 4 of 6 at 25° (and the tripod's
-#: 6 of 6 with 5 mm of room). The cones stay about the pad normal (the model's), so a larger
-#: facing angle costs no margin by itself; it stays below the stiffest material's λ (Dragon Skin 30, 28°).
+#: 0 of 6 four-finger starts reached a grasp at the pairs' 10°, 5 of 6 at 25° (measured before
+#: the surface-normal cone rows, which only make 10° stricter). A tilted pad cannot widen the
+#: cone: each force also lies in the cone about the surface normal
+#: (:mod:`~graspopt.planning.synthesis.nfinger`). It stays below the stiffest material's λ
+#: (Dragon Skin 30, 28°).
 SET_FACING_TOLERANCE = math.radians(25.0)
 #: How much a set's measure must beat the best pair's to replace it [-]. Chosen: 0.25, a quarter
 #: of one term's range: e.g. a quarter of λ more margin (8° at λ = 34°) at the same distance to
 #: the limits and conditioning. A set that only matches a pair does not displace it (a pair is
 #: simpler to plan with, and the two-finger behaviour stays the default).
 SET_ADVANTAGE = 0.25
+# And the set must not hold with less margin than the pair: on the TriFinger Pro (60 mm) the
+# tripod beat the pair by 0.34 with 0.01° of margin against 0.1°, and none of its ten motions
+# could start (the CasADi step's equilibrium row is the pairs' some-line test, which no pair of
+# that tripod meets); the pair plans 2 of 10.
 
 
 @dataclass(frozen=True)
@@ -371,7 +378,8 @@ def prefer_set(
     :data:`MAX_SETS` best-started sets of three and four fingers are solved from
     :data:`CHOOSE_STARTS` starts, at the motion room the pair kept (no fallback: a set that
     replaces the pair keeps as much room; with no pair, the room and its fallback as usual); a set
-    wins when its measure is at least the pair's plus :data:`SET_ADVANTAGE`, or when no pair holds.
+    wins when its measure is at least the pair's plus :data:`SET_ADVANTAGE` and its margin is at
+    least the pair's, or when no pair holds.
     """
     if not isinstance(obj, Sphere):
         if error is not None:
@@ -389,12 +397,21 @@ def prefer_set(
             raise error
         return _report(best, outcomes, opts, room_kept, "; no pair holds the object", opts["t0"])
     rep = pair.synthesis
-    if best is not None and best[0] >= rep.measure + SET_ADVANTAGE:
-        tail = f"; beats the best pair {'+'.join(rep.fingers)} ({rep.measure:.4f}) by more than {SET_ADVANTAGE:g}"
-        return _report(best, outcomes, opts, room_kept, tail, opts["t0"])
+    if best is not None and best[0] >= rep.measure + SET_ADVANTAGE and best[4][0] >= rep.margin:
+        tail = (
+            f"; beats the best pair {'+'.join(rep.fingers)} ({rep.measure:.4f}) by more than {SET_ADVANTAGE:g} "
+            f"with no less margin ({math.degrees(rep.margin):.2f} deg)"
+        )
+        pairs = [replace(o, reason="" if o.found else o.reason) for o in rep.pairs]  # the report lists both
+        return _report(best, outcomes + pairs, opts, room_kept, tail, opts["t0"])
     if best is None:
         note = f"; no set of three or four fingers reached a grasp ({', '.join('+'.join(f) for f, _ in candidates)})"
-    else:
+    elif best[0] < rep.measure + SET_ADVANTAGE:
         note = f"; the best set {'+'.join(best[3])} ({best[0]:.4f}) does not beat it by {SET_ADVANTAGE:g}"
+    else:
+        note = (
+            f"; the best set {'+'.join(best[3])} ({best[0]:.4f}) beats it by {SET_ADVANTAGE:g} but holds with less "
+            f"margin ({math.degrees(best[4][0]):.2f} deg)"
+        )
     seconds = time.perf_counter() - opts["t0"]
     return replace(pair, synthesis=replace(rep, why=rep.why + note, seconds=seconds))
