@@ -260,3 +260,25 @@ def test_bad_finger_sets_and_loads_raise_named_errors(allegro):
         go.synthesize_grasp(five, s, MATERIAL, fingers=[f.name for f in five.fingers])
     with pytest.raises(go.InvalidInput, match="two to 4 fingers with a wrench"):
         go.synthesize_grasp(five, s, MATERIAL, wrench="gravity")
+
+
+@pytest.mark.parametrize(
+    ("gain", "margin_change", "set_wins"), [(0.3, 0.0, True), (0.3, -1e-3, False), (0.2, 0.1, False)]
+)
+def test_the_choice_rule_needs_the_advantage_and_no_less_margin(monkeypatch, proto, gain, margin_change, set_wins):
+    """prefer_set on a found pair and a stand-in set result: the documented rule, and why says it."""
+    from graspopt.planning.synthesis import sets
+
+    pair = go.synthesize_grasp(proto, go.Sphere(diameter=0.060), MATERIAL, room=0.0, starts=1)
+    rep = pair.synthesis
+    terms = (rep.margin + margin_change, rep.limits, rep.conditioning, rep.reach)
+    fake = (rep.measure + gain, pair.q, pair.obj, ("A", "B"), terms, {})
+    monkeypatch.setattr(sets, "_candidates", lambda *a: [(("A", "B"), None)])
+    monkeypatch.setattr(sets, "_best_of", lambda *a, **k: ([], fake, 0.0, 0.0))
+    opts = dict(seed=0, starts=6, samples=10, min_margin=0.0, weights=rep.weights, t0=0.0, room=0.0, wrench=None)
+    out = sets.prefer_set(proto, pair.obj, CONTACT, pair, None, opts)
+    if set_wins:
+        assert out.synthesis.measure == rep.measure + gain and "beats the best pair" in out.synthesis.why
+    else:
+        assert out.synthesis.measure == rep.measure and np.array_equal(out.q, pair.q)
+        assert ("less margin" if gain > SET_ADVANTAGE else "does not beat it") in out.synthesis.why
