@@ -19,7 +19,7 @@ import pytest
 import graspopt as go
 from graspopt.contact.frames import ContactFrame
 from graspopt.contact.materials import resolve_contact
-from graspopt.contact.wrench import DEFAULT_TOLERANCE, gravity_wrench, object_mass, wrench_equilibrium
+from graspopt.contact.wrench import gravity_wrench, object_mass, wrench_equilibrium
 from graspopt.model.generator import HandParameters
 from graspopt.planning.synthesis.nfinger import MIN_SHARE, ForceEquilibrium
 from graspopt.planning.synthesis.sets import SET_ADVANTAGE, SET_FACING_TOLERANCE
@@ -28,6 +28,7 @@ from graspopt.planning.synthesis.synthesize import LIMIT_MARGIN
 MATERIAL = "ecoflex-00-30"
 CONTACT = resolve_contact(MATERIAL)
 RADIUS = 0.03  # [m] the 60 mm sphere
+TOL = 1e-6  # [rad] IPOPT's solution of the rows here against the model's margin (both ~1e-9 exact)
 TRIPOD = ("index", "middle", "thumb")
 
 
@@ -113,7 +114,7 @@ def test_rows_that_hold_imply_equilibrium_with_at_least_their_margin(n):
             met, s = _rows_max_margin(frames, corners)
             if met and s >= 0.0:
                 checked += 1
-                assert eq.holds and float(eq.margin) >= s - DEFAULT_TOLERANCE, (corners, s, float(eq.margin))
+                assert eq.holds and float(eq.margin) >= s - TOL, (corners, s, float(eq.margin))
     assert checked >= 4  # the check ran on grasps that hold
 
 
@@ -130,7 +131,7 @@ def test_rows_reach_equilibriums_margin_at_its_corners_where_every_pad_presses()
         if pressed.min() < 1.01 * MIN_SHARE / 3 * pressed.sum():
             continue
         met, s = _rows_max_margin(frames, tuple(int(k) for k in eq.corners))
-        assert met and s == pytest.approx(float(eq.margin), abs=3 * DEFAULT_TOLERANCE)
+        assert met and s == pytest.approx(float(eq.margin), abs=TOL)
         compared += 1
     assert compared >= 3
 
@@ -157,7 +158,7 @@ def test_loaded_rows_imply_equilibrium_against_the_same_wrench():
             met, s = _rows_max_margin(frames, corners, load=load[:3])
             if met and s >= 0.0:
                 checked += 1
-                assert eq.holds and float(eq.margin) >= s - DEFAULT_TOLERANCE
+                assert eq.holds and float(eq.margin) >= s - TOL
     assert checked >= 2
 
 

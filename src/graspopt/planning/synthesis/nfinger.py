@@ -34,10 +34,10 @@ Where it is exact, and where conservative
 - **The same cones as** :func:`~graspopt.contact.wrench.wrench_equilibrium`: the E-edge inscribed
   pyramid with the same generators (same φ_j, same t1, t2; E = its ``DEFAULT_EDGES``). At the
   NLP's solution, ``(α, θ)`` is a feasible point of that model's LP for the corner choice σ, so
-  its branch and bound (exact over corner choices up to its bisection tolerance) finds θ* <= θ:
-  the margin it reports is >= s − tolerance. :data:`GUARD` (twice that tolerance) keeps the
-  confirmed margin >= ``m_min``. The inscribed pyramid is itself inside the round cone (low by
-  <= 0.22° at 35°, see :mod:`graspopt.contact.wrench`).
+  its branch and bound (exact over corner choices up to its tolerance) finds θ* <= θ: the
+  margin it reports is >= s − tolerance. :data:`GUARD` keeps the confirmed margin >= ``m_min``.
+  The inscribed pyramid is itself inside the round cone (low by <= 0.22° at 35°, see
+  :mod:`graspopt.contact.wrench`).
 - **One fixed corner per fingertip** (σ_i, chosen per start): :func:`graspopt.equilibrium`
   searches every corner choice, so it can only find more. Conservative against the model by the
   corner choice only; the joints and the object move so that the chosen corners work. (Points
@@ -76,15 +76,18 @@ import numpy as np
 
 from ...contact.frames import CORNER_SIGNS
 from ...contact.materials import SoftContact
-from ...contact.wrench import DEFAULT_EDGES, DEFAULT_TOLERANCE
+from ...contact.wrench import DEFAULT_EDGES
 
 __all__ = ["EDGES", "GUARD", "MIN_SHARE", "START_MARGIN", "ForceEquilibrium", "least_apart"]
 
 #: Generators per cone: the same pyramid as :func:`graspopt.contact.wrench.wrench_equilibrium`.
 EDGES = DEFAULT_EDGES
-#: Extra margin the NLP keeps above ``min_margin`` [rad]: twice the branch and bound's bisection
-#: tolerance, so that :func:`graspopt.equilibrium` confirms ``margin >= min_margin``.
-GUARD = 2.0 * DEFAULT_TOLERANCE
+#: Extra margin the NLP keeps above ``min_margin`` [rad], so that :func:`graspopt.equilibrium`
+#: confirms ``margin >= min_margin``. Chosen: 2e-4 rad (0.011°), far above the rows' accept
+#: tolerance (1e-8, :data:`~graspopt.planning.synthesis.synthesize.ACCEPT_TOLERANCE`) and the
+#: model's own tolerance (:data:`~graspopt.contact.wrench.DEFAULT_TOLERANCE`), and small against
+#: any margin that matters.
+GUARD = 2e-4
 #: Least share of the squeeze per fingertip, as a fraction of an equal share [-]. Chosen: 1/4 —
 #: every finger of a tripod presses with at least 1/12 of the squeeze (no idle finger), and the
 #: force distribution stays free enough that the cones decide, not this row.
