@@ -162,3 +162,12 @@ def test_any_hand_study_names_an_impossible_motion(capsys) -> None:
     by = {m["motion"]: m for m in row["motions"]}
     assert by["+x 5 mm"]["completes"] and by["+x 5 mm"]["stopped_because"] is None
     assert not by["+y 5 mm"]["completes"] and by["+y 5 mm"]["stopped_because"] == "impossible-motion"
+
+
+def test_bench_synthesis_sets_smoke(capsys) -> None:
+    """One three-finger case: cold and warm timings beside the pair baseline, and a confirmed grasp."""
+    code, out = run_study("bench_synthesis_sets.py", ["--cases", "thumb-three-tripod", "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    row = data["cases"]["thumb-three-tripod"]
+    assert row["warm"]["confirmed"] and row["warm"]["cpu_s"] > 0 and data["baseline_pair"]["cold"]["wall_s"] > 0
