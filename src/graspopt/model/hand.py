@@ -34,6 +34,7 @@ from .. import checks
 from ..errors import FrameNotFound, HandModelError, InvalidInput, UnsupportedFingerStructure
 from .generator import PROTOTYPE, PROTOTYPE_URDF, HandParameters, hand_urdf
 from .locking import LockSpec, lock_values, narrow_mimic_limits, reduce_model
+from .mjcf import build_mjcf_model, is_mjcf
 from .structure import PaperFinger, analyse_paper_finger, joint_axis
 from .tips import DEFAULT_TIP_RADIUS, TipSpec, frame_by_name, resolve_tips, tip_radius
 from .urdf_checks import UrdfFacts, check_urdf_size, read_urdf
@@ -536,12 +537,15 @@ def _discover_fingers(
     return fingers
 
 
-def _build_model(xml: str, where: str) -> tuple[pin.Model, UrdfFacts]:
-    facts = read_urdf(xml, where)
-    try:
-        model = pin.buildModelFromXML(pinocchio_urdf(xml, where), mimic=True)  # urdfdom has nothing left to log
-    except (RuntimeError, ValueError) as exc:
-        raise HandModelError(f"{where}: Pinocchio cannot parse the URDF: {exc}") from exc
+def _build_model(xml: str, where: str, path: Path | None = None) -> tuple[pin.Model, UrdfFacts]:
+    if is_mjcf(xml):  # MJCF through Pinocchio's MJCF parser (model/mjcf.py)
+        model, facts = build_mjcf_model(xml, where, path)
+    else:
+        facts = read_urdf(xml, where)
+        try:
+            model = pin.buildModelFromXML(pinocchio_urdf(xml, where), mimic=True)  # urdfdom has nothing left to log
+        except (RuntimeError, ValueError) as exc:
+            raise HandModelError(f"{where}: Pinocchio cannot parse the URDF: {exc}") from exc
     for j in range(1, model.njoints):
         lo, hi = model.lowerPositionLimit[model.joints[j].idx_q], model.upperPositionLimit[model.joints[j].idx_q]
         if model.joints[j].nq == 1 and not (np.isfinite(lo) and np.isfinite(hi) and lo <= hi):
@@ -588,7 +592,8 @@ def load_hand(
     Args:
         source: ``"prototype"`` (the paper's two-finger hand shipped with graspopt),
             ``"allegro-right"`` / ``"allegro-left"`` (from example-robot-data), a path to a
-            URDF file, URDF text (a string starting with ``<``), or the
+            URDF file, URDF text (a string starting with ``<``), an MJCF file or text (root
+            ``<mujoco>``: :mod:`graspopt.model.mjcf`, fixed base), or the
             :class:`~graspopt.model.generator.HandParameters` of a generated hand.
         tips: The fingertip (contact) frames: a list, or finger name -> tip, each tip a frame
             name or ``(link, (x, y, z))``, a link plus an offset in its frame [m] (for a tip
@@ -621,7 +626,7 @@ def load_hand(
         source = hand_urdf(source)
     text = str(source) if not isinstance(source, str) else source
     if isinstance(source, str) and source.lstrip().startswith("<"):
-        urdf, xml, where = None, source, "<URDF string>"
+        urdf, xml, where = None, source, ("<MJCF string>" if is_mjcf(source) else "<URDF string>")
     else:
         if isinstance(source, str) and source in BUILTIN_HANDS:
             relative, builtin_tips = BUILTIN_HANDS[source]
@@ -645,7 +650,7 @@ def load_hand(
             xml = raw.decode("utf-16") if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else raw.decode("utf-8-sig")
         except (OSError, UnicodeDecodeError) as exc:
             raise HandModelError(f"{urdf}: cannot read the URDF: {exc}") from exc
-    model, facts = _build_model(xml, where)
+    model, facts = _build_model(xml, where, urdf)
     narrow_mimic_limits(model, facts.mimics, facts.joint_limits, where)
     model = reduce_model(model, lock, facts.mimics)
     locked = lock_values(lock) if lock is not None else {}
