@@ -10,12 +10,8 @@ takes only the fingers whose pads MuJoCo sees touching the sphere (the model its
 fingertip it is given touches: a fingertip swung off the sphere would still "hold"). A model's loss point is
 the first recorded step (every 0.5°) where it fails.
 
-The Allegro hand (example-robot-data; the simulation builds generated hands only, so the Allegro
-runs the model alone): a grasp of index, middle and thumb, and one of all four fingers, is the
-first of 10^5 seeded random configurations whose pads face their contacts' centroid (within 45°,
-70° for four), whose contacts are 3–12 cm apart and that the n-finger model holds with a margin of at least 5°
-without a load; then one joint of the index finger
-turns in 1° steps until the model loses equilibrium.
+The Allegro hand, in MuJoCo too, and the generated three-finger hand at condim 3/4/6 with gravity
+on and off: studies/allegro_sweeps.py.
 
 Writes ``nfinger_sweeps.csv``.
 
@@ -29,72 +25,18 @@ import csv
 import math
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
-
-from graspopt.contact.fingertips import contact_frames
 from graspopt.contact.materials import resolve_contact
-from graspopt.contact.wrench import gravity_wrench, object_mass, wrench_equilibrium
+from graspopt.contact.wrench import object_mass
 from graspopt.model.generator import HandParameters
-from graspopt.model.hand import load_hand
 from graspopt.model.objects import Sphere
 from graspopt.units import table
 
-_TOL = 1e-3  # [rad] bisection tolerance of the n >= 3 solver here (a sweep has tens of steps)
 
-
-def first_loss(changes: np.ndarray, holds: np.ndarray) -> float:
-    lost = np.flatnonzero(~np.asarray(holds))
-    return float(changes[lost[0]]) if lost.size else math.nan
-
-
-#: A pad that MuJoCo measures below this force has lost the sphere [N] (chosen: 1 % of the grip).
-_TOUCH = 0.02
-
-
-def model_on_sweep(hand, sweep, material: str) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
-    """(holds without a load, holds with the weight) per recorded step, with the fingers MuJoCo
-    sees touching the sphere; with the weight each pad presses at most with their mean force."""
-    c = resolve_contact(material)
-    mu, r = c.friction_coefficient, c.clearance_radius
-    names = [f.name for f in hand.fingers]
-    weight = gravity_wrench(object_mass(Sphere()), sweep.com)
-    free, loaded = [], []
-    for q, force in zip(sweep.q, sweep.pad_force, strict=True):
-        touching = [f for f, v in zip(names, force, strict=True) if v > _TOUCH]
-        if len(touching) < 2:
-            free.append(False)
-            loaded.append(False)
-            continue
-        fr = contact_frames(hand, q, tuple(touching))
-        frames = [fr[f] for f in touching]
-        grip = float(np.mean(force[force > _TOUCH]))
-        free.append(bool(wrench_equilibrium(frames, mu, r, tolerance=_TOL).holds))
-        loaded.append(bool(wrench_equilibrium(frames, mu, r, weight, grip_force=grip, tolerance=_TOL).holds))
-    return np.array(free), np.array(loaded)
-
-
-def allegro_grasp(hand, fingers: tuple[str, ...], material: str, seed: int, tries: int, within: float = 45.0):  # noqa: ANN001, ANN201
-    """The first seeded configuration whose pads face their contacts' centroid (each normal within
-    ``within`` degrees of it), whose contacts are 3–12 cm apart, and that the model holds by 5°
-    without a load."""
-    c = resolve_contact(material)
-    q = np.random.default_rng(seed).uniform(hand.lower, hand.upper, (100_000, hand.nq))
-    fr = contact_frames(hand, q, fingers)
-    pts = np.stack([fr[f].point for f in fingers], axis=1)  # (N, n, 3)
-    nrm = np.stack([fr[f].normal for f in fingers], axis=1)
-    to = pts.mean(axis=1, keepdims=True) - pts
-    facing = np.einsum("bic,bic->bi", to, nrm) / np.linalg.norm(to, axis=-1) >= math.cos(math.radians(within))
-    iu = np.triu_indices(len(fingers), 1)
-    dist = np.linalg.norm(pts[:, :, None] - pts[:, None], axis=-1)[:, iu[0], iu[1]]
-    ok = facing.all(axis=1) & (dist.min(axis=1) >= 0.03) & (dist.max(axis=1) <= 0.12)
-    for k in np.flatnonzero(ok)[:tries]:
-        f = contact_frames(hand, q[k], fingers)
-        res = wrench_equilibrium([f[x] for x in fingers], c.friction_coefficient, c.clearance_radius, tolerance=_TOL)
-        if float(res.margin) >= math.radians(5.0):
-            return q[k]
-    return None
+def _deg(x: float | None) -> float:
+    return math.nan if x is None else x
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -106,16 +48,19 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     deg = math.degrees
     rows, out = [], []
-    from graspopt.sim.nfinger import joint_drop
+    from graspopt.sim.nfinger import joint_drop, model_loss
 
     sweeps = [("ecoflex-00-30", 0, 1), ("ecoflex-00-30", 2, -1), ("dragon-skin-30", 0, 1)]
     for n in (3, 4):
         for material, joint, direction in sweeps[:1] if args.quick else sweeps:
             params = HandParameters(name=f"ring{n}", n_fingers=n)
             hand, sw = joint_drop(params, material, joint=joint, direction=direction)
-            free, loaded = model_on_sweep(hand, sw, material)
+            c = resolve_contact(material)
+            mass = object_mass(Sphere())
             drop = sw.angle if sw.dropped else math.nan
-            a, b = first_loss(sw.changes, free), first_loss(sw.changes, loaded)
+            # the no-load model on the same (gravity-on) sweep, as this study always did
+            a = _deg(model_loss(hand, replace(sw, gravity=False), c.friction_coefficient, c.clearance_radius, mass))
+            b = _deg(model_loss(hand, sw, c.friction_coefficient, c.clearance_radius, mass))
             label = f"generated {n}-finger, A joint {joint + 1} {'+' if direction > 0 else '−'}"
             rows.append(
                 [
@@ -144,40 +89,6 @@ def main(argv: list[str] | None = None) -> int:
             rows,
         )
     )
-    allegro = load_hand("allegro-right")
-    rows = []
-    for fingers in (("index", "middle", "thumb"), ("index", "middle", "ring", "thumb")):
-        material = "ecoflex-00-30"
-        within = 45.0 if len(fingers) == 3 else 70.0  # the Allegro's three long fingers stand side by side
-        q0 = allegro_grasp(allegro, fingers, material, seed=len(fingers), tries=5 if args.quick else 40, within=within)
-        if q0 is None:
-            rows.append(["+".join(fingers), material, "no holding grasp found", "", ""])
-            continue
-        c = resolve_contact(material)
-        joint = allegro.finger("index").q_indices[1]
-        steps = np.radians(np.arange(0.0, 61.0 if not args.quick else 6.0, 1.0))
-        loss = {}
-        for load in (None, "gravity"):
-            lost = math.nan
-            for dq in steps:
-                q = q0.copy()
-                q[joint] = min(allegro.upper[joint], q0[joint] + dq)
-                fr = contact_frames(allegro, q, fingers)
-                frames = [fr[f] for f in fingers]
-                w = None
-                if load:
-                    w = gravity_wrench(object_mass(Sphere()), np.mean([f.point for f in frames], axis=0))
-                res = wrench_equilibrium(frames, c.friction_coefficient, c.clearance_radius, w, tolerance=_TOL)
-                if not res.holds:
-                    lost = float(dq)
-                    break
-            loss[load] = lost
-        rows.append(
-            ["+".join(fingers), material, f"{deg(loss[None]):.0f}", f"{deg(loss['gravity']):.0f}", "index joint 2 +"]
-        )
-        out.append(["allegro " + "+".join(fingers), material, math.nan, loss[None], loss["gravity"]])
-    print("Allegro (model only): joint change [deg] where equilibrium is lost (nan: held over the sweep)")
-    print(table(["fingers", "material", "no load", "gravity (COM at the contacts' centroid)", "joint"], rows))
     with open(args.out / "nfinger_sweeps.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["case", "material", "mujoco_drop_rad", "model_no_load_rad", "model_gravity_rad"])

@@ -171,3 +171,16 @@ def test_bench_synthesis_sets_smoke(capsys) -> None:
     data = json.loads(out)
     row = data["cases"]["thumb-three-tripod"]
     assert row["warm"]["confirmed"] and row["warm"]["cpu_s"] > 0 and data["baseline_pair"]["cold"]["wall_s"] > 0
+def test_allegro_sweeps_smoke(tmp_path, capsys) -> None:  # noqa: ANN001
+    """The generated hand and the Allegro tripod in MuJoCo, one sweep each, against the n-finger model."""
+    pytest.importorskip("mujoco")
+    code, out = run_study("allegro_sweeps.py", ["--quick", "--json", "--out", str(tmp_path)], capsys)
+    res = json.loads(out.strip().splitlines()[-1])
+    assert code == 0 and (tmp_path / "allegro_sweeps.csv").exists()
+    assert [r["hand"] for r in res["rows"]] == ["generated 3-finger", "Allegro tripod"]
+    tripod = res["grasps"]["tripod"]
+    assert tripod["settles"] and tripod["residual_m"] <= 1e-9 and tripod["margin_no_load_rad"] > 0
+    for row in res["rows"]:  # both drop in MuJoCo, and the model loses on the way (gravity on)
+        assert row["mujoco_dropped"] and not row["mujoco_settle_dropped"]
+        assert 0 < row["model_loss_rad"] <= row["mujoco_drop_rad"]
+    assert "| Allegro tripod" in out and "mean |error|" in out

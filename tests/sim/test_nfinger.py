@@ -25,6 +25,8 @@ def test_turning_one_yaw_joint_drops_the_sphere_and_records_the_sweep() -> None:
     assert np.all(np.diff(sweep.changes) > 0) and sweep.changes[0] == 0.0
     assert np.all(sweep.pad_force[0] > 0.5)  # every pad squeezes after settling
     assert math.isclose(float(sweep.q[-1, 0] - sweep.q[0, 0]), float(sweep.changes[-1]), abs_tol=1e-12)
+    assert sweep.q_measured.shape == sweep.q.shape and sweep.com_path.shape == (k, 3) and sweep.gravity
+    assert np.abs(sweep.q_measured - sweep.q).max() < 0.05  # the servos follow, pressed by the contacts
 
 
 def test_bad_sweeps_are_refused() -> None:

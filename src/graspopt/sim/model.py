@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any
 
@@ -47,7 +47,10 @@ from ._mujoco import require_mujoco
 from .clearance_pad import PAD_VARIANTS, pad_holder
 from .contact import DEFAULT_IMPRATIO, DEFAULT_TIMESTEP, MujocoContact, contact_parameters
 
-__all__ = ["SimModel", "SimSettings", "build_model", "hand_parameters"]
+__all__ = ["CONDIMS", "SimModel", "SimSettings", "build_model", "hand_parameters"]
+
+#: The contact dimensionalities :attr:`SimSettings.condim` takes (MuJoCo: 1 is frictionless).
+CONDIMS = (3, 4, 6)
 
 
 @dataclass(frozen=True)
@@ -75,6 +78,10 @@ class SimSettings:
             clearance, translational reading: the variant that reproduces the 16-line test),
             ``"ball"`` a spherical pad on a ball joint of range r/R at its centre (the angular
             reading, which does not); sim.clearance_pad gives the measurements and why.
+        condim: MuJoCo contact dimensionality of every pad–object pair: 6 (sliding, torsional
+            and rolling friction, :mod:`graspopt.sim.contact`; the default), 4 (sliding and
+            torsional) or 3 (sliding only: point contacts with Coulomb friction, the n-finger
+            model's contacts). For studies of what the extra moments carry.
     """
 
     timestep: float = DEFAULT_TIMESTEP
@@ -86,10 +93,13 @@ class SimSettings:
     object_mass: float = DEFAULT_OBJECT_MASS
     grip_force: float | None = None
     pad: str = "capsule"
+    condim: int = 6
 
     def __post_init__(self) -> None:
         if self.pad not in PAD_VARIANTS:
             raise InvalidInput(f"pad: expected one of {', '.join(PAD_VARIANTS)}, got {self.pad!r}")
+        if isinstance(self.condim, bool) or self.condim not in CONDIMS:
+            raise InvalidInput(f"condim: expected one of {', '.join(map(str, CONDIMS))}, got {self.condim!r}")
         for key in ("timestep", "kp", "armature", "impratio", "pad_below", "pad_above", "object_mass"):
             value = getattr(self, key)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
@@ -109,7 +119,8 @@ class SimModel:
 
     Attributes:
         model: The ``mujoco.MjModel``.
-        params: The hand's parameters (the URDF it was built from).
+        params: The hand's parameters (the URDF it was built from), or None for a hand
+            built from a URDF file (:func:`graspopt.sim.urdf_hand.build_hand_model`).
         obj: The object, its ``com`` where the body starts [m].
         material: The fingertip material's name.
         contacts: Finger -> MuJoCo contact parameters of its pad–object pair.
@@ -299,7 +310,7 @@ def build_model(
         pair.name = f"{f}_pad_object"
         pair.geomname1 = f"{f}_pad"
         pair.geomname2 = "object_geom"
-        pair.condim = 6
+        pair.condim = s.condim
     light = spec.worldbody.add_light()
     light.pos = [0.0, -0.4, 0.5]
     light.dir = [0.0, 0.6, -0.8]
@@ -323,8 +334,9 @@ def build_model(
         a_hat = float(model.body_invweight0[obj_id, 0] + model.body_invweight0[pad_body, 0])
         # A capsule pad parallel to a box face touches it along a line: 2 points.
         c = contact_parameters(contact, a_hat, timestep=s.timestep, points=1 if isinstance(obj, Sphere) else 2)
+        c = replace(c, condim=s.condim)
         pid = model.pair(f"{f}_pad_object").id
-        model.pair_dim[pid] = c.condim
+        model.pair_dim[pid] = s.condim
         model.pair_friction[pid] = c.friction
         model.pair_solref[pid] = c.solref
         model.pair_solimp[pid] = c.solimp
