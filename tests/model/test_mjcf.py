@@ -11,12 +11,11 @@ from graspopt.model.generator import PROTOTYPE, hand_urdf
 from graspopt.model.hand import BUILTIN_HANDS
 from graspopt.model.mjcf import is_mjcf
 
-mujoco = pytest.importorskip("mujoco")
-
 
 def _mujoco_mjcf(urdf_text: str) -> str:
     """MuJoCo's own MJCF of a URDF: compiled by its URDF importer, written back by MjSpec.to_xml()
     (the spec's mj_saveLastXML, without MuJoCo's process-wide "last model")."""
+    mujoco = pytest.importorskip("mujoco")
     from graspopt.sim.urdf_hand import _urdf_for_mujoco  # drops the visual meshes only
 
     spec = mujoco.MjSpec.from_string(_urdf_for_mujoco(urdf_text))
@@ -64,6 +63,7 @@ def test_allegro_mjcf_from_mujoco_matches_mujoco_exactly_and_the_urdf_to_its_rou
     assert [f.tip_radius for f in hand.fingers] == [0.012] * 4  # the tip spheres, read from the geoms
     assert {f.name: f.joint_names for f in hand.fingers} == {f.name: f.joint_names for f in urdf.fingers}
     # Against MuJoCo's own kinematics of the same file: exact.
+    mujoco = pytest.importorskip("mujoco")
     spec = mujoco.MjSpec.from_file(str(path))
     spec.compiler.balanceinertia = True  # the Allegro's inertias again (kinematics unaffected)
     model = spec.compile()
@@ -119,6 +119,14 @@ def test_a_floating_base_is_refused_like_the_urdfs_and_locks() -> None:
     assert load_hand(text, lock=["float"]).joint_names == ("j1", "j2")
 
 
+#: l2 (and its joint) inside a <frame>: Pinocchio 4.1 parses the hand without them.
+_FRAMED = (
+    _hand()
+    .replace('<body name="l2"', '<frame pos="0 0 0.01"><body name="l2"')
+    .replace("</body>\n    </body>", "</body></frame>\n    </body>")
+)
+
+
 @pytest.mark.parametrize(
     ("text", "match"),
     [
@@ -130,6 +138,7 @@ def test_a_floating_base_is_refused_like_the_urdfs_and_locks() -> None:
         (_hand().replace('<joint name="j2"', '<joint name="j2" type="weird"'), "parse the MJCF: Unknown joint type"),
         (_hand().replace('<body name="palm">', '<body name="palm" childclass="no">'), "cannot parse the MJCF"),
         (_hand().replace("</mujoco>", ""), "not well-formed XML"),
+        (_FRAMED, "<frame>"),
         ('<mujoco><compiler autolimits="false"/><worldbody/></mujoco>', "autolimits"),
         ('<mujoco><compiler eulerseq="zyx"/><worldbody/></mujoco>', "eulerseq"),
         ("<mujoco><worldbody>" + '<body name="b"/>' * 600 + "</worldbody></mujoco>", "600 bodies"),

@@ -17,7 +17,8 @@ Checked here first, with :mod:`xml.etree.ElementTree`, and refused with a named
   :data:`~graspopt.model.urdf_checks.MAX_JOINTS` joints; two bodies or two joints of one name;
 - what Pinocchio's MJCF parser does not read, or reads otherwise than MuJoCo: ``<include>``
   (it parses one file), ``<equality><joint>`` couplings (MuJoCo's mimic joints: Pinocchio drops
-  them without a word), ``<frame>`` elements, ``<attach>`` / ``<replicate>``, and a
+  them without a word), ``<frame>`` elements that hold bodies (Pinocchio 4.1 drops those
+  bodies and their joints without a word), ``<attach>`` / ``<replicate>``, and a
   ``<compiler>`` that sets ``eulerseq`` or turns off ``autolimits``;
 - a hinge or slide joint without finite limits is refused after parsing, as for URDFs.
 
@@ -46,7 +47,7 @@ __all__ = ["build_mjcf_model", "is_mjcf", "read_mjcf"]
 #: Elements Pinocchio's MJCF parser does not read as MuJoCo does (module docstring), with the fix.
 _UNREAD = {
     "include": "merge the included files into one (MuJoCo writes one: mujoco.MjSpec.from_file(path).to_xml())",
-    "frame": "write the frame's pose into its bodies (MuJoCo's spec.to_xml() does)",
+    "frame": "write the frame's pose into its bodies (Pinocchio drops the bodies inside a frame)",
     "attach": "write the attached model out (MuJoCo's spec.to_xml())",
     "replicate": "write the replicated bodies out (MuJoCo's spec.to_xml())",
 }
@@ -119,7 +120,10 @@ def read_mjcf(xml: str, where: str) -> UrdfFacts:
     if root.tag != "mujoco":
         raise HandModelError(f"{where}: expected a <mujoco> root element, got <{root.tag}>")
     for tag, fix in _UNREAD.items():
-        if root.find(f".//{tag}") is not None:
+        found = root.findall(f".//{tag}")
+        if tag == "frame":  # a frame that holds geoms or sites only moves no body: harmless
+            found = [f for f in found if f.find(".//body") is not None or f.find(".//joint") is not None]
+        if found:
             raise HandModelError(f"{where}: Pinocchio's MJCF parser does not read <{tag}> elements; {fix}")
     for compiler in root.iter("compiler"):
         if compiler.get("eulerseq") not in (None, "xyz"):
