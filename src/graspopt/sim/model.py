@@ -238,13 +238,7 @@ def build_model(
     # Every geom below gets contype = conaffinity = 0 (only explicit pairs collide), which
     # MuJoCo's discardvisual would take for visual-only geoms and drop: keep them all.
     spec.compiler.discardvisual = False
-    spec.option.timestep = s.timestep
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    spec.option.impratio = s.impratio
-    for g in spec.geoms:
-        g.contype = 0
-        g.conaffinity = 0
+    configure_spec(spec, s)
     fingers = tuple(finger_names(params.n_fingers))
     r = params.fingertip_radius
     for f in fingers:
@@ -271,15 +265,57 @@ def build_model(
     for jn in joint_names:
         joint = spec.joint(jn)
         joint.armature = s.armature
-        act = spec.add_actuator()
-        act.name = jn
-        act.target = jn
-        act.trntype = mujoco.mjtTrn.mjTRN_JOINT
-        act.set_to_position(kp=s.kp, kv=s.kv)
-        act.ctrlrange = list(joint.range)
-        act.ctrllimited = True
-        act.forcerange = [-params.effort, params.effort]
-        act.forcelimited = True
+        add_servo(spec, joint, s, params.effort)
+    add_object(spec, obj, s)
+    add_pairs(spec, fingers, s.condim)
+    light = spec.worldbody.add_light()
+    light.pos = [0.0, -0.4, 0.5]
+    light.dir = [0.0, 0.6, -0.8]
+    cam = spec.worldbody.add_camera()
+    cam.name = "front"  # looks along +y at the finger plane (world XZ), z up in the image
+    cam.pos = [0.0, -0.30, float(obj.com[2]) - 0.035]
+    cam.alt.type = mujoco.mjtOrientation.mjORIENTATION_XYAXES
+    cam.alt.xyaxes = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
+    try:
+        model = spec.compile()
+    except ValueError as exc:  # MuJoCo's compiler refuses the scene, e.g. a near-zero inertia
+        detail = str(exc).splitlines()[0].removeprefix("Error: ").strip()
+        raise InvalidInput(
+            f"MuJoCo cannot simulate {obj.label} with a {s.object_mass:.4g} kg mass: {detail}; give a larger object"
+        ) from None
+
+    return finish_model(model, spec, params, obj, dict.fromkeys(fingers, contact), s, joint_names)
+
+
+def configure_spec(spec: Any, s: SimSettings) -> None:
+    """Timestep, implicit-fast integrator, elliptic cones, impratio; no geom of the hand collides."""
+    mujoco = require_mujoco()
+    spec.option.timestep = s.timestep
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = s.impratio
+    for g in spec.geoms:
+        g.contype = 0
+        g.conaffinity = 0
+
+
+def add_servo(spec: Any, joint: Any, s: SimSettings, effort: float) -> None:
+    """A position actuator on ``joint`` (kp, kv of ``s``), within its range, torque within ±effort [N m]."""
+    mujoco = require_mujoco()
+    act = spec.add_actuator()
+    act.name = joint.name
+    act.target = joint.name
+    act.trntype = mujoco.mjtTrn.mjTRN_JOINT
+    act.set_to_position(kp=s.kp, kv=s.kv)
+    act.ctrlrange = list(joint.range)
+    act.ctrllimited = True
+    act.forcerange = [-effort, effort]
+    act.forcelimited = True
+
+
+def add_object(spec: Any, obj: GraspedObject, s: SimSettings) -> None:
+    """The object: a free body ``"object"`` at ``obj.com`` with geom ``"object_geom"`` of ``s.object_mass``."""
+    mujoco = require_mujoco()
     body = spec.worldbody.add_body()
     body.name = "object"
     body.pos = [float(x) for x in obj.com]
@@ -305,31 +341,32 @@ def build_model(
         mark.size = [0.08 * half, 1.25 * half, 0.0]  # pokes out of the object
         mark.quat = quat
         mark.rgba = [0.15, 0.15, 0.15, 1.0] if axis == "x" else [0.9, 0.9, 0.9, 1.0]
+
+
+def add_pairs(spec: Any, fingers: tuple[str, ...], condim: int) -> None:
+    """One contact pair ``"{f}_pad_object"`` per finger: its pad ``"{f}_pad"`` and the object."""
     for f in fingers:
         pair = spec.add_pair()
         pair.name = f"{f}_pad_object"
         pair.geomname1 = f"{f}_pad"
         pair.geomname2 = "object_geom"
-        pair.condim = s.condim
-    light = spec.worldbody.add_light()
-    light.pos = [0.0, -0.4, 0.5]
-    light.dir = [0.0, 0.6, -0.8]
-    cam = spec.worldbody.add_camera()
-    cam.name = "front"  # looks along +y at the finger plane (world XZ), z up in the image
-    cam.pos = [0.0, -0.30, float(obj.com[2]) - 0.035]
-    cam.alt.type = mujoco.mjtOrientation.mjORIENTATION_XYAXES
-    cam.alt.xyaxes = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
-    try:
-        model = spec.compile()
-    except ValueError as exc:  # MuJoCo's compiler refuses the scene, e.g. a near-zero inertia
-        detail = str(exc).splitlines()[0].removeprefix("Error: ").strip()
-        raise InvalidInput(
-            f"MuJoCo cannot simulate {obj.label} with a {s.object_mass:.4g} kg mass: {detail}; give a larger object"
-        ) from None
+        pair.condim = condim
 
+
+def finish_model(
+    model: Any,
+    spec: Any,
+    params: HandParameters | None,
+    obj: GraspedObject,
+    contacts_by_finger: Mapping[str, SoftContact],
+    s: SimSettings,
+    joint_names: tuple[str, ...],
+) -> SimModel:
+    """The :class:`SimModel` of a compiled scene: each pad pair gets its material's parameters."""
+    fingers = tuple(contacts_by_finger)
     obj_id = model.body("object").id
     contacts = {}
-    for f in fingers:
+    for f, contact in contacts_by_finger.items():
         pad_body = int(model.geom_bodyid[model.geom(f"{f}_pad").id])  # the contact body, or the clearance pad's
         a_hat = float(model.body_invweight0[obj_id, 0] + model.body_invweight0[pad_body, 0])
         # A capsule pad parallel to a box face touches it along a line: 2 points.
@@ -347,7 +384,7 @@ def build_model(
         model=model,
         params=params,
         obj=obj,
-        material=contact.material.name,
+        material=next(iter(contacts_by_finger.values())).material.name,
         contacts=MappingProxyType(contacts),
         settings=s,
         joint_names=joint_names,

@@ -47,8 +47,6 @@ from __future__ import annotations
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping
-from dataclasses import replace
-from types import MappingProxyType
 
 import numpy as np
 
@@ -57,8 +55,7 @@ from ..errors import InvalidInput, UnreachableTarget
 from ..model.hand import Hand
 from ..model.objects import Cube, GraspedObject, Sphere
 from ._mujoco import require_mujoco
-from .contact import contact_parameters
-from .model import SimModel, SimSettings
+from .model import SimModel, SimSettings, add_object, add_pairs, add_servo, configure_spec, finish_model
 
 __all__ = ["build_hand_model", "squeezed_contacts"]
 
@@ -149,13 +146,7 @@ def build_hand_model(
     if not isinstance(obj, Sphere | Cube):
         raise InvalidInput(f"obj: expected a Sphere or a Cube, got {obj!r}")
     spec = mujoco.MjSpec.from_string(_urdf_for_mujoco(hand.urdf.read_text()))
-    spec.option.timestep = s.timestep
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    spec.option.impratio = s.impratio
-    for g in spec.geoms:
-        g.contype = 0
-        g.conaffinity = 0
+    configure_spec(spec, s)
     bodies = {b.name for b in spec.bodies}
     q_ref = hand.neutral()
     fingers = tuple(f.name for f in hand.fingers)
@@ -197,78 +188,15 @@ def build_hand_model(
         joint.armature = s.armature
         joint.damping = np.zeros(3)  # MuJoCo 3.3+: one entry per degree of freedom of the joint
         joint.frictionloss = 0.0
-        act = spec.add_actuator()
-        act.name = jn
-        act.target = jn
-        act.trntype = mujoco.mjtTrn.mjTRN_JOINT
-        act.set_to_position(kp=s.kp, kv=s.kv)
-        act.ctrlrange = list(joint.range)
-        act.ctrllimited = True
-        act.forcerange = [-effort[jn], effort[jn]]
-        act.forcelimited = True
-    body = spec.worldbody.add_body()
-    body.name = "object"
-    body.pos = [float(x) for x in obj.com]
-    body.add_freejoint()
-    geom = body.add_geom()
-    geom.name = "object_geom"
-    geom.contype = 0
-    geom.conaffinity = 0
-    geom.rgba = [0.95, 0.55, 0.2, 1.0]
-    if isinstance(obj, Sphere):
-        geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
-        geom.size = [obj.diameter / 2.0, 0.0, 0.0]
-    else:
-        geom.type = mujoco.mjtGeom.mjGEOM_BOX
-        geom.size = [obj.size / 2.0] * 3
-    geom.mass = s.object_mass
-    for f in fingers:
-        pair = spec.add_pair()
-        pair.name = f"{f}_pad_object"
-        pair.geomname1 = f"{f}_pad"
-        pair.geomname2 = "object_geom"
-        pair.condim = s.condim
+        add_servo(spec, joint, s, effort[jn])
+    add_object(spec, obj, s)
+    add_pairs(spec, fingers, s.condim)
     try:
         model = spec.compile()
     except ValueError as exc:
         detail = str(exc).splitlines()[0].removeprefix("Error: ").strip()
         raise InvalidInput(f"MuJoCo cannot compile {hand!r} holding {obj.label}: {detail}") from None
-    obj_id = model.body("object").id
-    contacts = {}
-    for f in fingers:
-        pad_body = int(model.geom_bodyid[model.geom(f"{f}_pad").id])
-        a_hat = float(model.body_invweight0[obj_id, 0] + model.body_invweight0[pad_body, 0])
-        c = contact_parameters(contacts_soft[f], a_hat, timestep=s.timestep, points=1 if isinstance(obj, Sphere) else 2)
-        c = replace(c, condim=s.condim)
-        pid = model.pair(f"{f}_pad_object").id
-        model.pair_dim[pid] = c.condim
-        model.pair_friction[pid] = c.friction
-        model.pair_solref[pid] = c.solref
-        model.pair_solimp[pid] = c.solimp
-        model.pair_solreffriction[pid] = c.solreffriction
-        contacts[f] = c
-    obj_joint = model.body_jntadr[obj_id]
-    joint_names = tuple(hand.joint_names)
-    return SimModel(
-        model=model,
-        params=None,  # type: ignore[arg-type]
-        obj=obj,
-        material=next(iter(contacts.values())).material,
-        contacts=MappingProxyType(contacts),
-        settings=s,
-        joint_names=joint_names,
-        qpos_adr=np.array([model.joint(j).qposadr[0] for j in joint_names]),
-        dof_adr=np.array([model.joint(j).dofadr[0] for j in joint_names]),
-        actuators=np.array([model.actuator(j).id for j in joint_names]),
-        fingers=fingers,
-        pad_geoms=MappingProxyType({f: model.geom(f"{f}_pad").id for f in fingers}),
-        contact_sites=MappingProxyType({f: model.site(f"{f}_contact_site").id for f in fingers}),
-        object_body=obj_id,
-        object_geom=model.geom("object_geom").id,
-        object_qpos_adr=int(model.jnt_qposadr[obj_joint]),
-        object_dof_adr=int(model.jnt_dofadr[obj_joint]),
-        _spec=spec,
-    )
+    return finish_model(model, spec, None, obj, contacts_soft, s, tuple(hand.joint_names))
 
 
 def squeezed_contacts(hand: Hand, q: object, depths: Mapping[str, float], iterations: int = 50) -> np.ndarray:
