@@ -14,7 +14,12 @@ Checked here first, with :mod:`xml.etree.ElementTree`, and refused with a named
 - more than :data:`~graspopt.model.urdf_checks.MAX_URDF_BYTES`, ``<!ENTITY``, XML that is not
   well-formed, a root other than ``<mujoco>``;
 - more than :data:`~graspopt.model.urdf_checks.MAX_LINKS` bodies or
-  :data:`~graspopt.model.urdf_checks.MAX_JOINTS` joints; two bodies or two joints of one name;
+  :data:`~graspopt.model.urdf_checks.MAX_JOINTS` joints; a body or joint without a name, two of
+  one name; a joint ``axis`` that is not three finite numbers of norm at least
+  :data:`~graspopt.model.urdf_checks.MIN_AXIS_NORM`; a ``pos``, ``quat``, ``euler``,
+  ``axisangle``, ``xyaxes``, ``zaxis``, ``axis`` or ``range`` that is not its number of finite
+  numbers (Pinocchio 4.1 reads ``pos="nan 0 0.1"`` as uninitialised memory, 2e243 m, without
+  a word); after parsing, a placement that is not finite;
 - what Pinocchio's MJCF parser does not read, or reads otherwise than MuJoCo: ``<include>``
   (it parses one file), ``<equality><joint>`` couplings (MuJoCo's mimic joints: Pinocchio drops
   them without a word), ``<frame>`` elements that hold bodies (Pinocchio 4.1 drops those
@@ -30,6 +35,7 @@ opened (Pinocchio builds the model without them).
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import tempfile
@@ -40,7 +46,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import HandModelError
-from .urdf_checks import MAX_JOINTS, MAX_LINKS, CollisionPrimitive, UrdfFacts, check_urdf_size
+from .urdf_checks import MAX_JOINTS, MAX_LINKS, MIN_AXIS_NORM, CollisionPrimitive, UrdfFacts, check_urdf_size
 
 __all__ = ["build_mjcf_model", "is_mjcf", "read_mjcf"]
 
@@ -51,6 +57,10 @@ _UNREAD = {
     "attach": "write the attached model out (MuJoCo's spec.to_xml())",
     "replicate": "write the replicated bodies out (MuJoCo's spec.to_xml())",
 }
+
+
+#: Numeric attributes of the kinematic tree and how many numbers each takes (MuJoCo's XML reference).
+_NUMBERS = {"pos": 3, "quat": 4, "euler": 3, "axisangle": 4, "xyaxes": 6, "zaxis": 3, "axis": 3, "range": 2}
 
 
 def is_mjcf(xml: str) -> bool:
@@ -155,13 +165,30 @@ def read_mjcf(xml: str, where: str) -> UrdfFacts:
             )
     for kind, elements in (("body", bodies), ("joint", joints)):
         seen: set[str] = set()
-        for e in elements:
+        for k, e in enumerate(elements):
             name = e.get("name")
-            if name is None:
-                continue
+            if not name:
+                raise HandModelError(
+                    f"{where}: {kind} number {k + 1} (file order) has no name; graspopt names fingers, tips and "
+                    f"joints after them: give every <body> and <joint> a name"
+                )
             if name in seen:
                 raise HandModelError(f"{where}: two {kind} elements are named {name!r}; rename one")
             seen.add(name)
+    for element in world.iter() if world is not None else ():
+        for attr, count in _NUMBERS.items():
+            text = element.get(attr)
+            if text is None:
+                continue
+            what = f"<{element.tag} name={element.get('name')!r}> {attr}"
+            values = _floats(text, where, what)
+            if attr in ("quat", "axis") and len(values) == count and math.hypot(*values) < MIN_AXIS_NORM:
+                raise HandModelError(f"{where}: {what}={text!r}: expected a direction (norm >= {MIN_AXIS_NORM:g})")
+            if len(values) != count or not all(math.isfinite(v) for v in values):
+                raise HandModelError(
+                    f"{where}: {what}={text!r}: expected {count} finite numbers (Pinocchio's MJCF parser reads "
+                    "anything else as garbage without a word)"
+                )
     names = [b.get("name", "") for b in bodies]
     leaves = [b.get("name", "") for b in bodies if b.find("body") is None and b.get("name")]
     return UrdfFacts(
@@ -199,4 +226,16 @@ def build_mjcf_model(xml: str, where: str, path: Path | None = None) -> tuple[pi
         lines = [line for line in str(exc).strip().splitlines() if line.strip()]
         detail = lines[-1].strip() if lines else type(exc).__name__  # Pinocchio's "message:" comes last
         raise HandModelError(f"{where}: Pinocchio cannot parse the MJCF: {detail[:300]}") from exc
+    for j in range(1, model.njoints):
+        if not np.all(np.isfinite(model.jointPlacements[j].homogeneous)):
+            raise HandModelError(
+                f"{where}: the placement of joint {model.names[j]!r} is not finite (a NaN or inf in its body's "
+                "pos/quat/euler); write finite numbers"
+            )
+    for frame in model.frames:
+        if not np.all(np.isfinite(frame.placement.homogeneous)):
+            raise HandModelError(
+                f"{where}: the placement of {frame.name!r} is not finite (a NaN or inf in its pos/quat/euler); "
+                "write finite numbers"
+            )
     return model, facts
