@@ -180,7 +180,8 @@ def test_allegro_sweeps_smoke(tmp_path, capsys) -> None:  # noqa: ANN001
     assert [r["hand"] for r in res["rows"]] == ["generated 3-finger", "Allegro tripod"]
     tripod = res["grasps"]["tripod"]
     assert tripod["settles"] and tripod["residual_m"] <= 1e-9 and tripod["margin_no_load_rad"] > 0
-    for row in res["rows"]:  # both drop in MuJoCo, and the model loses on the way (gravity on)
-        assert row["mujoco_dropped"] and not row["mujoco_settle_dropped"]
-        assert 0 < row["model_loss_rad"] <= row["mujoco_drop_rad"]
+    for row in res["rows"]:  # both drop in MuJoCo; the model loses on the way, or holds to the drop
+        assert row["mujoco_dropped"] and not row["mujoco_settle_dropped"] and row["steps"] > 10
+        assert row["model_loss_rad"] is None or 0 < row["model_loss_rad"] <= row["mujoco_drop_rad"]
+    assert res["rows"][1]["model_loss_rad"] is not None  # the Allegro tripod's index joint 2: lost before
     assert "| Allegro tripod" in out and "mean |error|" in out

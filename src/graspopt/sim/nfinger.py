@@ -6,7 +6,8 @@ the object drops or the joint reaches its limit. With gravity on, "drops" means 
 10 mm below where it settled; with gravity off (``gravity=False``, the no-load case) that it
 moved 10 mm from there in any direction (the squeeze pushed it out). Every recorded step keeps
 the commanded configuration, the configuration MuJoCo's joints actually reached, and each pad's
-measured normal force, so that a model can be evaluated on the same sweep.
+measured normal force (averaged over the 0.5° since the previous record), so that a model can
+be evaluated on the same sweep.
 
 - :func:`joint_drop`: a generated hand (:class:`~graspopt.model.generator.HandParameters`)
   holding the 70 mm sphere in its ring start (:func:`graspopt.planning.ring.ring_grasp`:
@@ -55,7 +56,10 @@ class JointSweep:
         q: Commanded configurations recorded along the sweep ``(K, nq)`` [rad].
         changes: The joint's commanded change at each recorded step ``(K,)`` [rad].
         pad_force: Measured pad normal force of each finger at each recorded step ``(K, n)``
-            [N], fingers in the hand's order (0 where a pad does not touch the object).
+            [N], fingers in the hand's order, the mean over every timestep since the previous
+            record (50 ms at 10°/s; the first record: the settled force), 0 where a pad did not
+            touch the object over that time (a pad that chatters, off for a few ms, is not
+            counted as lost: one sample would be, seen on the generated hand's θ1 sweep).
         com: The object's centre when it settled, world frame [m].
         q_measured: The joint values MuJoCo reached at each recorded step ``(K, nq)`` [rad].
         com_path: The object's centre at each recorded step ``(K, 3)`` [m].
@@ -110,13 +114,20 @@ def _sweep(
     i = hand.finger(finger).q_indices[joint]
     limit = (hand.upper[i] if direction > 0 else hand.lower[i]) - q_start[i]
     qs, reached, changes, forces, coms = [], [], [], [], []
+    window = np.zeros(len(hand.fingers))  # pad forces summed since the last record
+    count = [0]
+
+    def pad_forces() -> np.ndarray:
+        pads = run.pad_contacts()
+        return np.array([pads.get(g.name, (0.0, 0.0))[0] for g in hand.fingers])
 
     def record(change: float, q: np.ndarray) -> None:
-        pads = run.pad_contacts()
         qs.append(q.copy())
         reached.append(run.q)
         changes.append(change)
-        forces.append([pads.get(g.name, (0.0, 0.0))[0] for g in hand.fingers])
+        forces.append(window / count[0] if count[0] else pad_forces())
+        window[:] = 0.0
+        count[0] = 0
         coms.append(run.com)
 
     def result(dropped: bool, change: float, settle: bool, com: np.ndarray) -> JointSweep:
@@ -153,6 +164,8 @@ def _sweep(
         run.step(q.copy())
         if run.dropped:
             return result(True, change, False, com)
+        window += pad_forces()
+        count[0] += 1
         if k % every == 0:
             record(change, q)
     return result(False, change, False, com)
