@@ -171,6 +171,8 @@ def test_bench_synthesis_sets_smoke(capsys) -> None:
     data = json.loads(out)
     row = data["cases"]["thumb-three-tripod"]
     assert row["warm"]["confirmed"] and row["warm"]["cpu_s"] > 0 and data["baseline_pair"]["cold"]["wall_s"] > 0
+
+
 def test_allegro_sweeps_smoke(tmp_path, capsys) -> None:  # noqa: ANN001
     """The generated hand and the Allegro tripod in MuJoCo, one sweep each, against the n-finger model."""
     pytest.importorskip("mujoco")
