@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any
 
@@ -47,7 +47,10 @@ from ._mujoco import require_mujoco
 from .clearance_pad import PAD_VARIANTS, pad_holder
 from .contact import DEFAULT_IMPRATIO, DEFAULT_TIMESTEP, MujocoContact, contact_parameters
 
-__all__ = ["SimModel", "SimSettings", "build_model", "hand_parameters"]
+__all__ = ["CONDIMS", "SimModel", "SimSettings", "build_model", "hand_parameters"]
+
+#: The contact dimensionalities :attr:`SimSettings.condim` takes (MuJoCo: 1 is frictionless).
+CONDIMS = (3, 4, 6)
 
 
 @dataclass(frozen=True)
@@ -75,6 +78,10 @@ class SimSettings:
             clearance, translational reading: the variant that reproduces the 16-line test),
             ``"ball"`` a spherical pad on a ball joint of range r/R at its centre (the angular
             reading, which does not); sim.clearance_pad gives the measurements and why.
+        condim: MuJoCo contact dimensionality of every pad–object pair: 6 (sliding, torsional
+            and rolling friction, :mod:`graspopt.sim.contact`; the default), 4 (sliding and
+            torsional) or 3 (sliding only: point contacts with Coulomb friction, the n-finger
+            model's contacts). For studies of what the extra moments carry.
     """
 
     timestep: float = DEFAULT_TIMESTEP
@@ -86,10 +93,13 @@ class SimSettings:
     object_mass: float = DEFAULT_OBJECT_MASS
     grip_force: float | None = None
     pad: str = "capsule"
+    condim: int = 6
 
     def __post_init__(self) -> None:
         if self.pad not in PAD_VARIANTS:
             raise InvalidInput(f"pad: expected one of {', '.join(PAD_VARIANTS)}, got {self.pad!r}")
+        if isinstance(self.condim, bool) or self.condim not in CONDIMS:
+            raise InvalidInput(f"condim: expected one of {', '.join(map(str, CONDIMS))}, got {self.condim!r}")
         for key in ("timestep", "kp", "armature", "impratio", "pad_below", "pad_above", "object_mass"):
             value = getattr(self, key)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
@@ -109,7 +119,8 @@ class SimModel:
 
     Attributes:
         model: The ``mujoco.MjModel``.
-        params: The hand's parameters (the URDF it was built from).
+        params: The hand's parameters (the URDF it was built from), or None for a hand
+            built from a URDF file (:func:`graspopt.sim.urdf_hand.build_hand_model`).
         obj: The object, its ``com`` where the body starts [m].
         material: The fingertip material's name.
         contacts: Finger -> MuJoCo contact parameters of its pad–object pair.
@@ -227,13 +238,7 @@ def build_model(
     # Every geom below gets contype = conaffinity = 0 (only explicit pairs collide), which
     # MuJoCo's discardvisual would take for visual-only geoms and drop: keep them all.
     spec.compiler.discardvisual = False
-    spec.option.timestep = s.timestep
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    spec.option.impratio = s.impratio
-    for g in spec.geoms:
-        g.contype = 0
-        g.conaffinity = 0
+    configure_spec(spec, s)
     fingers = tuple(finger_names(params.n_fingers))
     r = params.fingertip_radius
     for f in fingers:
@@ -260,15 +265,57 @@ def build_model(
     for jn in joint_names:
         joint = spec.joint(jn)
         joint.armature = s.armature
-        act = spec.add_actuator()
-        act.name = jn
-        act.target = jn
-        act.trntype = mujoco.mjtTrn.mjTRN_JOINT
-        act.set_to_position(kp=s.kp, kv=s.kv)
-        act.ctrlrange = list(joint.range)
-        act.ctrllimited = True
-        act.forcerange = [-params.effort, params.effort]
-        act.forcelimited = True
+        add_servo(spec, joint, s, params.effort)
+    add_object(spec, obj, s)
+    add_pairs(spec, fingers, s.condim)
+    light = spec.worldbody.add_light()
+    light.pos = [0.0, -0.4, 0.5]
+    light.dir = [0.0, 0.6, -0.8]
+    cam = spec.worldbody.add_camera()
+    cam.name = "front"  # looks along +y at the finger plane (world XZ), z up in the image
+    cam.pos = [0.0, -0.30, float(obj.com[2]) - 0.035]
+    cam.alt.type = mujoco.mjtOrientation.mjORIENTATION_XYAXES
+    cam.alt.xyaxes = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
+    try:
+        model = spec.compile()
+    except ValueError as exc:  # MuJoCo's compiler refuses the scene, e.g. a near-zero inertia
+        detail = str(exc).splitlines()[0].removeprefix("Error: ").strip()
+        raise InvalidInput(
+            f"MuJoCo cannot simulate {obj.label} with a {s.object_mass:.4g} kg mass: {detail}; give a larger object"
+        ) from None
+
+    return finish_model(model, spec, params, obj, dict.fromkeys(fingers, contact), s, joint_names)
+
+
+def configure_spec(spec: Any, s: SimSettings) -> None:
+    """Timestep, implicit-fast integrator, elliptic cones, impratio; no geom of the hand collides."""
+    mujoco = require_mujoco()
+    spec.option.timestep = s.timestep
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = s.impratio
+    for g in spec.geoms:
+        g.contype = 0
+        g.conaffinity = 0
+
+
+def add_servo(spec: Any, joint: Any, s: SimSettings, effort: float) -> None:
+    """A position actuator on ``joint`` (kp, kv of ``s``), within its range, torque within ±effort [N m]."""
+    mujoco = require_mujoco()
+    act = spec.add_actuator()
+    act.name = joint.name
+    act.target = joint.name
+    act.trntype = mujoco.mjtTrn.mjTRN_JOINT
+    act.set_to_position(kp=s.kp, kv=s.kv)
+    act.ctrlrange = list(joint.range)
+    act.ctrllimited = True
+    act.forcerange = [-effort, effort]
+    act.forcelimited = True
+
+
+def add_object(spec: Any, obj: GraspedObject, s: SimSettings) -> None:
+    """The object: a free body ``"object"`` at ``obj.com`` with geom ``"object_geom"`` of ``s.object_mass``."""
+    mujoco = require_mujoco()
     body = spec.worldbody.add_body()
     body.name = "object"
     body.pos = [float(x) for x in obj.com]
@@ -294,37 +341,39 @@ def build_model(
         mark.size = [0.08 * half, 1.25 * half, 0.0]  # pokes out of the object
         mark.quat = quat
         mark.rgba = [0.15, 0.15, 0.15, 1.0] if axis == "x" else [0.9, 0.9, 0.9, 1.0]
+
+
+def add_pairs(spec: Any, fingers: tuple[str, ...], condim: int) -> None:
+    """One contact pair ``"{f}_pad_object"`` per finger: its pad ``"{f}_pad"`` and the object."""
     for f in fingers:
         pair = spec.add_pair()
         pair.name = f"{f}_pad_object"
         pair.geomname1 = f"{f}_pad"
         pair.geomname2 = "object_geom"
-        pair.condim = 6
-    light = spec.worldbody.add_light()
-    light.pos = [0.0, -0.4, 0.5]
-    light.dir = [0.0, 0.6, -0.8]
-    cam = spec.worldbody.add_camera()
-    cam.name = "front"  # looks along +y at the finger plane (world XZ), z up in the image
-    cam.pos = [0.0, -0.30, float(obj.com[2]) - 0.035]
-    cam.alt.type = mujoco.mjtOrientation.mjORIENTATION_XYAXES
-    cam.alt.xyaxes = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
-    try:
-        model = spec.compile()
-    except ValueError as exc:  # MuJoCo's compiler refuses the scene, e.g. a near-zero inertia
-        detail = str(exc).splitlines()[0].removeprefix("Error: ").strip()
-        raise InvalidInput(
-            f"MuJoCo cannot simulate {obj.label} with a {s.object_mass:.4g} kg mass: {detail}; give a larger object"
-        ) from None
+        pair.condim = condim
 
+
+def finish_model(
+    model: Any,
+    spec: Any,
+    params: HandParameters | None,
+    obj: GraspedObject,
+    contacts_by_finger: Mapping[str, SoftContact],
+    s: SimSettings,
+    joint_names: tuple[str, ...],
+) -> SimModel:
+    """The :class:`SimModel` of a compiled scene: each pad pair gets its material's parameters."""
+    fingers = tuple(contacts_by_finger)
     obj_id = model.body("object").id
     contacts = {}
-    for f in fingers:
+    for f, contact in contacts_by_finger.items():
         pad_body = int(model.geom_bodyid[model.geom(f"{f}_pad").id])  # the contact body, or the clearance pad's
         a_hat = float(model.body_invweight0[obj_id, 0] + model.body_invweight0[pad_body, 0])
         # A capsule pad parallel to a box face touches it along a line: 2 points.
         c = contact_parameters(contact, a_hat, timestep=s.timestep, points=1 if isinstance(obj, Sphere) else 2)
+        c = replace(c, condim=s.condim)
         pid = model.pair(f"{f}_pad_object").id
-        model.pair_dim[pid] = c.condim
+        model.pair_dim[pid] = s.condim
         model.pair_friction[pid] = c.friction
         model.pair_solref[pid] = c.solref
         model.pair_solimp[pid] = c.solimp
@@ -335,7 +384,7 @@ def build_model(
         model=model,
         params=params,
         obj=obj,
-        material=contact.material.name,
+        material=next(iter(contacts_by_finger.values())).material.name,
         contacts=MappingProxyType(contacts),
         settings=s,
         joint_names=joint_names,
