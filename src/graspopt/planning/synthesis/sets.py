@@ -62,6 +62,7 @@ from .synthesize import (
     PairOutcome,
     SynthesisReport,
     _fixed_points,
+    _ranked,
     _score,
 )
 
@@ -267,13 +268,7 @@ def _best_of(hand, obj, contact, candidates, opts, fallback=True):  # noqa: ANN0
 
 def _report(best, outcomes, opts, room_kept, why_tail, t0) -> Grasp:  # noqa: ANN001
     measure, q, placed, fingers, terms, room_q = best
-    ranked = sorted(outcomes, key=lambda o: -(o.measure if o.measure is not None else -math.inf))
-    ranked = [
-        replace(o, reason="chosen: the largest measure")
-        if o.fingers == fingers
-        else replace(o, reason=o.reason or f"measure {o.measure:.4f}")
-        for o in ranked
-    ]
+    ranked = _ranked(outcomes, fingers)
     wrench = opts["wrench"]
     why = (
         f"{'+'.join(fingers)}: measure {measure:.4f} (margin {math.degrees(terms[0]):.2f} deg"

@@ -372,13 +372,7 @@ def synthesize_grasp(
             return sets.prefer_set(hand, obj, contact, None, _not_found(pairs, seeded, obj, size, best_residual), opts)
         raise _not_found(pairs, seeded, obj, size, best_residual)
     measure, q, placed, pair, terms, room_q = best
-    ranked = sorted(outcomes, key=lambda o: -(o.measure if o.measure is not None else -math.inf))
-    ranked = [
-        replace(o, reason="chosen: the largest measure")
-        if o.fingers == pair
-        else replace(o, reason=o.reason or f"measure {o.measure:.4f}")
-        for o in ranked
-    ]
+    ranked = _ranked(outcomes, pair)
     others = [o for o in ranked if o.found and o.fingers != pair]
     why = (
         f"{'+'.join(pair)}: measure {measure:.4f} (margin {math.degrees(terms[0]):.2f} deg, "
@@ -411,6 +405,17 @@ def synthesize_grasp(
 
         return sets.prefer_set(hand, obj, contact, grasp, None, opts)
     return grasp
+
+
+def _ranked(outcomes: Sequence[PairOutcome], chosen: tuple[str, ...]) -> list[PairOutcome]:
+    """The outcomes by measure, largest first: the chosen fingers' marked, the others' reason kept or their measure."""
+    ranked = sorted(outcomes, key=lambda o: -(o.measure if o.measure is not None else -math.inf))
+    return [
+        replace(o, reason="chosen: the largest measure")
+        if o.fingers == chosen
+        else replace(o, reason=o.reason or f"measure {o.measure:.4f}")
+        for o in ranked
+    ]
 
 
 def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room):  # noqa: ANN001, ANN202
