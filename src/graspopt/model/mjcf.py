@@ -46,7 +46,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import HandModelError
-from .urdf_checks import MAX_JOINTS, MAX_LINKS, MIN_AXIS_NORM, CollisionPrimitive, UrdfFacts, check_urdf_size
+from .urdf_checks import MAX_JOINTS, MAX_LINKS, MIN_AXIS_NORM, CollisionPrimitive, UrdfFacts, xml_root
 
 __all__ = ["build_mjcf_model", "is_mjcf", "read_mjcf"]
 
@@ -120,15 +120,7 @@ def read_mjcf(xml: str, where: str) -> UrdfFacts:
     Raises:
         HandModelError: one of the refusals of the module docstring, named.
     """
-    check_urdf_size(len(xml.encode("utf-8", errors="replace")), where)
-    if "<!ENTITY" in xml:
-        raise HandModelError(f"{where}: the MJCF declares XML entities (<!ENTITY ...>); write the values out")
-    try:
-        root = ET.fromstring(xml)
-    except ET.ParseError as exc:
-        raise HandModelError(f"{where}: not well-formed XML: {exc}") from None
-    if root.tag != "mujoco":
-        raise HandModelError(f"{where}: expected a <mujoco> root element, got <{root.tag}>")
+    root = xml_root(xml, where, "MJCF", "mujoco")
     for tag, fix in _UNREAD.items():
         found = root.findall(f".//{tag}")
         if tag == "frame":  # a frame that holds geoms or sites only moves no body: harmless

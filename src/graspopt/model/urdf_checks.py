@@ -39,6 +39,7 @@ __all__ = [
     "UrdfFacts",
     "check_urdf_size",
     "read_urdf",
+    "xml_root",
 ]
 
 #: Largest URDF accepted [bytes]: 2 MiB. The largest hand URDFs we know (a Shadow hand with
@@ -117,6 +118,24 @@ def check_urdf_size(n_bytes: int, where: str) -> None:
             f"{where}: the URDF has {n_bytes} bytes; graspopt reads at most {MAX_URDF_BYTES} bytes "
             f"(graspopt.model.urdf_checks.MAX_URDF_BYTES): is this a hand?"
         )
+
+
+def xml_root(xml: str, where: str, kind: str, tag: str) -> ET.Element:
+    """The root element of a hand's XML text (``kind`` "URDF" or "MJCF", root ``tag``), checked.
+
+    Refuses, by name: text over :data:`MAX_URDF_BYTES`, XML entities, XML that is not
+    well-formed and a root element other than ``<tag>``.
+    """
+    check_urdf_size(len(xml.encode("utf-8", errors="replace")), where)
+    if "<!ENTITY" in xml:
+        raise HandModelError(f"{where}: the {kind} declares XML entities (<!ENTITY ...>); write the values out")
+    try:
+        root = ET.fromstring(xml)
+    except ET.ParseError as exc:
+        raise HandModelError(f"{where}: not well-formed XML: {exc}") from None
+    if root.tag != tag:
+        raise HandModelError(f"{where}: expected a <{tag}> root element, got <{root.tag}>")
+    return root
 
 
 def _floats(text: str | None, n: int, what: str, where: str) -> tuple[float, ...] | None:
@@ -243,15 +262,7 @@ def read_urdf(xml: str, where: str) -> UrdfFacts:
         HandModelError: one of the mistakes in this module's docstring, named.
         FrameNotFound: a joint or a ``<mimic>`` refers to a link or joint that does not exist.
     """
-    check_urdf_size(len(xml.encode("utf-8", errors="replace")), where)
-    if "<!ENTITY" in xml:
-        raise HandModelError(f"{where}: the URDF declares XML entities (<!ENTITY ...>); write the values out")
-    try:
-        root = ET.fromstring(xml)
-    except ET.ParseError as exc:
-        raise HandModelError(f"{where}: not well-formed XML: {exc}") from None
-    if root.tag != "robot":
-        raise HandModelError(f"{where}: expected a <robot> root element, got <{root.tag}>")
+    root = xml_root(xml, where, "URDF", "robot")
     link_elements = root.findall("link")
     joint_elements = root.findall("joint")
     n_moving = sum(1 for joint in joint_elements if joint.get("type", "") != "fixed")
