@@ -171,9 +171,13 @@ class PairAfterFK:
             raise InvalidInput(f"fingers: expected two distinct fingers, got {list(self.names)}")
         self.pair = prepared_pair(self.contact.friction_coefficient, self.contact.clearance_radius)
 
-    def __call__(self) -> GraspEquilibrium:
-        """The equilibrium at this thread's last FK configuration of the hand."""
-        pair = self.pair(*columns_after_fk(self.hand, self.names))
+    def __call__(self, columns: Sequence[np.ndarray] | None = None) -> GraspEquilibrium:
+        """The equilibrium at this thread's last FK configuration of the hand.
+
+        ``columns``: the two fingers' frames of that pass, when the caller has read them
+        already (:func:`~graspopt.contact.fingertips.columns_after_fk`).
+        """
+        pair = self.pair(*(columns_after_fk(self.hand, self.names) if columns is None else columns))
         return GraspEquilibrium(self.names, self.contact, bool(pair.holds), float(pair.margin), pair, None)
 
 

@@ -29,12 +29,14 @@ __all__ = [
     "Grasp",
     "assemble_grasp",
     "beta",
+    "beta_of_floats",
     "beta_of_tip",
     "check_grasp",
     "check_hand",
     "grasping_finger",
     "distal_angle_keeping_beta",
     "distinct_fingers",
+    "omega_keeping_beta",
     "grasp_from_configuration",
 ]
 
@@ -71,13 +73,27 @@ def beta_of_tip(tip: tuple[np.ndarray, np.ndarray, np.ndarray], com: object, fin
     m = checks.array("com", com, "a point (3,) [m]")
     if m.shape != (3,) or not np.isfinite(m).all():
         raise InvalidInput(f"com: expected 3 finite values [m], got {com!r}")
-    u = m - c
-    if float(np.linalg.norm(u)) < COINCIDENT_COM:
+    return beta_of_floats(c.tolist(), d.tolist(), n.tolist(), m.tolist(), finger)
+
+
+def beta_of_floats(c: list[float], d: list[float], n: list[float], m: list[float], finger: str = "") -> float:
+    """β [rad] of a contact ``c`` [m], distal direction ``d`` and pad normal ``n`` for a COM ``m`` [m], as floats.
+
+    The one computation of β (:func:`beta_of_tip` checks ``com`` and calls it; the planner's
+    step calls it with the frames of its one FK pass): ``atan2(−n·u, d·u)``, ``u = m − c``,
+    each dot product summed left to right.
+
+    Raises:
+        InvalidInput: ``m`` within :data:`COINCIDENT_COM` of ``c`` (β is undefined).
+    """
+    u0, u1, u2 = m[0] - c[0], m[1] - c[1], m[2] - c[2]
+    length = math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
+    if length < COINCIDENT_COM:
         raise InvalidInput(
             f"com: expected a centre of mass away from finger {finger!r}'s contact, got one "
-            f"{float(np.linalg.norm(u)):.3g} m from it; β (the angle of the contact-to-COM vector) is undefined"
+            f"{length:.3g} m from it; β (the angle of the contact-to-COM vector) is undefined"
         )
-    return math.atan2(-float(n @ u), float(d @ u))
+    return math.atan2(-(n[0] * u0 + n[1] * u1 + n[2] * u2), d[0] * u0 + d[1] * u1 + d[2] * u2)
 
 
 def distal_angle_keeping_beta(
@@ -89,13 +105,31 @@ def distal_angle_keeping_beta(
     branch (+1: contact in front of the yaw axis). Paper-structured fingers only.
     """
     pf = hand.paper_finger(finger)
-    c = np.asarray(contact, dtype=float)
-    ex0, ey0, ez = pf.world_axes
-    rel = c - pf.base_translation
-    theta1 = math.atan2(float(rel @ ey0), float(rel @ ex0))
-    ex = reach * (math.cos(theta1) * ex0 + math.sin(theta1) * ey0)
-    u = np.asarray(com, dtype=float) - c
-    return math.atan2(float(u @ ez), float(u @ ex)) - beta1
+    axes = [e.tolist() for e in pf.world_axes]
+    c = np.asarray(contact, dtype=float).tolist()
+    m = np.asarray(com, dtype=float).tolist()
+    return omega_keeping_beta(axes, pf.base_translation.tolist(), c, m, float(beta1), reach)
+
+
+def omega_keeping_beta(
+    axes: list[list[float]], base: list[float], c: list[float], m: list[float], beta1: float, reach: int
+) -> float:
+    """:func:`distal_angle_keeping_beta` on floats [rad].
+
+    ``axes``: the finger's e_x, e_y, e_z at θ1 = 0 in the world frame
+    (:attr:`PaperFinger.world_axes`); ``base``: its base [m]; ``c``, ``m``: the contact and the
+    centre of mass [m].
+
+    The one computation of ω (the public function converts and calls it; the planner's step
+    calls it with values prepared once per plan). Each dot product is summed left to right.
+    """
+    (x0, x1, x2), (y0, y1, y2), (z0, z1, z2) = axes
+    r0, r1, r2 = c[0] - base[0], c[1] - base[1], c[2] - base[2]
+    theta1 = math.atan2(r0 * y0 + r1 * y1 + r2 * y2, r0 * x0 + r1 * x1 + r2 * x2)
+    ct, st = math.cos(theta1), math.sin(theta1)
+    ex0, ex1, ex2 = reach * (ct * x0 + st * y0), reach * (ct * x1 + st * y1), reach * (ct * x2 + st * y2)
+    u0, u1, u2 = m[0] - c[0], m[1] - c[1], m[2] - c[2]
+    return math.atan2(u0 * z0 + u1 * z1 + u2 * z2, u0 * ex0 + u1 * ex1 + u2 * ex2) - beta1
 
 
 @dataclass(frozen=True, eq=False)

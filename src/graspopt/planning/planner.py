@@ -25,12 +25,11 @@ from .. import checks
 from ..contact.equilibrium import GraspEquilibrium, PairAfterFK, equilibrium
 from ..contact.materials import Material, SoftContact, resolve_contact
 from ..errors import GraspoptError, InvalidInput
-from ..model.grasp import Grasp, beta_of_tip, check_grasp, distal_angle_keeping_beta
+from ..model.grasp import Grasp, check_grasp
 from ..model.hand import Hand
 from ..model.objects import Displacement
-from ..solvers.closed_form import closed_form, unchecked_solution
-from ..solvers.polish import check
 from .domain import Theta1Domain, analytic_domain
+from .stepping import PlanSteps
 
 __all__ = [
     "DEFAULT_STEP_ANGLE",
@@ -133,6 +132,13 @@ class PlanStep:
     equilibrium: GraspEquilibrium
     theta1_in_domain: Mapping[str, bool]
     redundancy: str = "fixed-beta"
+
+    @classmethod
+    def _trusted(cls, **fields: object) -> PlanStep:
+        """Build from values the planner made (no frozen-dataclass ``__init__``: each field set once)."""
+        obj = object.__new__(cls)
+        obj.__dict__.update(fields)
+        return obj
 
     def __repr__(self) -> str:
         eq = self.equilibrium
@@ -296,38 +302,6 @@ def _pick_solver(hand: Hand, grasp: Grasp, solver: str) -> str:
     return "closed-form" if all(hand.is_paper_structured(f) for f in grasp.fingers) else "casadi"
 
 
-def _closed_form_step(hand: Hand, grasp: Grasp, targets: Mapping[str, np.ndarray], com: np.ndarray, q_prev: np.ndarray):  # noqa: ANN202
-    """``(q, branches, tips)``: every finger by the closed form, checked by one FK pass (``tips``).
-
-    ``tips`` is :meth:`Hand.tip_geometry` at ``q``: the step records its contacts and β and
-    evaluates its equilibrium from the same pass.
-    """
-    q = q_prev.copy()
-    branches = {}
-    unchecked = []
-    for f in grasp.fingers:
-        finger = hand.finger(f)
-        # Keep the reach branch of the previous step (θ1 continuity).
-        pf = hand.paper_finger(f)
-        theta1 = q_prev[finger.q_indices[0]]
-        front, side, _ = pf.world_axes
-        e_x_prev = math.cos(theta1) * front + math.sin(theta1) * side
-        reach = 1 if float((targets[f] - pf.base_translation) @ e_x_prev) >= 0.0 else -1
-        omega = distal_angle_keeping_beta(hand, f, targets[f], com, grasp.betas[f], reach)
-        # An exact finger's FK check waits for the step's one FK pass below; others polish and check here.
-        sol = unchecked_solution(hand, f, targets[f], omega, q_near=q)
-        if sol is None:
-            sol = closed_form(hand, f, targets[f], omega, q_near=q).solution
-        else:
-            unchecked.append(finger)
-        q[list(finger.q_indices)] = sol.q  # FingerSolution.apply, on the step's own copy
-        branches[f] = (sol.reach, sol.elbow)
-    tips = hand.tip_geometry(q, grasp.fingers)
-    for finger in unchecked:  # closed_form's check (polish.fk_residual), from the same pass
-        check(math.dist(tips[finger.name][0].tolist(), targets[finger.name].tolist()), finger, targets[finger.name], 0)
-    return q, branches, tips
-
-
 #: A min-β-change step the solver did not certify optimal (e.g. IPOPT's iteration cap) is kept when
 #: every constraint is met to the problem's tolerance at its point — the contacts on their targets,
 #: the joints in their limits, the equilibrium row held — and no joint moved more than this from
@@ -451,11 +425,14 @@ def plan(
 
     outcome: list[object] = [None, None]  # the last failed attempt's outcomes: first rule, fallback
 
-    def solve_step(targets, com, q):  # noqa: ANN001, ANN202 - (q, branches, tips or None, rule) or (None, why, None, best q)
+    def solve_step(targets, com, q):  # noqa: ANN001, ANN202 - (q, branches, frames or None, rule) or (None, why, None, best q)
         why, best = "", None
         if chosen == "closed-form" and first == "fixed-beta":
-            try:
-                return (*_closed_form_step(hand, grasp, targets, com, q), "fixed-beta")
+            try:  # every exact finger FK-checked by the step's one pass, the others by closed_form
+                q_new, branches, unchecked = kit.closed_form(targets, com, q)
+                frames = kit.frames(q_new)
+                kit.checked(frames, targets, unchecked)
+                return q_new, branches, frames, "fixed-beta"
             except GraspoptError as exc:
                 why, outcome[:] = str(exc), [exc, None]
         else:
@@ -471,6 +448,7 @@ def plan(
         return None, why, None, best
 
     pair = PairAfterFK(hand, contact, grasp.fingers) if wrench is None and len(grasp.fingers) == 2 else None
+    kit = PlanSteps(hand, grasp, displacement, domains, chosen == "closed-form")
     q = grasp.q.copy()
     solved: list[PlanStep] = []
     failed, reason, partial, lost = None, None, None, False
@@ -481,10 +459,8 @@ def plan(
         if 1.0 - s < 1e-12:
             s = 1.0
         k = len(solved) + 1
-        step = displacement.fraction(s)
-        com = grasp.com + step.translation
-        targets = {f: step.apply(grasp.contacts[f], grasp.com) for f in grasp.fingers}
-        q_new, branches, tips, rule = solve_step(targets, com, q)
+        com, targets = kit.at(s)
+        q_new, branches, frames, rule = solve_step(targets, com, q)
         if q_new is None:
             attempts, streak = attempts + 1, 0
             capped = attempts >= MAX_FAILED_ATTEMPTS
@@ -510,35 +486,26 @@ def plan(
         halvings, streak = 0, streak + 1
         if streak >= GROW_AFTER:  # grow back only after GROW_AFTER successes in a row at this size
             size, streak = min(nominal, 2.0 * size), 0
-        if tips is None:
-            tips = hand.tip_geometry(q_new, grasp.fingers)
-        # one FK pass at q_new (this thread's, in tips): contacts, β and the equilibrium from the same frames
+        if frames is None:
+            frames = kit.frames(q_new)
+        # one FK pass at q_new (this thread's, in frames): contacts, β and the equilibrium from the same frames
         if pair is not None:
-            eq = pair()
+            eq = pair(frames)
         else:
             eq = equilibrium(hand, q_new, contact, fingers=grasp.fingers, wrench=wrench, obj=grasp.obj.moved_to(com))
+        contacts, beta_error, in_domain = kit.measures(frames, com, q_new)
         solved.append(
-            PlanStep(
+            PlanStep._trusted(
                 index=k,
                 fraction=s,
                 q=q_new,
                 com=com,
                 targets=MappingProxyType(targets),
-                contacts=MappingProxyType({f: tips[f][0] for f in grasp.fingers}),
-                beta_error=MappingProxyType(
-                    {
-                        f: math.remainder(beta_of_tip(tips[f], com, f) - grasp.betas[f], 2.0 * math.pi)
-                        for f in grasp.fingers
-                    }
-                ),
+                contacts=MappingProxyType(contacts),
+                beta_error=MappingProxyType(beta_error),
                 branch=MappingProxyType(branches),
                 equilibrium=eq,
-                theta1_in_domain=MappingProxyType(
-                    {
-                        f: d.sub_contains(q_new[hand.finger(f).q_indices[0]] - grasp.q[hand.finger(f).q_indices[0]])
-                        for f, d in domains.items()
-                    }
-                ),
+                theta1_in_domain=MappingProxyType(in_domain),
                 redundancy=rule,
             )
         )

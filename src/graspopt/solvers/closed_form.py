@@ -139,6 +139,23 @@ class ClosedFormResult:
     residual: float = 0.0
     newton_steps: int = 0
 
+    @classmethod
+    def _trusted(
+        cls,
+        point: np.ndarray,
+        omega: float,
+        solution: FingerSolution,
+        branches: tuple[FingerSolution, ...],
+        residual: float,
+        newton_steps: int,
+    ) -> ClosedFormResult:
+        """Build from values the solver made (no frozen-dataclass ``__init__``)."""
+        obj = object.__new__(cls)
+        obj.__dict__.update(
+            point=point, omega=omega, solution=solution, branches=branches, residual=residual, newton_steps=newton_steps
+        )
+        return obj
+
 
 @dataclass(frozen=True)
 class ClosedFormBatch:
@@ -277,6 +294,11 @@ class _Solver:
         self.upper_f = [hi for _, hi in self.limits_f]
         self.middle_col = self.middle[:, None]
 
+    def centre(self, q: list[float]) -> list[float]:
+        """The finger's joint values ``q`` (4 floats [rad]) clipped to its limits: the centre of the branch costs."""
+        # Plain floats: clipping against numpy scalars made the whole kernel run on np.float64.
+        return [min(max(v, lo), hi) for v, lo, hi in zip(q, self.lower_x, self.upper_x, strict=True)]
+
     def local(self, p):  # noqa: ANN001, ANN201
         """A target ``p = (p_x, p_y, p_z)`` (floats or arrays) in the finger's base frame [m].
 
@@ -318,8 +340,10 @@ class _Solver:
         """
         L2, L3, L4 = self.L2, self.L3, self.L4
         s2, s3, s4 = self.s2, self.s3, self.s4
-        rho = xp.sqrt(x * x + y * y)
-        psi = xp.where(rho < AXIS_TOLERANCE, theta1_ref, xp.atan2(y, x))  # eq. (10) as atan2
+        atan2, sqrt, clip = xp.atan2, xp.sqrt, xp.clip
+        psi2, psi32, k_sum, k_den = self.psi2, self.psi3 - self.psi2, self.k_sum, self.k_den
+        rho = sqrt(x * x + y * y)
+        psi = xp.where(rho < AXIS_TOLERANCE, theta1_ref, atan2(y, x))  # eq. (10) as atan2
         sin_w, cos_w = xp.sincos(omega)
         wv = z - L4 * sin_w - self.v2  # eq. (3): wrist height over joint 2
         wv2 = wv * wv
@@ -331,18 +355,18 @@ class _Solver:
             t1 = psi if reach > 0 else psi + math.pi
             wu = rho - l4c if reach > 0 else -rho - l4c
             r2 = wu * wu + wv2
-            kappa = (r2 - self.k_sum) / self.k_den
-            k = xp.clip(kappa)
-            sq = xp.sqrt(1.0 - k * k)
-            acos_k = xp.atan2(sq, k)  # eqs. (4)-(5): |δ| = acos κ, δ = φ3 − φ2
-            gamma = xp.atan2(L3 * sq, L2 + L3 * k)  # eqs. (6)-(7)
-            base = xp.atan2(wv, wu)
+            kappa = (r2 - k_sum) / k_den
+            k = clip(kappa)
+            sq = sqrt(1.0 - k * k)
+            acos_k = atan2(sq, k)  # eqs. (4)-(5): |δ| = acos κ, δ = φ3 − φ2
+            gamma = atan2(L3 * sq, L2 + L3 * k)  # eqs. (6)-(7)
+            base = atan2(wv, wu)
             for elbow in (1.0, -1.0):
                 # Flexion lowers in-plane angles: branch a (elbow +1) has δ = −acos κ < 0.
                 phi2, delta = (base + gamma, -acos_k) if elbow > 0 else (base - gamma, acos_k)
                 # s_k (...) for an axis sign of ±1: a negation, not a product (inlined: 12 a target)
-                t2 = self.psi2 - phi2 if s2 > 0 else -(self.psi2 - phi2)
-                t3 = (self.psi3 - self.psi2) - delta if s3 > 0 else -((self.psi3 - self.psi2) - delta)
+                t2 = psi2 - phi2 if s2 > 0 else -(psi2 - phi2)
+                t3 = psi32 - delta if s3 > 0 else -(psi32 - delta)
                 t4 = psi43 + (phi2 + delta) if s4 > 0 else -(psi43 + (phi2 + delta))  # eq. (8), corrected
                 joints.append((t1, t2, t3, t4))
             kappas.append(kappa)
@@ -736,18 +760,17 @@ def _checked(
     return sol, residual, steps
 
 
-def _solutions(
+def _inputs(
     hand: Hand, s: _Solver, point: object, omega: object, q_near: object
-) -> tuple[np.ndarray, float, list[tuple[list[float], int, int, bool]], list[float]]:
-    """:func:`closed_form`'s inputs checked, and every branch that reaches the target with its cost.
+) -> tuple[np.ndarray, list[float], float, list[float]]:
+    """:func:`closed_form`'s inputs checked: ``(point, target, omega, centre)``.
 
-    Returns ``(point, omega reduced, solutions, costs)``: the reaching branches in
-    :data:`BRANCHES` order as ``(q, reach, elbow, within_limits)``, not checked by FK, and each
-    one's squared joint distance from the centre (``q_near`` clipped to the limits, or the
-    middle of the ranges).
+    ``target`` is the point as three floats [m], ``omega`` reduced to [−π, π] [rad], ``centre``
+    the four joint values the branch costs are measured from (``q_near`` clipped to the
+    limits, or the middle of the ranges) [rad].
 
     Raises:
-        UnreachableTarget, InvalidInput: as :func:`closed_form`.
+        InvalidInput: as :func:`closed_form`.
     """
     p = (
         point
@@ -756,7 +779,8 @@ def _solutions(
     )
     if p.shape != (3,):
         raise InvalidInput(f"point: expected shape (3,), got {p.shape}; use closed_form_batch for (N, 3)")
-    om = omega if type(omega) is float else checks.real("omega", omega, "rad")
+    # a float or a numpy float64 (what Hand.distal_angle and numpy arithmetic give) as it is
+    om = float(omega) if type(omega) is float or type(omega) is np.float64 else checks.real("omega", omega, "rad")
     target = p.tolist()
     if not (math.isfinite(om) and _finite(target)):
         raise InvalidInput(f"point, omega: expected finite values, got {target} and {om}")
@@ -765,14 +789,28 @@ def _solutions(
     if max(abs(target[0]), abs(target[1]), abs(target[2])) > MAX_COORDINATE:
         raise _far(target)
     if q_near is None:
-        centre = s.middle_f
-    else:
-        is_float_array = isinstance(q_near, np.ndarray) and q_near.dtype == np.float64
-        qn = q_near if is_float_array else checks.array("q_near", q_near, f"a configuration ({s.nq} values [rad])")
-        if qn.shape != (s.nq,) or not _finite(qn.tolist()):
-            _check_q_near(hand, s, qn, None)  # raises the documented InvalidInput
-        # Plain floats: clipping against numpy scalars made the whole kernel run on np.float64.
-        centre = [min(max(v, lo), hi) for v, lo, hi in zip(qn[s.q_cols].tolist(), s.lower_x, s.upper_x, strict=True)]
+        return p, target, om, s.middle_f
+    is_float_array = type(q_near) is np.ndarray and q_near.dtype == np.float64
+    qn = q_near if is_float_array else checks.array("q_near", q_near, f"a configuration ({s.nq} values [rad])")
+    if qn.shape != (s.nq,) or not _finite(qn.tolist()):
+        _check_q_near(hand, s, qn, None)  # raises the documented InvalidInput
+    return p, target, om, s.centre(qn[s.q_cols].tolist())
+
+
+def _branches(
+    s: _Solver, target: list[float], om: float, centre: list[float]
+) -> tuple[list[tuple[list[float], int, int, bool]], list[float], float]:
+    """Every branch that reaches ``target`` (floats [m]) at ``om`` (in [−π, π] [rad]), checked inputs.
+
+    The scalar core of :func:`closed_form` (and of the planner's step, whose inputs are
+    checked once per plan): the kernel :meth:`_Solver.kernel` on floats, each angle wrapped
+    to its 2π-representative nearest ``centre``, the limits and the cost of each branch.
+
+    Returns:
+        ``(solutions, costs, distance)``: the reaching branches in :data:`BRANCHES` order as
+        ``(q, reach, elbow, within_limits)``, each one's squared joint distance from the
+        centre, and how far the target lies outside the workspace [m] when none reaches it.
+    """
     x, y, z = s.local(target)
     solutions: list[tuple[list[float], int, int, bool]] = []
     costs: list[float] = []
@@ -781,26 +819,71 @@ def _solutions(
     c0, c1, c2, c3 = centre
     (lo0, hi0), (lo1, hi1), (lo2, hi2), (lo3, hi3) = s.limits_f
     remainder = math.remainder
-    for b, (rs, es) in enumerate(BRANCHES):
-        kappa = kappas[b // 2]
+    for i, rs in ((0, 1), (1, -1)):  # the two elbows of a reach share κ and θ1
+        kappa = kappas[i]
         if abs(kappa) > 1.0 + ACOS_TOLERANCE:
-            distance = min(distance, s.distance(kappa, r2s[b // 2]))
+            distance = min(distance, s.distance(kappa, r2s[i]))
             continue
         # Each angle's 2π-representative nearest the centre (as _wrap_scalar, inlined).
-        t0, t1, t2, t3 = joints[b]
-        d0, d1, d2, d3 = (
-            remainder(t0 - c0, _TWO_PI),
-            remainder(t1 - c1, _TWO_PI),
-            remainder(t2 - c2, _TWO_PI),
-            remainder(t3 - c3, _TWO_PI),
-        )
-        qb = [c0 + d0, c1 + d1, c2 + d2, c3 + d3]
-        inside = lo0 <= qb[0] <= hi0 and lo1 <= qb[1] <= hi1 and lo2 <= qb[2] <= hi2 and lo3 <= qb[3] <= hi3
-        solutions.append((qb, rs, es, inside))
-        costs.append((qb[0] - c0) ** 2 + (qb[1] - c1) ** 2 + (qb[2] - c2) ** 2 + (qb[3] - c3) ** 2)
+        q0 = c0 + remainder(joints[2 * i][0] - c0, _TWO_PI)
+        inside0 = lo0 <= q0 <= hi0
+        cost0 = (q0 - c0) ** 2
+        for es, (_, t1, t2, t3) in ((1, joints[2 * i]), (-1, joints[2 * i + 1])):
+            qb = [q0, c1 + remainder(t1 - c1, _TWO_PI), c2 + remainder(t2 - c2, _TWO_PI)]
+            qb.append(c3 + remainder(t3 - c3, _TWO_PI))
+            inside = inside0 and lo1 <= qb[1] <= hi1 and lo2 <= qb[2] <= hi2 and lo3 <= qb[3] <= hi3
+            solutions.append((qb, rs, es, inside))
+            costs.append(cost0 + (qb[1] - c1) ** 2 + (qb[2] - c2) ** 2 + (qb[3] - c3) ** 2)
+    return solutions, costs, distance
+
+
+def _unreachable(s: _Solver, point: object, distance: float, om: float) -> UnreachableTarget:
+    return UnreachableTarget(s.finger.name, point, distance, f"distal angle {om:.6f} rad = {math.degrees(om):.3f} deg")
+
+
+def _solutions(
+    hand: Hand, s: _Solver, point: object, omega: object, q_near: object
+) -> tuple[np.ndarray, float, list[tuple[list[float], int, int, bool]], list[float]]:
+    """:func:`closed_form`'s inputs checked, and every branch that reaches the target with its cost.
+
+    Returns ``(point, omega reduced, solutions, costs)`` (:func:`_branches`).
+
+    Raises:
+        UnreachableTarget, InvalidInput: as :func:`closed_form`.
+    """
+    p, target, om, centre = _inputs(hand, s, point, omega, q_near)
+    solutions, costs, distance = _branches(s, target, om, centre)
     if not solutions:
-        raise UnreachableTarget(s.finger.name, p, distance, f"distal angle {om:.6f} rad = {math.degrees(om):.3f} deg")
+        raise _unreachable(s, p, distance, om)
     return p, om, solutions, costs
+
+
+def nearest_branch(
+    s: _Solver, point: np.ndarray, target: list[float], omega: float, centre: list[float]
+) -> tuple[list[float], int, int, bool]:
+    """:func:`unchecked_solution`'s branch for inputs checked by the caller, as ``(q, reach, elbow, within)``.
+
+    For the planner's step, which checks its inputs once per plan: ``s`` from
+    :func:`finger_solver`, ``point`` the target (3,) [m] and ``target`` the same as floats,
+    ``omega`` in [−π, π] [rad] and ``centre`` from :meth:`_Solver.centre` of the previous
+    configuration. The same numbers and errors as :func:`unchecked_solution`.
+
+    Raises:
+        UnreachableTarget, OutsideJointLimits: as :func:`closed_form`.
+    """
+    solutions, costs, distance = _branches(s, target, omega, centre)
+    if not solutions:
+        raise _unreachable(s, point, distance, omega)
+    return solutions[_nearest(s, solutions, costs, True)]
+
+
+def finger_solver(hand: Hand, finger: str | Finger) -> _Solver:
+    """The closed form's constants of one finger (built once per hand and finger, then shared).
+
+    Raises:
+        UnsupportedFingerStructure, FrameNotFound, InvalidInput: as :func:`closed_form`.
+    """
+    return _solver(hand, finger)
 
 
 def _solution(s: _Solver, branch: tuple[list[float], int, int, bool]) -> FingerSolution:
@@ -876,12 +959,14 @@ def closed_form(
             :data:`MAX_COORDINATE`.
     """
     s = _solver(hand, finger)
-    p, om, raw, costs = _solutions(hand, s, point, omega, q_near)
+    p, target, om, centre = _inputs(hand, s, point, omega, q_near)
+    raw, costs, distance = _branches(s, target, om, centre)
+    if not raw:
+        raise _unreachable(s, p, distance, om)
     name, joints = s.finger.name, s.finger.joint_names
-    solutions = [FingerSolution._trusted(name, joints, np.array(qb), r, e, ok) for qb, r, e, ok in raw]
+    rows = np.array([branch[0] for branch in raw])  # one array for every branch, a row each
+    solutions = tuple(FingerSolution._trusted(name, joints, rows[i], r, e, ok) for i, (_, r, e, ok) in enumerate(raw))
     chosen, residual, steps = _checked(hand, s, solutions[_nearest(s, raw, costs, respect_limits)], p, om)
     if respect_limits and not chosen.within_limits:  # polishing moved it past a limit
         raise _outside(s, chosen, "the answer polished on the true model leaves the limits")
-    return ClosedFormResult(
-        point=p.copy(), omega=om, solution=chosen, branches=tuple(solutions), residual=residual, newton_steps=steps
-    )
+    return ClosedFormResult._trusted(p.copy(), om, chosen, solutions, residual, steps)
