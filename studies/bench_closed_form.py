@@ -20,7 +20,8 @@ Prints, for one finger (default: the prototype's finger A):
 
 ``--old REV``: the single call of the package at git revision REV (``studies/old_code.py``)
 and of this one on the same targets, interleaved in this process, CPU time of the thread,
-medians: ``old_single_call_us`` / ``new_single_call_us``.
+medians: ``old_single_call_us`` / ``new_single_call_us``, and ``fk_check_us``: the FK check each
+call runs (``polish.fk_residual``, one Pinocchio pass), the share of a call that is forward kinematics.
 
 Targets: ``--n-unique`` (default 20 000) configurations drawn uniformly within the joint limits
 (seed ``--seed``) give, through Pinocchio FK, contact points and distal angles; the batch tiles
@@ -206,6 +207,21 @@ def old_and_new_single_us(rev: str, args: argparse.Namespace, n_calls: int) -> d
             return (time.thread_time() - t0) / len(qs) * 1e6
 
         figures[f"{tag}_single_call_us"] = singles
+    # The FK check every single call runs (issue 14: one Pinocchio pass and the contact frame),
+    # on the same answers: the share of a call that is forward kinematics.
+    from graspopt.solvers.polish import fk_residual
+
+    hand = load_hand(args.hand)
+    finger = hand.finger(args.finger or hand.fingers[0].name)
+    qs, points, _ = make_targets(hand, finger.name, n_calls, args.seed)
+
+    def fk_checks() -> float:
+        t0 = time.thread_time()
+        for i in range(len(qs)):
+            fk_residual(hand, finger, qs[i], points[i])
+        return (time.thread_time() - t0) / len(qs) * 1e6
+
+    figures["fk_check_us"] = fk_checks
     out = old_code.interleaved(figures, args.repeat)
     out["old_over_new"] = out["old_single_call_us"] / out["new_single_call_us"]
     out["old_rev"] = rev
@@ -344,7 +360,8 @@ def main(argv: Sequence[str] | None = None) -> dict[str, object]:
         fig["old_and_new"] = ab = old_and_new_single_us(args.old, args, min(args.n_single, 1000))
         print(
             f"  single call with q_near, old ({args.old}) against new, same process, thread CPU time: "
-            f"old {ab['old_single_call_us']:.2f} us, new {ab['new_single_call_us']:.2f} us ({ab['old_over_new']:.2f}x)"
+            f"old {ab['old_single_call_us']:.2f} us, new {ab['new_single_call_us']:.2f} us "
+            f"({ab['old_over_new']:.2f}x); of which the FK check {ab['fk_check_us']:.2f} us"
         )
     if args.json:
         print(json.dumps(fig))

@@ -16,9 +16,15 @@
   run: ``tasks_casadi_ipopt_s``, ``plan_step_casadi_ipopt_us``. CPU times (of the thread) are
   printed beside the wall times (``*_cpu_s``, ``*_cpu_us``): the machine is shared.
 
-``--old REV``: the closed-form plan step of the package at git revision REV
+``--old REV``: the closed-form and the CasADi plan step of the package at git revision REV
 (``studies/old_code.py``) and of this one, interleaved in this process, CPU time of the thread
-(the step as above), medians: ``old_plan_step_closed_form_us`` / ``new_plan_step_closed_form_us``.
+(the step as above), medians: ``old_plan_step_closed_form_us`` / ``new_plan_step_closed_form_us``,
+``old_plan_step_casadi_us`` / ``new_plan_step_casadi_us``.
+
+The shares of a step that are not the planner's own, CPU time of the thread at the step's
+configuration, same run: ``step_fk_us`` (the one forward-kinematics pass and the two contact
+frames, :func:`graspopt.contact.fingertips.columns_at`) and ``step_equilibrium_us`` (the 16-line
+test of the pair from those frames, ``PairAfterFK``).
 
 Goals (issue 5 §5): all tasks <= 1 s with the closed form, <= 5 s with CasADi; one boundary
 <= 20 ms. Issue 12: a closed-form step <= 50 µs, a CasADi step <= 0.3 ms, the tasks with CasADi
@@ -109,7 +115,7 @@ def plan_step_us(hand, grasp, solver: str, k: int, repeat: int) -> tuple[float, 
 
 
 def old_and_new_step_us(rev: str, k: int, repeat: int) -> dict:
-    """The closed-form plan step [µs of thread CPU time] of the package at ``rev`` and of this one, interleaved."""
+    """The plan steps [µs of thread CPU time] of the package at ``rev`` and of this one, interleaved."""
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import old_code
 
@@ -123,19 +129,38 @@ def old_and_new_step_us(rev: str, k: int, repeat: int) -> dict:
         grasp = go.initial_grasp(hand, go.Sphere())
         motion = go.Displacement(translation=(0.0, 0.0, 0.010), rotation_vector=(0.0, 0.26, 0.0))  # task d
 
-        def step(planner=planner, hand=hand, grasp=grasp, motion=motion) -> float:  # noqa: ANN001
-            spent = []
-            for n in (2 * k, k):
-                t0 = time.thread_time()
-                planner.plan(hand, grasp, motion, "ecoflex-00-30", solver="closed-form", steps=n)
-                spent.append(time.thread_time() - t0)
-            return (spent[0] - spent[1]) / k * 1e6
+        for solver in ("closed-form", "casadi"):
 
-        figures[f"{tag}_plan_step_closed_form_us"] = step
+            def step(planner=planner, hand=hand, grasp=grasp, motion=motion, solver=solver) -> float:  # noqa: ANN001
+                spent = []
+                for n in (2 * k, k):
+                    t0 = time.thread_time()
+                    planner.plan(hand, grasp, motion, "ecoflex-00-30", solver=solver, steps=n)
+                    spent.append(time.thread_time() - t0)
+                return (spent[0] - spent[1]) / k * 1e6
+
+            figures[f"{tag}_plan_step_{solver.replace('-', '_')}_us"] = step
     out = old_code.interleaved(figures, repeat)
     out["old_over_new"] = out["old_plan_step_closed_form_us"] / out["new_plan_step_closed_form_us"]
+    out["old_over_new_casadi"] = out["old_plan_step_casadi_us"] / out["new_plan_step_casadi_us"]
     out["old_rev"] = rev
     return out
+
+
+def step_shares_us(hand, grasp, n: int = 2000, repeat: int = 5) -> tuple[float, float]:  # noqa: ANN001
+    """(FK pass + two contact frames, the pair's 16-line test from them) [µs of thread CPU time], medians."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from old_code import thread_us
+
+    from graspopt.contact.equilibrium import PairAfterFK
+    from graspopt.contact.fingertips import columns_at
+
+    pair = PairAfterFK(hand, "ecoflex-00-30", grasp.fingers)
+    q = grasp.q
+    frames = columns_at(hand, q, grasp.fingers)
+    fk = [thread_us(lambda: columns_at(hand, q, grasp.fingers), n) for _ in range(repeat)]
+    eq = [thread_us(lambda: pair(frames), n) for _ in range(repeat)]
+    return statistics.median(fk), statistics.median(eq)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -159,6 +184,7 @@ def main(argv: list[str] | None = None) -> int:
     step_nl_us, step_nl_cpu = plan_step_us(hand, grasps["sphere"], "casadi", 100, 2 * args.repeat + 1)
     with ipopt_alone():
         step_old_us, step_old_cpu = plan_step_us(hand, grasps["sphere"], "casadi", 20, args.repeat + 1)
+    share_fk_us, share_eq_us = step_shares_us(hand, grasps["sphere"])
 
     # Baseline: one Pinocchio FK pass per planned step (both fingers), same process.
     data = hand.model.createData()
@@ -196,6 +222,8 @@ def main(argv: list[str] | None = None) -> int:
         "plan_step_closed_form_cpu_us": step_cf_cpu,
         "plan_step_casadi_cpu_us": step_nl_cpu,
         "plan_step_casadi_ipopt_cpu_us": step_old_cpu,
+        "step_fk_us": share_fk_us,
+        "step_equilibrium_us": share_eq_us,
         "baseline_fk_per_step_s": fk_s,
         "continuation_boundary_ms": boundary_ms["auto"],
         "continuation_boundary_ms_auto": boundary_ms["auto"],
@@ -215,6 +243,10 @@ def main(argv: list[str] | None = None) -> int:
         f"{step_old_cpu:.1f} us)"
     )
     print(
+        f"of one step, CPU: the FK pass and two contact frames {share_fk_us:.1f} us, the pair's 16-line test from "
+        f"them {share_eq_us:.1f} us"
+    )
+    print(
         f"baseline: one Pinocchio FK pass per step = {fk_s * 1e3:.2f} ms "
         f"(closed form / baseline = {summary['tasks_closed_form_s'] / fk_s:.0f}x)"
     )
@@ -228,6 +260,11 @@ def main(argv: list[str] | None = None) -> int:
             f"closed-form plan step, old ({args.old}) against new, same process, thread CPU time: "
             f"old {ab['old_plan_step_closed_form_us']:.1f} us, new {ab['new_plan_step_closed_form_us']:.1f} us "
             f"({ab['old_over_new']:.2f}x)"
+        )
+        print(
+            f"CasADi plan step, old ({args.old}) against new, same process, thread CPU time: "
+            f"old {ab['old_plan_step_casadi_us']:.1f} us, new {ab['new_plan_step_casadi_us']:.1f} us "
+            f"({ab['old_over_new_casadi']:.2f}x)"
         )
     if args.json:
         print(json.dumps(summary))

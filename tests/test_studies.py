@@ -59,6 +59,7 @@ def test_bench_plan_prints_its_figures(capsys) -> None:
         assert summary[key] > 0
     for key in ("plan_step_closed_form_us", "plan_step_casadi_us", "plan_step_casadi_ipopt_us"):  # differences
         assert math.isfinite(summary[key]), key
+    assert summary["step_fk_us"] > 0 and summary["step_equilibrium_us"] > 0
 
 
 @pytest.mark.parametrize(

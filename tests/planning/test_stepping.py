@@ -197,3 +197,16 @@ def test_plans_in_threads_are_the_serial_plans(hand: go.Hand, starts: dict) -> N
     for results in got.values():
         for o, q in results:
             np.testing.assert_array_equal(q, serial[o])
+
+
+def test_the_trusted_move_of_an_object_is_moved_to() -> None:
+    rng = np.random.default_rng(4)
+    from helpers import random_rotation
+
+    for obj in (go.Sphere(diameter=0.05), go.Cube(size=0.04, rotation=random_rotation(rng))):
+        com = rng.uniform(-0.05, 0.05, 3)
+        fast, ref = obj._moved_trusted(com), obj.moved_to(com)  # noqa: SLF001
+        assert type(fast) is type(ref) and fast.__dict__.keys() == ref.__dict__.keys()
+        for k, v in ref.__dict__.items():
+            np.testing.assert_array_equal(getattr(fast, k), v)
+        np.testing.assert_array_equal(obj.com, np.zeros(3))  # the original stays where it was

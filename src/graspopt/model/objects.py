@@ -8,6 +8,7 @@ to the object moves to ``m + R (p − m) + t``, and the centre of mass to ``m + 
 
 from __future__ import annotations
 
+import copy
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
@@ -57,6 +58,16 @@ class GraspedObject(ABC):
     def moved_to(self, com: object) -> GraspedObject:
         """The same object with its centre of mass at ``com`` [m]."""
         return type(self)(**{**self.__dict__, "com": _vector3("com", com)})
+
+    def _moved_trusted(self, com: np.ndarray) -> GraspedObject:
+        """:meth:`moved_to` for a ``com`` (3,) the caller made finite, the other fields not checked again.
+
+        For the planner, which moves its validated object at every step of a plan with a load
+        (a :class:`Cube` re-checks its rotation matrix in ``__post_init__``).
+        """
+        obj = copy.copy(self)
+        object.__setattr__(obj, "com", com)
+        return obj
 
     @property
     @abstractmethod

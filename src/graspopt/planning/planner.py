@@ -492,7 +492,8 @@ def plan(
         if pair is not None:
             eq = pair(frames)
         else:
-            eq = equilibrium(hand, q_new, contact, fingers=grasp.fingers, wrench=wrench, obj=grasp.obj.moved_to(com))
+            placed = grasp.obj._moved_trusted(com)  # noqa: SLF001 - the plan's checked object, at its step's com
+            eq = equilibrium(hand, q_new, contact, fingers=grasp.fingers, wrench=wrench, obj=placed)
         contacts, beta_error, in_domain = kit.measures(frames, com, q_new)
         solved.append(
             PlanStep._trusted(

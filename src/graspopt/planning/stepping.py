@@ -63,9 +63,9 @@ class PlanSteps:
         self.translation = displacement.translation
         self.rotation_vector = displacement.rotation_vector
         self.com0 = grasp.com
-        self.contacts0 = [grasp.contacts[f] for f in self.names]
+        # c − m of each initial contact: the first operation of Displacement.apply, done once
+        self.relative0 = [grasp.contacts[f] - grasp.com for f in self.names]
         self.betas = [float(grasp.betas[f]) for f in self.names]
-        self.q_cols = [list(f.q_indices) for f in fingers]
         # (finger, index of θ1 in q, θ1 at the start, domain) of the fingers with a domain
         start = grasp.q.tolist()
         self.domains = [
@@ -82,7 +82,7 @@ class PlanSteps:
         t = self.translation * s
         rotation_t = np.array(pin.exp3(self.rotation_vector * s)).T
         m = self.com0
-        targets = {f: m + (c - m) @ rotation_t + t for f, c in zip(self.names, self.contacts0, strict=True)}
+        targets = {f: m + rel @ rotation_t + t for f, rel in zip(self.names, self.relative0, strict=True)}
         return m + t, targets
 
     def closed_form(
@@ -119,13 +119,14 @@ class PlanSteps:
             if s.exact:
                 if not -math.pi <= omega <= math.pi:
                     omega = checks.reduce_angle(omega)
-                centre = s.centre([previous[j] for j in s.q_idx])
+                cols = s.q_cols  # the finger's columns of q: a slice when consecutive
+                centre = s.centre(previous[cols] if type(cols) is slice else [previous[j] for j in cols])
                 qb, r, e, _ = nearest_branch(s, target, c, omega, centre)
                 unchecked.append(i)
             else:
                 sol = closed_form(self.hand, f, target, omega, q_near=q).solution
                 qb, r, e = sol.q, sol.reach, sol.elbow
-            q[self.q_cols[i]] = qb
+            q[s.q_cols] = qb
             branches[f] = (r, e)
         return q, branches, unchecked
 

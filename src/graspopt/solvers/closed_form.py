@@ -297,7 +297,13 @@ class _Solver:
     def centre(self, q: list[float]) -> list[float]:
         """The finger's joint values ``q`` (4 floats [rad]) clipped to its limits: the centre of the branch costs."""
         # Plain floats: clipping against numpy scalars made the whole kernel run on np.float64.
-        return [min(max(v, lo), hi) for v, lo, hi in zip(q, self.lower_x, self.upper_x, strict=True)]
+        (a, b, c, d), (l0, l1, l2, l3), (h0, h1, h2, h3) = q, self.lower_x, self.upper_x
+        return [
+            a if l0 <= a <= h0 else (l0 if a < l0 else h0),
+            b if l1 <= b <= h1 else (l1 if b < l1 else h1),
+            c if l2 <= c <= h2 else (l2 if c < l2 else h2),
+            d if l3 <= d <= h3 else (l3 if d < l3 else h3),
+        ]
 
     def local(self, p):  # noqa: ANN001, ANN201
         """A target ``p = (p_x, p_y, p_z)`` (floats or arrays) in the finger's base frame [m].
@@ -792,9 +798,11 @@ def _inputs(
         return p, target, om, s.middle_f
     is_float_array = type(q_near) is np.ndarray and q_near.dtype == np.float64
     qn = q_near if is_float_array else checks.array("q_near", q_near, f"a configuration ({s.nq} values [rad])")
-    if qn.shape != (s.nq,) or not _finite(qn.tolist()):
+    values = qn.tolist()
+    if qn.shape != (s.nq,) or not _finite(values):
         _check_q_near(hand, s, qn, None)  # raises the documented InvalidInput
-    return p, target, om, s.centre(qn[s.q_cols].tolist())
+    cols = s.q_cols  # a slice when the finger's columns are consecutive
+    return p, target, om, s.centre(values[cols] if type(cols) is slice else [values[j] for j in cols])
 
 
 def _branches(
@@ -898,13 +906,16 @@ def _nearest(s: _Solver, solutions: list[tuple], costs: list[float], respect_lim
     Raises:
         OutsideJointLimits: no branch is within them; names the nearest branch's worst joint.
     """
-    pool = [i for i, sol in enumerate(solutions) if sol[3] or not respect_limits]
-    if not pool:
+    best = -1  # the first of the smallest cost, as min() picks it
+    for i, sol in enumerate(solutions):
+        if (sol[3] or not respect_limits) and (best < 0 or costs[i] < costs[best]):
+            best = i
+    if best < 0:
         nearest = _solution(s, solutions[min(range(len(solutions)), key=costs.__getitem__)])
         raise _outside(
             s, nearest, f"every branch leaves the limits; nearest is reach={nearest.reach:+d} elbow={nearest.elbow:+d}"
         )
-    return min(pool, key=costs.__getitem__)
+    return best
 
 
 def unchecked_solution(

@@ -338,6 +338,29 @@ class StepProblem(_Program):
         p, _, lbx, ubx, extra = self._inputs(targets, com, ref, betas, friction_angle, theta1_bounds)
         return self._result(True, "evaluated", "", qq.copy(), 0, 0.0, p, lbx, ubx, extra, False)
 
+    def _plain_inputs(self, targets: object, com: object, q_prev: object) -> tuple | None:
+        """:meth:`_inputs` of a step given as the planner gives it, or None for the full checks.
+
+        The planner's case: one float64 (3,) array per finger and for ``com``, a float64 (nq,)
+        ``q_prev``, all finite, no optional argument. The same ``p`` as the full checks, in one
+        concatenation and one finiteness test; anything else (including a value the checks
+        would refuse, which they then name) goes through them.
+        """
+        if not isinstance(targets, Mapping) or len(targets) != len(self.fingers):
+            return None
+        arrays = [targets.get(f) for f in self.fingers]
+        arrays.append(com)
+        if not all(type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (3,) for a in arrays):
+            return None
+        if not (type(q_prev) is np.ndarray and q_prev.dtype == np.float64 and q_prev.shape == (self.hand.nq,)):
+            return None
+        lam = self.contact.friction_angle
+        thr = math.cos(max(lam - self.min_margin, 0.0)) ** 2
+        p = np.concatenate([*arrays, q_prev, [self.grasp.betas[f] for f in self.fingers], [lam, thr]])
+        if not np.isfinite(p).all():
+            return None
+        return p, q_prev, self._lower, self._upper, []
+
     def _inputs(
         self,
         targets: Mapping[str, object],
@@ -348,6 +371,10 @@ class StepProblem(_Program):
         theta1_bounds: Mapping[str, tuple[float, float]] | None,
     ) -> tuple:
         """Check the inputs of a step; return (p, q_prev, lbx, ubx, extra rows)."""
+        if betas is None and friction_angle is None and theta1_bounds is None:
+            plain = self._plain_inputs(targets, com, q_prev)
+            if plain is not None:
+                return plain
         tg = _per_finger("targets", targets, self.fingers, required=True)
         tvec = np.concatenate([_vector3(f"targets[{f!r}]", tg[f]) for f in self.fingers])
         m = _vector3("com", com)
