@@ -341,18 +341,19 @@ class StepProblem(_Program):
     def _plain_inputs(self, targets: object, com: object, q_prev: object) -> tuple | None:
         """:meth:`_inputs` of a step given as the planner gives it, or None for the full checks.
 
-        The planner's case: one float64 (3,) array per finger and for ``com``, a float64 (nq,)
+        The planner's case: a dict of one float64 (3,) array per finger, the same for ``com``, a float64 (nq,)
         ``q_prev``, all finite, no optional argument. The same ``p`` as the full checks, in one
         concatenation and one finiteness test; anything else (including a value the checks
         would refuse, which they then name) goes through them.
         """
-        if not isinstance(targets, Mapping) or len(targets) != len(self.fingers):
+        if type(targets) is not dict or len(targets) != len(self.fingers):
             return None
         arrays = [targets.get(f) for f in self.fingers]
         arrays.append(com)
-        if not all(type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (3,) for a in arrays):
-            return None
-        if not (type(q_prev) is np.ndarray and q_prev.dtype == np.float64 and q_prev.shape == (self.hand.nq,)):
+        for a in arrays:
+            if type(a) is not np.ndarray or a.dtype != np.float64 or a.shape != (3,):
+                return None
+        if type(q_prev) is not np.ndarray or q_prev.dtype != np.float64 or q_prev.shape != self.grasp.q.shape:
             return None
         lam = self.contact.friction_angle
         thr = math.cos(max(lam - self.min_margin, 0.0)) ** 2
