@@ -156,7 +156,7 @@ def run(names: list[str], n_motions: int) -> dict:
         for label, disp in motions(grasp)[:n_motions]:
             t1 = time.perf_counter()
             p = go.plan(hand, grasp, disp, MATERIAL)
-            checked, worst, failing = check(hand, grasp, disp, p)
+            checked, worst, failing = check(grasp.hand, grasp, disp, p)  # the grasp's contact frames
             stopped = p.stopped_because if not p.ok else (None if checked else f"check: {failing}")
             results.append(
                 {
@@ -188,7 +188,8 @@ def run(names: list[str], n_motions: int) -> dict:
                     "fingers": list(rep.fingers),
                     "margin": rep.margin,
                     "confirmed": bool(
-                        go.equilibrium(hand, grasp.q, MATERIAL, fingers=grasp.fingers).margin >= rep.margin - 1e-12
+                        go.equilibrium(grasp.hand, grasp.q, MATERIAL, fingers=grasp.fingers).margin
+                        >= rep.margin - 1e-12
                     ),
                     "measure": rep.measure,
                     "why": rep.why,

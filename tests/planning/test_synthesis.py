@@ -64,17 +64,56 @@ def _check_grasp(hand, grasp, obj_kind):
     assert eq.holds and float(eq.margin) == pytest.approx(grasp.synthesis.margin, abs=1e-12)
 
 
-@pytest.mark.parametrize("obj", [go.Sphere(diameter=0.060), go.Cube(size=0.050)], ids=["sphere", "cube"])
-def test_allegro_grasps_are_on_the_surface_facing_it_within_limits_and_in_equilibrium(allegro, obj):
-    g = go.synthesize_grasp(allegro, obj, MATERIAL, fingers=("index", "thumb"))
-    _check_grasp(allegro, g, "sphere" if isinstance(obj, go.Sphere) else "cube")
+def test_allegro_grasps_are_on_the_surface_facing_it_within_limits_and_in_equilibrium(allegro):
+    g = go.synthesize_grasp(allegro, go.Sphere(diameter=0.060), MATERIAL, fingers=("index", "thumb"))
+    _check_grasp(allegro, g, "sphere")
     assert g.synthesis.fingers == ("index", "thumb") and g.synthesis.margin > math.radians(5)
+    _outside(allegro, g)
+
+
+def _outside(allegro, g):
     # no part of the fingers through the object: joint origins outside (Pinocchio FK)
     data = allegro.model.createData()
     pin.forwardKinematics(allegro.model, data, g.q)
     for f in g.fingers:
         for j in allegro.finger(f).joint_ids[:-1]:
             assert float(g.obj.surface_distance(data.oMi[j].translation)) >= 0.002 - 1e-7
+
+
+def test_allegro_cube_contacts_lie_where_the_faces_meet_the_tip_spheres(allegro):
+    """The cube grasp's contacts by Pinocchio FK: on the 12 mm tip sphere, along the face normal,
+    on the sphere's exposed quarter, in equilibrium about the face normals, and planned on."""
+    cube = go.Cube(size=0.050)
+    g = go.synthesize_grasp(allegro, cube, MATERIAL, fingers=("thumb", "ring"))
+    assert g.hand.original is allegro and g.synthesis.room > 0 and g.synthesis.margin > math.radians(5)
+    pads = _fk_frames(allegro, g.q, g.fingers)  # the tip spheres' centres and the fixed pads
+    data = g.hand.model.createData()
+    pin.framesForwardKinematics(g.hand.model, data, g.q)
+    frames = []
+    for f in g.fingers:
+        centre, n_pad, d = pads[f]
+        c = data.oMf[g.hand.finger(f).contact_frame_id].translation
+        assert abs(float(np.linalg.norm(c - centre)) - 0.012) <= 1e-12  # on the tip sphere
+        local = g.obj.rotation.T @ (c - g.obj.com)
+        k = int(np.argmax(np.abs(local)))
+        assert abs(abs(local[k]) - cube.size / 2) <= 1e-8 and np.all(np.abs(np.delete(local, k)) < cube.size / 2)
+        inward = -np.sign(local[k]) * g.obj.rotation[:, k]
+        assert np.allclose((c - centre) / 0.012, inward, atol=1e-7)  # along the face normal
+        assert float(inward @ d) >= -1e-9 and float(inward @ n_pad) >= -1e-9  # beyond the link, pad side
+        t1 = d - (d @ inward) * inward
+        frames.append(ContactFrame(c, inward, t1 / np.linalg.norm(t1)))
+    contact = resolve_contact(MATERIAL)
+    eq = pair_equilibrium(*frames, contact.friction_coefficient, contact.clearance_radius)
+    assert eq.holds and float(eq.margin) == pytest.approx(g.synthesis.margin, abs=1e-9)
+    _outside(allegro, g)
+    disp = go.Displacement(translation=(0.0, 0.0, 0.005))
+    p = go.plan(allegro, g, disp, MATERIAL)  # planned on the grasp's placed contacts
+    assert p.ok
+    for s in p.steps:
+        pin.framesForwardKinematics(g.hand.model, data, s.q)
+        for f in g.fingers:
+            target = disp.fraction(s.fraction).apply(g.contacts[f], g.com)
+            assert np.linalg.norm(data.oMf[g.hand.finger(f).contact_frame_id].translation - target) <= 1e-6
 
 
 def test_prototype_synthesis_meets_the_checks_and_is_deterministic(proto):

@@ -95,7 +95,11 @@ def _build_tip(hand: Hand, name: str) -> _FingerTip:
     if length < _MIN_DISTAL_LENGTH:
         raise UnsupportedFingerStructure(f.name, jname, "coincides with the contact frame")
     d = t / length
-    n = f.closing_sign * np.cross(joint_axis(model, j), d)
+    if f.contact_normal is not None:  # a contact placed on the tip sphere (graspopt.model.placed)
+        n = np.asarray(f.contact_normal, dtype=float)
+        d = (t - (t @ n) * n) / np.linalg.norm(t - (t @ n) * n)
+    else:
+        n = f.closing_sign * np.cross(joint_axis(model, j), d)
     sin = float(np.linalg.norm(n))
     if sin < 1e-9:
         raise UnsupportedFingerStructure(

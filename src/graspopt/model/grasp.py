@@ -34,6 +34,7 @@ __all__ = [
     "check_grasp",
     "check_hand",
     "grasping_finger",
+    "hand_of",
     "distal_angle_keeping_beta",
     "distinct_fingers",
     "omega_keeping_beta",
@@ -258,6 +259,16 @@ def check_grasp(hand: Hand, grasp: object) -> Grasp:
             "(build the grasp on this hand)"
         )
     return grasp  # type: ignore[return-value]
+
+
+def hand_of(hand: Hand, grasp: object) -> Hand:
+    """The hand to plan ``grasp`` on: ``grasp.hand`` if it is ``hand`` with contacts placed, else ``hand``.
+
+    A synthesised cube grasp on spherical fingertips is made on ``hand`` with its contacts
+    placed on the tip spheres (:func:`graspopt.model.placed.place_contacts`, same joints).
+    """
+    placed = getattr(grasp, "hand", None)
+    return placed if placed is not None and getattr(placed, "original", None) is hand else hand
 
 
 def grasping_finger(hand: Hand, grasp: Grasp, finger: object, name: str = "finger") -> str:

@@ -36,7 +36,7 @@ from .generator import PROTOTYPE, PROTOTYPE_URDF, HandParameters, hand_urdf
 from .locking import LockSpec, lock_values, narrow_mimic_limits, reduce_model
 from .mjcf import build_mjcf_model, is_mjcf
 from .structure import PaperFinger, analyse_paper_finger, joint_axis
-from .tips import DEFAULT_TIP_RADIUS, TipSpec, frame_by_name, resolve_tips, tip_radius
+from .tips import DEFAULT_TIP_RADIUS, TipSpec, frame_by_name, resolve_tips, sphere_at_contact, tip_radius
 from .urdf_checks import UrdfFacts, check_urdf_size, read_urdf
 from .urdf_rules import pinocchio_urdf
 
@@ -82,6 +82,12 @@ class Finger:
             mimic or not); ``-1`` means ``joint_ids[-1]``.
         closing_sign: +1 if the finger closes (flexes towards its pad) by turning positively
             about the distal joint's axis as written, −1 if negatively (a mirrored URDF).
+        tip_sphere: Whether the tip is a collision sphere of radius ``tip_radius`` centred on
+            the contact frame (:func:`~graspopt.model.tips.sphere_at_contact`).
+        contact_normal: None (the pad normal ``s a × d``, :meth:`Hand.pad_normal`), or a
+            contact placed on the tip sphere (:mod:`graspopt.model.placed`): its unit normal,
+            fixed in the distal joint's frame; the distal direction is then taken perpendicular
+            to it.
     """
 
     name: str
@@ -95,6 +101,8 @@ class Finger:
     mimic_joint_names: tuple[str, ...] = ()
     distal_joint_id: int = -1
     closing_sign: int = 1
+    tip_sphere: bool = False
+    contact_normal: tuple[float, float, float] | None = None
 
     @property
     def distal_joint(self) -> int:
@@ -207,6 +215,13 @@ class Hand:
     def _paper(self) -> dict[str, PaperFinger | UnsupportedFingerStructure]:
         out: dict[str, PaperFinger | UnsupportedFingerStructure] = {}
         for f in self.fingers:
+            if f.contact_normal is not None:
+                out[f.name] = UnsupportedFingerStructure(
+                    f.name,
+                    self.model.names[f.distal_joint],
+                    "carries a contact placed on its tip sphere (graspopt.model.placed)",
+                )
+                continue
             try:
                 out[f.name] = analyse_paper_finger(self.model, f.name, f.joint_ids, f.contact_frame_id, f.closing_sign)
             except UnsupportedFingerStructure as exc:
@@ -318,6 +333,9 @@ class Hand:
 
     def _distal(self, data: pin.Data, f: Finger) -> np.ndarray:
         d = data.oMf[f.contact_frame_id].translation - data.oMi[f.distal_joint].translation
+        if f.contact_normal is not None:  # a placed contact: d perpendicular to its own normal
+            n = data.oMi[f.distal_joint].rotation @ np.asarray(f.contact_normal)
+            d = d - (d @ n) * n
         n = math.sqrt(d.dot(d))  # what np.linalg.norm computes for a vector, without its overhead
         if n < 1e-9:
             raise UnsupportedFingerStructure(
@@ -351,6 +369,8 @@ class Hand:
 
     def _normal(self, data: pin.Data, f: Finger, d: np.ndarray) -> np.ndarray:
         j = f.distal_joint
+        if f.contact_normal is not None:  # a contact placed on the tip sphere (graspopt.model.placed)
+            return data.oMi[j].rotation @ np.asarray(f.contact_normal)
         a0, a1, a2 = (f.closing_sign * (data.oMi[j].rotation @ self._last_axes[j])).tolist()
         d0, d1, d2 = d.tolist()
         # a × d as np.cross computes it (each component one product minus another), without its overhead
@@ -518,6 +538,7 @@ def _discover_fingers(
                 f"finger {fname!r}: its tip {tip!r} is moved by mimic joints only; name the fingertips with tips=[...]"
             )
         radius, source = tip_radius(model, fid, facts.primitives if facts else {})
+        sphere = sphere_at_contact(model, fid, facts.primitives if facts else {})
         fingers.append(
             Finger(
                 name=fname,
@@ -531,6 +552,7 @@ def _discover_fingers(
                 mimic_joint_names=tuple(model.names[j] for j in mimic),
                 distal_joint_id=distal,
                 closing_sign=_closing_sign(model, own, distal),
+                tip_sphere=sphere,
             )
         )
     fingers.sort(key=lambda f: f.contact_frame_id)

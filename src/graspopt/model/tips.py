@@ -24,7 +24,15 @@ from ..errors import FrameNotFound, HandModelError, InvalidInput
 from .generator import PROTOTYPE
 from .urdf_checks import CollisionPrimitive
 
-__all__ = ["DEFAULT_TIP_RADIUS", "TipSpec", "frame_by_name", "resolve_tips", "tip_radius"]
+__all__ = [
+    "DEFAULT_TIP_RADIUS",
+    "SPHERE_AT_CONTACT",
+    "TipSpec",
+    "frame_by_name",
+    "resolve_tips",
+    "sphere_at_contact",
+    "tip_radius",
+]
 
 #: Fingertip radius of a hand whose tip link has no collision sphere, capsule or cylinder [m]:
 #: the prototype's 10 mm pad (graspopt.model.generator.PROTOTYPE, where its choice is argued),
@@ -120,15 +128,10 @@ def _body_links(model: pin.Model, frame_id: int) -> list[int]:
     return [frame_id, *same]
 
 
-def tip_radius(
+def _tip_primitive(
     model: pin.Model, frame_id: int, primitives: Mapping[str, tuple[CollisionPrimitive, ...]]
-) -> tuple[float, str]:
-    """The fingertip radius the hand gives for a contact frame [m], and where it comes from.
-
-    Returns:
-        ``(radius, source)``, source e.g. ``"collision sphere of 'link_3.0_tip'"`` or
-        ``"default (no collision sphere, capsule or cylinder on 'x')"``.
-    """
+) -> tuple[CollisionPrimitive, float] | None:
+    """The collision primitive that gives a contact frame its radius, and its centre's distance to the frame [m]."""
     frames = model.frames
     tip = frames[frame_id]
     p_tip = np.array(tip.placement.translation)  # in the parent joint's frame
@@ -141,8 +144,44 @@ def tip_radius(
             centre = frames[owner].placement * np.array(prim.centre)
             candidates.append((float(np.linalg.norm(centre - p_tip)), i != frame_id, prim))
     if not candidates:
-        return DEFAULT_TIP_RADIUS, f"default (no collision sphere, capsule or cylinder on {tip.name!r})"
-    _, _, prim = min(candidates, key=lambda c: (c[1], c[0]))
+        return None
+    distance, _, prim = min(candidates, key=lambda c: (c[1], c[0]))
+    return prim, distance
+
+
+#: How close a collision sphere's centre must be to the contact frame for the tip to count as
+#: that sphere (:func:`sphere_at_contact`) [m]: rounding only.
+SPHERE_AT_CONTACT = 1e-9
+
+
+def sphere_at_contact(
+    model: pin.Model, frame_id: int, primitives: Mapping[str, tuple[CollisionPrimitive, ...]]
+) -> bool:
+    """Whether the fingertip is a collision sphere centred on the contact frame (to :data:`SPHERE_AT_CONTACT`).
+
+    Then a contact can lie anywhere on that sphere (:mod:`graspopt.model.placed`); the Allegro's
+    tips (a 12 mm sphere on each ``link_*_tip``), the prototype's and the generated hands' are.
+    """
+    found = _tip_primitive(model, frame_id, primitives)
+    return found is not None and found[0].kind == "sphere" and found[1] <= SPHERE_AT_CONTACT
+
+
+def tip_radius(
+    model: pin.Model, frame_id: int, primitives: Mapping[str, tuple[CollisionPrimitive, ...]]
+) -> tuple[float, str]:
+    """The fingertip radius the hand gives for a contact frame [m], and where it comes from.
+
+    Returns:
+        ``(radius, source)``, source e.g. ``"collision sphere of 'link_3.0_tip'"`` or
+        ``"default (no collision sphere, capsule or cylinder on 'x')"``.
+    """
+    found = _tip_primitive(model, frame_id, primitives)
+    if found is None:
+        return (
+            DEFAULT_TIP_RADIUS,
+            f"default (no collision sphere, capsule or cylinder on {model.frames[frame_id].name!r})",
+        )
+    prim = found[0]
     if not math.isfinite(prim.radius):  # pragma: no cover - urdf_checks refuses these
         raise HandModelError(f"collision {prim.kind} of {prim.link!r} has radius {prim.radius}")
     return prim.radius, f"collision {prim.kind} of {prim.link!r}"

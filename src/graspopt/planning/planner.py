@@ -25,7 +25,7 @@ from .. import checks
 from ..contact.equilibrium import GraspEquilibrium, PairAfterFK, equilibrium
 from ..contact.materials import Material, SoftContact, resolve_contact
 from ..errors import GraspoptError, InvalidInput
-from ..model.grasp import Grasp, check_grasp
+from ..model.grasp import Grasp, check_grasp, hand_of
 from ..model.hand import Hand
 from ..model.objects import Displacement
 from .domain import Theta1Domain, analytic_domain
@@ -395,6 +395,7 @@ def plan(
         UnsupportedFingerStructure: ``solver="closed-form"`` for a finger it cannot solve.
     """
     t0 = time.perf_counter()
+    hand = hand_of(hand, grasp)  # a synthesised grasp may carry contacts placed on the tip spheres
     check_grasp(hand, grasp)
     contact = resolve_contact(material)
     chosen = _pick_solver(hand, grasp, solver)

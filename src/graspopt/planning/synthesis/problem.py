@@ -75,7 +75,7 @@ from ...contact.materials import SoftContact
 from ...model.chain import frame_chain
 from ...model.hand import Hand
 from ...model.symbolic import frame_placement_sx
-from ...solvers.nlp.expressions import _finger_sx, _joint_frame_id
+from ...solvers.nlp.expressions import _finger_sx, _FingerSX, _joint_frame_id
 from ...solvers.nlp.some_line import some_line_sx
 
 __all__ = ["KINDS", "ROOM_DIRECTIONS", "SynthesisNLP"]
@@ -109,6 +109,17 @@ LIMIT_SHARPNESS = 10.0
 
 #: 3^{1/8}: the L8 norm is at most this times the L∞ norm in three dimensions.
 _L8_FACTOR = 3.0 ** (1.0 / 8.0)
+
+
+def _placed_sx(g: _FingerSX, u: ca.SX, radius: float) -> _FingerSX:
+    """The contact geometry of a tip sphere centred at ``g.c`` touching along the unit normal ``u`` (object-wards).
+
+    The point ``c + ρ u``, normal u, distal direction d taken perpendicular to u (as
+    :class:`~graspopt.model.hand.Finger` with a ``contact_normal`` has it).
+    """
+    dv = g.d - ca.dot(g.d, u) * u
+    d = dv / ca.norm_2(dv)
+    return _FingerSX(c=g.c + radius * u, d=d, n=u, t2=ca.cross(u, d))
 
 
 def _chain_length(hand: Hand, finger) -> float:  # noqa: ANN001
@@ -180,6 +191,7 @@ class SynthesisNLP:
         pos = {i: k for k, i in enumerate(self.q_indices)}
         qs = ca.vertcat(*[x[pos[i]] if i in pos else q_rest[i] for i in range(hand.nq)])
         geo = [_finger_sx(hand, fo, qs) for fo in objs]
+        centres = [g.c for g in geo]  # the contact frames (a tip sphere's centre; geo may be placed below)
 
         rows: list[ca.SX] = []
         lbg: list[float] = []
@@ -217,11 +229,19 @@ class SynthesisNLP:
                 add(f"facing[{f}]", -ca.dot(g.n, v) / ca.norm_2(v) - cos_face, 0.0)
             else:
                 ef = e if k == 0 else -e
+                if fo.tip_sphere:  # the contact where the face meets the tip sphere (graspopt.model.placed)
+                    placed = _placed_sx(g, -ef, fo.tip_radius)
+                    v = placed.c - m
                 depth = ca.dot(v, ef)
                 add(f"surface[{f}]", (depth - size) / size, 0.0, 0.0)
                 tangential = v - depth * ef
                 add(f"face[{f}]", ((size - edge) ** 2 - ca.dot(tangential, tangential)) / size**2, 0.0)
-                add(f"facing[{f}]", -ca.dot(g.n, ef) - cos_face, 0.0)
+                if fo.tip_sphere:  # on the sphere's exposed quarter: beyond the distal link, on the pad side
+                    add(f"tip[{f}]", -ca.dot(g.d, ef), 0.0)
+                    add(f"facing[{f}]", -ca.dot(g.n, ef), 0.0)
+                    geo[k] = placed
+                else:
+                    add(f"facing[{f}]", -ca.dot(g.n, ef) - cos_face, 0.0)
             points = [
                 frame_placement_sx(frame_chain(model, _joint_frame_id(model, j)), qs).position for j in fo.joint_ids
             ]
@@ -239,13 +259,13 @@ class SynthesisNLP:
         aux: list[ca.SX] = []
         self.aux_indices: list[list[int]] = []  # per aux block: the q indices of its finger
         if self.has_room:
-            for f, fo, g in zip(self.fingers, objs, geo, strict=True):
+            for f, fo, centre in zip(self.fingers, objs, centres, strict=True):
                 own = {i: k for k, i in enumerate(fo.q_indices)}
                 for k, direction in enumerate(ROOM_DIRECTIONS):
                     y = ca.SX.sym(f"y_{f}_{k}", len(fo.q_indices))
                     qk = ca.vertcat(*[y[own[i]] if i in own else qs[i] for i in range(hand.nq)])
                     ck = frame_placement_sx(frame_chain(model, fo.contact_frame_id), qk).position
-                    gap = (ck - g.c - room_d * ca.DM(direction)) / size
+                    gap = (ck - centre - room_d * ca.DM(direction)) / size
                     for i, axis in enumerate("xyz"):
                         add(f"room[{f},{k},{axis}]", gap[i], 0.0, 0.0)
                     aux.append(y)
@@ -389,11 +409,23 @@ class SynthesisNLP:
 
     def cube_axes(self, z: np.ndarray, helper: np.ndarray) -> np.ndarray:
         """The cube's axes in W (columns e, a, b) of a solution, as the NLP builds them."""
-        e = np.asarray(z[len(self.q_indices) + 3 :], dtype=float)
+        at = len(self.q_indices) + 3
+        e = np.asarray(z[at : at + 3], dtype=float)  # the auxiliary (room) joints follow e
         e = e / np.linalg.norm(e)
         a = np.cross(helper, e)
         a = a / np.linalg.norm(a)
         return np.stack([e, a, np.cross(e, a)], axis=1)
+
+    def tip_normals(self, z: np.ndarray, helper: np.ndarray) -> dict[str, np.ndarray]:
+        """Per grasping finger with a tip sphere on a cube, its contact normal (into the object, W) of a solution.
+
+        Finger A touches the face of outward normal e, finger B the opposite one: −e and e.
+        Empty for a sphere, or fingers without a tip sphere (their contact is the fixed pad's).
+        """
+        if self.kind != "cube":
+            return {}
+        e = self.cube_axes(z, helper)[:, 0]
+        return {f: (-e if k == 0 else e) for k, f in enumerate(self.fingers) if self.hand.finger(f).tip_sphere}
 
     def violations(self, z: np.ndarray, p: np.ndarray, limit_margin: float) -> tuple[np.ndarray, np.ndarray]:
         """Per constraint row (then per joint bound) its violation >= 0, and (M, L, K, R, Q)."""

@@ -19,6 +19,7 @@ from ...errors import GraspNotFound, GraspoptError, HandModelError, InvalidInput
 from ...model.grasp import Grasp, assemble_grasp, distinct_fingers
 from ...model.hand import Hand
 from ...model.objects import Cube, GraspedObject, Sphere
+from ...model.placed import place_contacts
 from .problem import LIMIT_SHARPNESS, ROOM_DIRECTIONS, SynthesisNLP
 from .starts import OPPOSED, pair_starts
 
@@ -371,7 +372,7 @@ def synthesize_grasp(
 
             return sets.prefer_set(hand, obj, contact, None, _not_found(pairs, seeded, obj, size, best_residual), opts)
         raise _not_found(pairs, seeded, obj, size, best_residual)
-    measure, q, placed, pair, terms, room_q = best
+    measure, q, placed, pair, terms, room_q, on = best
     ranked = _ranked(outcomes, pair)
     others = [o for o in ranked if o.found and o.fingers != pair]
     why = (
@@ -399,7 +400,7 @@ def synthesize_grasp(
         pairs=tuple(ranked),
         why=why,
     )
-    grasp = replace(assemble_grasp(hand, placed, q, pair), synthesis=report)
+    grasp = replace(assemble_grasp(on, placed, q, pair), synthesis=report)
     if with_sets:
         from . import sets
 
@@ -448,10 +449,12 @@ def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room)
         placed = obj.moved_to(z[len(nlp.q_indices) : len(nlp.q_indices) + 3])
         if kind == "cube":
             placed = replace(placed, rotation=nlp.cube_axes(z, helper))
-        scored = _score(hand, placed, q, pair, contact, weights, float(min_margin), nlp)
+        normals = nlp.tip_normals(z, helper)
+        on = place_contacts(hand, q, normals) if normals else hand  # contacts on the tip spheres
+        scored = _score(on, placed, q, pair, contact, weights, float(min_margin), nlp)
         if scored is None:
             return worst, None
-        return worst, (scored[0], q, placed, scored[1], nlp.room_configurations(z, q), z, geometry, helper)
+        return worst, (scored[0], q, placed, scored[1], nlp.room_configurations(z, q), z, geometry, helper, on)
 
     def record(r, pair, tried, residual, found, why=""):  # noqa: ANN001, ANN202
         best_residual[r] = min(best_residual[r], residual)
@@ -460,7 +463,7 @@ def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room)
             return
         outcomes[r].append(PairOutcome(pair, True, found[0], found[3][0], 0.0, tried, ""))
         if best[r] is None or found[0] > best[r][0]:
-            best[r] = (found[0], found[1], found[2], pair, found[3], found[4])
+            best[r] = (found[0], found[1], found[2], pair, found[3], found[4], found[8])
 
     solved = []  # (pair, fixed points, its grasps without room, best first)
     for rank, (pair, ps) in enumerate(seeded):
@@ -497,7 +500,7 @@ def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room)
                 continue
             nlp = _problem(hand, pair, kind, contact, len(fixed), True)
             found, residual = None, math.inf
-            for _m, q, _placed, _terms, _rq, z, geometry, helper in grasps[:ROOM_STARTS]:
+            for _m, q, _placed, _terms, _rq, z, geometry, helper, _on in grasps[:ROOM_STARTS]:
                 start = _aux_start(hand, nlp, z, q, room, limit_margin)
                 worst, got = attempt(pair, nlp, room, start, geometry, helper)
                 residual = min(residual, worst)

@@ -66,8 +66,12 @@ def _finger_sx(hand: Hand, finger: Finger, qs: ca.SX) -> _FingerSX:
     j_last = finger.distal_joint
     rot_j, p_j = frame_placement_sx(frame_chain(model, _joint_frame_id(model, j_last)), qs)
     _, c = frame_placement_sx(frame_chain(model, finger.contact_frame_id), qs)
-    a = ca.mtimes(rot_j, ca.DM(finger.closing_sign * joint_axis(model, j_last)))
     dv = c - p_j
+    if finger.contact_normal is not None:  # a contact placed on the tip sphere (graspopt.model.placed)
+        n = ca.mtimes(rot_j, ca.DM(finger.contact_normal))
+        dv = dv - ca.dot(dv, n) * n
+        return _FingerSX(c=c, d=dv / ca.norm_2(dv), n=n, t2=ca.cross(n, dv / ca.norm_2(dv)))
+    a = ca.mtimes(rot_j, ca.DM(finger.closing_sign * joint_axis(model, j_last)))
     d = dv / ca.norm_2(dv)
     nn = ca.cross(a, d)
     n = nn / ca.norm_2(nn)
