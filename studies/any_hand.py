@@ -12,6 +12,16 @@ Pinocchio and the 16-line test, not with the planner's own numbers:
 - every joint within its limits (1e-9 rad);
 - the grasp holds: :func:`graspopt.equilibrium` at the step's joints.
 
+Beside the raw completion, each motion says whether it is *structurally possible*: no grasping
+finger is proved unable to follow it by the first-order test of :mod:`graspopt.planning.stops`
+(a contact Jacobian of rank < 3 by structure whose range misses > 0.1 % of the contact velocity
+the motion asks, at the grasp). Per hand the study gives the count and the completion among
+those; the raw rate is the goal's.
+
+A cube grasp on spherical fingertips carries its contacts placed on the tip spheres
+(:mod:`graspopt.model.placed`): the checks run Pinocchio FK of ``grasp.hand``, whose contact
+frames are those points.
+
 Goals (issue 10 §4): a grasp on every hand; >= 80 % of the motions complete on each; synthesis
 <= 2 s per grasp (wall time on a shared machine; the time of one Pinocchio FK pass is printed
 as the same-process baseline).
@@ -33,6 +43,7 @@ import pinocchio as pin
 
 import graspopt as go
 from graspopt.model.generator import HandParameters
+from graspopt.planning.stops import first_order_gap, impossible_fingers
 from graspopt.units import table
 
 MATERIAL = "ecoflex-00-30"
@@ -61,8 +72,19 @@ HANDS = {
         go.Sphere(diameter=0.070),
     ),
     "gen-wrist": (HandParameters(name="wrist", wrist=True), {"lock": ["wrist"]}, go.Sphere(diameter=0.060)),
-    "gen-mimic": (HandParameters(name="mimic", mimic_distal=1.0), {}, go.Sphere(diameter=0.060)),
+    # The distal joint flexes with the middle one (q4 = -q3: this generator's joint 4 flexes by
+    # negative turns, joint 3 by positive ones, as a tendon-coupled finger does). Until round 4 the
+    # row used +1, which couples an *extension*: the loader narrows joint 3 to [-20, 20] deg so that
+    # q4 = q3 stays in [-120, 20] deg, every grasp held the fingers at 98.5 % of their stretch and
+    # 4/10 motions completed (-1: 5 mm room, conditioning 0.629 against 0.172, 10/10).
+    "gen-mimic": (HandParameters(name="mimic", mimic_distal=-1.0), {}, go.Sphere(diameter=0.060)),
     "gen-3-joint": (HandParameters(name="three_joint", finger_joints=3), {}, go.Sphere(diameter=0.060)),
+    # three joints with the yaw kept and the distal joint fixed (a realistic three-joint finger)
+    "gen-3-joint-yaw": (
+        HandParameters(name="three_joint_yaw", finger_joints=3, fixed_joint=4),
+        {},
+        go.Sphere(diameter=0.060),
+    ),
     "gen-thumb": (HandParameters(name="thumb", n_fingers=3, thumb=True), {}, go.Sphere(diameter=0.060)),
     "gen-tip-on-joint": (
         HandParameters(name="tip_on_joint", tip_on_joint=True),
@@ -158,10 +180,13 @@ def run(names: list[str], n_motions: int) -> dict:
             p = go.plan(hand, grasp, disp, MATERIAL)
             checked, worst, failing = check(grasp.hand, grasp, disp, p)  # the grasp's contact frames
             stopped = p.stopped_because if not p.ok else (None if checked else f"check: {failing}")
+            blocked = impossible_fingers(first_order_gap(grasp.hand, grasp, disp, grasp.q, grasp.com))
             results.append(
                 {
                     "motion": label,
                     "completes": bool(p.ok and checked),
+                    "structurally_possible": not blocked,
+                    "blocked_fingers": blocked,
                     "status": p.status,
                     "fraction_reached": p.fraction_reached,
                     "steps": len(p.steps),
@@ -176,6 +201,7 @@ def run(names: list[str], n_motions: int) -> dict:
                 }
             )
         done = sum(r["completes"] for r in results)
+        possible = [r for r in results if r["structurally_possible"]]
         rows.append(
             {
                 "hand": name,
@@ -196,6 +222,10 @@ def run(names: list[str], n_motions: int) -> dict:
                 },
                 "motions": results,
                 "completion_rate": done / len(results) if results else 0.0,
+                "structurally_possible": len(possible),
+                "completion_rate_of_possible": (
+                    sum(r["completes"] for r in possible) / len(possible) if possible else None
+                ),
             }
         )
     total = [r for row in rows for r in row.get("motions", [])]
@@ -210,6 +240,11 @@ def run(names: list[str], n_motions: int) -> dict:
         "material": MATERIAL,
         "hands": rows,
         "overall_completion_rate": sum(r["completes"] for r in total) / len(total) if total else 0.0,
+        "overall_completion_rate_of_possible": (
+            sum(r["completes"] for r in possible) / len(possible)
+            if (possible := [r for r in total if r["structurally_possible"]])
+            else None
+        ),
         "baseline_fk_us": fk_us,
     }
 
@@ -237,7 +272,7 @@ def main(argv: list[str] | None = None) -> int:
     for h in out["hands"]:
         syn = h["synthesis"]
         if not syn["ok"]:
-            rows.append([h["hand"], h["object"], "no", "-", "-", "-", "-", syn["reason"][:60]])
+            rows.append([h["hand"], h["object"], "no", "-", "-", "-", "-", "-", "-", syn["reason"][:60]])
             continue
         done = sum(r["completes"] for r in h["motions"])
         rows.append(
@@ -249,17 +284,32 @@ def main(argv: list[str] | None = None) -> int:
                 f"{math.degrees(syn['margin']):.1f}",
                 f"{done}/{len(h['motions'])}",
                 f"{100 * h['completion_rate']:.0f} %",
+                f"{h['structurally_possible']}/{len(h['motions'])}",
+                "-" if h["completion_rate_of_possible"] is None else f"{100 * h['completion_rate_of_possible']:.0f} %",
                 stops(h["motions"]),
             ]
         )
     print(
         table(
-            ["hand", "object", "grasp", "synthesis wall / cpu [s]", "margin [deg]", "done", "rate", "stopped because"],
+            [
+                "hand",
+                "object",
+                "grasp",
+                "synthesis wall / cpu [s]",
+                "margin [deg]",
+                "done",
+                "rate",
+                "possible",
+                "rate of possible",
+                "stopped because",
+            ],
             rows,
         )
     )
+    of_possible = out["overall_completion_rate_of_possible"]
     print(
-        f"\noverall completion: {100 * out['overall_completion_rate']:.0f} %  "
+        f"\noverall completion: {100 * out['overall_completion_rate']:.0f} %, of the structurally possible "
+        f"motions: {'-' if of_possible is None else f'{100 * of_possible:.0f} %'}  "
         f"(baseline: 1 FK pass {out['baseline_fk_us']:.1f} us)"
     )
     return 0

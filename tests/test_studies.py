@@ -163,6 +163,10 @@ def test_any_hand_study_names_an_impossible_motion(capsys) -> None:
     by = {m["motion"]: m for m in row["motions"]}
     assert by["+x 5 mm"]["completes"] and by["+x 5 mm"]["stopped_because"] is None
     assert not by["+y 5 mm"]["completes"] and by["+y 5 mm"]["stopped_because"] == "impossible-motion"
+    # the structural count: +x and -x possible, +y proved impossible (the raw rate stays beside it)
+    assert [m["structurally_possible"] for m in row["motions"]] == [True, True, False]
+    assert by["+y 5 mm"]["blocked_fingers"] and row["structurally_possible"] == 2
+    assert row["completion_rate"] == pytest.approx(2 / 3) and row["completion_rate_of_possible"] == 1.0
 
 
 def test_bench_synthesis_sets_smoke(capsys) -> None:

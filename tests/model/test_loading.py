@@ -111,6 +111,23 @@ def test_leader_limits_are_narrowed_so_the_follower_stays_inside_its_own() -> No
     assert hand.upper[i] == pytest.approx(min(hi3, hi4 / 2.0))
 
 
+def test_three_joint_fingers_with_the_yaw_kept_span_space_by_pinocchio_fk() -> None:
+    from graspopt.planning.stops import _jacobian
+
+    hand = load_hand(HandParameters(finger_joints=3, fixed_joint=4))
+    assert [f.joint_names for f in hand.fingers] == [(f"{n}_joint1", f"{n}_joint2", f"{n}_joint3") for n in "AB"]
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        q = hand.lower + rng.random(hand.nq) * (hand.upper - hand.lower)
+        for f in "AB":
+            sv = np.linalg.svd(_jacobian(hand, f, q), compute_uv=False)
+            assert sv[2] > 1e-4 * sv[0]  # full rank: not the planar finger of fixed_joint=1
+    with pytest.raises(InvalidInput, match="fixed_joint: expected 1, 2, 3 or 4, got 5"):
+        HandParameters(finger_joints=3, fixed_joint=5)
+    with pytest.raises(InvalidInput, match="fixed and coupled"):
+        HandParameters(finger_joints=3, fixed_joint=4, mimic_distal=-1.0)
+
+
 def test_three_joint_fingers_load_and_go_to_the_nlp() -> None:
     hand = load_hand(HandParameters(finger_joints=3))
     assert hand.nq == 6

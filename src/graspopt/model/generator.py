@@ -74,7 +74,9 @@ class HandParameters:
             ``base``: every finger then sits on a moving base (load with ``lock=["wrist"]``).
         mimic_distal: If set, joint 4 of every finger mimics joint 3 with this multiplier
             (``<mimic>``, offset 0): the fingers have 3 independent joints.
-        finger_joints: 4 (the paper's), or 3: joint 1 (the yaw) is written as a fixed joint.
+        finger_joints: 4 (the paper's), or 3: joint ``fixed_joint`` is written as a fixed joint.
+        fixed_joint: Which joint a three-joint finger fixes (at 0): 1, the yaw (a planar finger),
+            or 2..4, a flexion joint (the yaw kept: e.g. 4, a fixed distal joint).
         thumb: Finger A faces the other fingers, which stand side by side along y, spaced by
             ``finger_spacing``, on the opposite side of the palm (a thumb opposing them).
         finger_spacing: Distance between neighbouring opposed fingers with ``thumb`` [m].
@@ -110,6 +112,7 @@ class HandParameters:
     wrist: bool = False
     mimic_distal: float | None = None
     finger_joints: int = 4
+    fixed_joint: int = 1
     thumb: bool = False
     finger_spacing: float = 0.035
     tip_on_joint: bool = False
@@ -131,6 +134,10 @@ class HandParameters:
                 raise InvalidInput(f"limits of joint {i}: expected finite lower < upper, got ({lo}, {hi})")
         if self.finger_joints not in (3, 4):
             raise InvalidInput(f"finger_joints: expected 3 or 4, got {self.finger_joints!r}")
+        if isinstance(self.fixed_joint, bool) or self.fixed_joint not in (1, 2, 3, 4):
+            raise InvalidInput(f"fixed_joint: expected 1, 2, 3 or 4, got {self.fixed_joint!r}")
+        if self.finger_joints == 3 and self.fixed_joint == 4 and self.mimic_distal is not None:
+            raise InvalidInput("fixed_joint=4 with mimic_distal: the distal joint cannot be fixed and coupled at once")
         if self.mimic_distal is not None and not (math.isfinite(self.mimic_distal) and self.mimic_distal != 0):
             raise InvalidInput(
                 f"mimic_distal: expected a finite non-zero multiplier or None, got {self.mimic_distal!r}"
@@ -309,7 +316,7 @@ def _robot(p: HandParameters) -> yourdfpy.Robot:
             mimic = None
             if j == 3 and p.mimic_distal is not None:
                 mimic = yourdfpy.Mimic(joint=f"{f}_joint3", multiplier=p.mimic_distal, offset=0.0)
-            fixed = j == 0 and p.finger_joints == 3
+            fixed = j == p.fixed_joint - 1 and p.finger_joints == 3
             joints.append(
                 yourdfpy.Joint(
                     name=f"{f}_joint{j + 1}",

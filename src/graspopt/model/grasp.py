@@ -24,6 +24,7 @@ from .. import checks
 from ..errors import InvalidInput
 from .hand import Finger, Hand
 from .objects import GraspedObject
+from .placed import PlacedHand
 
 __all__ = [
     "Grasp",
@@ -268,7 +269,7 @@ def hand_of(hand: Hand, grasp: object) -> Hand:
     placed on the tip spheres (:func:`graspopt.model.placed.place_contacts`, same joints).
     """
     placed = getattr(grasp, "hand", None)
-    return placed if placed is not None and getattr(placed, "original", None) is hand else hand
+    return placed if isinstance(placed, PlacedHand) and placed.original is hand else hand
 
 
 def grasping_finger(hand: Hand, grasp: Grasp, finger: object, name: str = "finger") -> str:
