@@ -103,6 +103,22 @@ HANDS = {
     "gen-thumb-three": (HandParameters(name="thumb_three", n_fingers=4, thumb=True), {}, go.Sphere(diameter=0.060)),
 }
 
+#: The LEAP Hand's contact points (tests/data/leap_hand): link plus offset [m] in the distal body's
+#: frame, the centroid of the fingertip mesh where MuJoCo places it (its geom frame: ``geom_pos``
+#: of mf_tip, rf_tip, th_tip; tests/model/test_leap.py recomputes them). The index is left out:
+#: its tip geom in this file carries ``pos="0 0 -0.018"``, which puts the pad 18 mm to the side
+#: of its distal link, where the middle and ring tips (no pos) sit on theirs.
+LEAP_TIPS = {
+    "middle": ("mf_ds", (-0.0012969, -0.0335524, 0.01452066)),
+    "ring": ("rf_ds", (-0.0012969, -0.0335524, 0.01452066)),
+    "thumb": ("th_ds", (-0.00127744, -0.04556194, -0.01447741)),
+}
+HANDS["leap-right"] = (
+    DATA / "leap_hand" / "right_hand.xml",
+    {"lock": ["palm_free"], "tips": LEAP_TIPS},
+    go.Sphere(diameter=0.060),
+)
+
 #: The rows that name their fingers (three and four: issue 10 §2); every other row lets the
 #: synthesis choose (``fingers=None``).
 FINGERS = {

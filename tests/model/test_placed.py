@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import casadi as ca
 import numpy as np
 import pinocchio as pin
@@ -13,6 +15,7 @@ from graspopt.model.placed import PlacedHand, place_contacts
 from graspopt.model.tips import sphere_at_contact
 from graspopt.solvers.nlp.expressions import _finger_sx
 
+TRIFINGER = Path(__file__).resolve().parents[1] / "data" / "trifinger_pro" / "trifingerpro.urdf"
 RHO = 0.012  # the Allegro's link_*_tip collision sphere radius [m] (example-robot-data URDF)
 
 
@@ -27,9 +30,7 @@ def _unit(rng):
 
 def test_every_allegro_tip_is_a_sphere_on_its_contact_frame_and_the_trifinger_is_not(allegro):
     assert all(f.tip_sphere for f in allegro.fingers)
-    tri = go.load_hand(
-        "tests/data/trifinger_pro/trifingerpro.urdf", tips={f"f{k}": f"finger_tip_link_{k}" for k in (0, 120, 240)}
-    )
+    tri = go.load_hand(TRIFINGER, tips={f"f{k}": f"finger_tip_link_{k}" for k in (0, 120, 240)})
     assert not any(f.tip_sphere for f in tri.fingers)
     assert not sphere_at_contact(allegro.model, allegro.finger("index").contact_frame_id, {})  # no geometry given
 
@@ -80,9 +81,7 @@ def test_placed_contact_frames_agree_batched_symbolic_and_numeric(allegro):
 
 
 def test_place_contacts_refuses_what_it_cannot_place(allegro):
-    tri = go.load_hand(
-        "tests/data/trifinger_pro/trifingerpro.urdf", tips={f"f{k}": f"finger_tip_link_{k}" for k in (0, 120, 240)}
-    )
+    tri = go.load_hand(TRIFINGER, tips={f"f{k}": f"finger_tip_link_{k}" for k in (0, 120, 240)})
     with pytest.raises(go.InvalidInput, match="no collision sphere on its contact frame"):
         place_contacts(tri, tri.neutral(), {"f0": np.array([1.0, 0.0, 0.0])})
     with pytest.raises(go.InvalidInput, match="finite unit vector"):

@@ -270,7 +270,8 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     hand = load_hand(args.hand)
     g = synthesize_grasp(hand, parse_object(args.object), args.material, fingers=args.fingers, seed=args.seed)
     rep = g.synthesis
-    domains = {f: analytic_domain(hand, g, args.material, f) for f in g.fingers if hand.is_paper_structured(f)}
+    on = g.hand  # a cube grasp on tip spheres has its contacts placed (graspopt.model.placed)
+    domains = {f: analytic_domain(on, g, args.material, f) for f in g.fingers if on.is_paper_structured(f)}
     if args.json:
         out = {
             "urdf": str(hand.urdf) if hand.urdf else None,

@@ -18,6 +18,20 @@ distal direction d_f (:mod:`graspopt.solvers.nlp.expressions`)::
                                                   (:func:`graspopt.solvers.nlp.some_line.some_line_sx`)
             lower + δ <= x <= upper − δ           (δ a fraction of each joint's range)
 
+**Spherical fingertips on a cube** (a finger whose tip is a collision sphere of radius ρ on its
+contact frame, :attr:`~graspopt.model.hand.Finger.tip_sphere`: the Allegro's): the contact is
+where the face meets the sphere, ``c_f = s_f − ρ e_f`` with s_f the contact frame (the sphere's
+centre), its normal −e_f (:mod:`graspopt.model.placed`). The surface, face and equilibrium rows
+use that point and normal, and the facing row becomes two rows that keep it on the sphere's
+exposed quarter, ``−e_f · d_f >= 0`` (beyond the distal link, whose collision box ends at the
+sphere's centre in the Allegro URDF) and ``−e_f · n_f >= 0`` (on the pad's side); the
+facing tolerance does not apply to them. The grasp is then made on the hand with these contacts
+placed (:func:`~graspopt.model.placed.place_contacts`). The room rows keep reaching with the
+sphere's centre (the placed point moves with it up to the tip's small turn). Measured on the
+Allegro's 50 mm cube: with the fixed pad both pads sat on the 10° facing bound (conditioning
+0.094, no grasp with room, 0/10 motions); with the contact on the tip sphere, thumb+ring with
+5 mm room, 34° margin, conditioning 0.79, 10/10.
+
 e_f = ±e is the outward normal of the face finger f touches. The in-face offset is bounded by
 the disc inscribed in the face, so the cube's turn about e does not matter to the contacts;
 its other two axes are completed from e and a fixed helper axis (the world axis least aligned

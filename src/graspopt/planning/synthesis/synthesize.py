@@ -263,7 +263,9 @@ def synthesize_grasp(
         max_pairs: With ``fingers=None``, how many pairs (best sampled pinch first) are solved.
         min_margin: Least equilibrium margin of the grasp [rad].
         weights: The measure's weights (:class:`SynthesisWeights`).
-        facing_tolerance: Largest angle between pad normal and inward surface normal [rad]
+        facing_tolerance: Largest angle between pad normal and inward surface normal [rad];
+            not used on a cube by fingers with a tip sphere, whose contact is placed on it
+            (:mod:`graspopt.model.placed`; ``grasp.hand`` then carries those contacts)
             (None: :data:`FACING_TOLERANCE` for pairs,
             :data:`~graspopt.planning.synthesis.sets.SET_FACING_TOLERANCE` for three or four fingers).
         limit_margin: Fraction of each joint's range kept free at both ends.
