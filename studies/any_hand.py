@@ -79,9 +79,12 @@ HANDS = {
     # 4/10 motions completed (-1: 5 mm room, conditioning 0.629 against 0.172, 10/10).
     "gen-mimic": (HandParameters(name="mimic", mimic_distal=-1.0), {}, go.Sphere(diameter=0.060)),
     "gen-3-joint": (HandParameters(name="three_joint", finger_joints=3), {}, go.Sphere(diameter=0.060)),
-    # three joints with the yaw kept and the distal joint fixed (a realistic three-joint finger)
+    # three joints with the yaw kept: yaw and two distal flexions, the first flexion (joint 2) fixed
+    # at 0. Measured (60 mm sphere): fixing joint 2 keeps 5 mm room, 10/10; joint 3, no room, 7/10;
+    # joint 4 (a straight distal), 0/10: the pad normal then stands across the straight 70 mm of
+    # L3 + L4, and facing the sphere holds both fingers at 97.6 % of their stretch (40 / 80 mm: 4, 6).
     "gen-3-joint-yaw": (
-        HandParameters(name="three_joint_yaw", finger_joints=3, fixed_joint=4),
+        HandParameters(name="three_joint_yaw", finger_joints=3, fixed_joint=2),
         {},
         go.Sphere(diameter=0.060),
     ),
