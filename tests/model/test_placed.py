@@ -88,3 +88,16 @@ def test_place_contacts_refuses_what_it_cannot_place(allegro):
         place_contacts(allegro, allegro.neutral(), {"index": np.array([1.0, 1.0, 0.0])})
     with pytest.raises(go.InvalidInput, match="finite unit vector"):
         place_contacts(allegro, allegro.neutral(), {"index": np.array([np.nan, 0.0, 0.0])})
+
+
+def test_a_placed_grasp_names_grasp_hand_where_the_original_hand_cannot_take_it(allegro):
+    from graspopt.model.grasp import assemble_grasp, check_grasp, hand_of
+
+    q = allegro.neutral()
+    placed = place_contacts(allegro, q, {"index": np.array([1.0, 0.0, 0.0])})
+    g = assemble_grasp(placed, go.Sphere(diameter=0.06).moved_to((0.2, 0.0, 0.1)), q, ("index", "thumb"))
+    assert hand_of(allegro, g) is placed and hand_of(placed, g) is placed
+    other = go.load_hand("allegro-right")  # the same URDF loaded again: not the hand the contacts were placed on
+    assert hand_of(other, g) is other
+    with pytest.raises(go.InvalidInput, match="pass grasp.hand"):
+        check_grasp(allegro, g)

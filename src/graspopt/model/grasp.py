@@ -242,6 +242,8 @@ def check_grasp(hand: Hand, grasp: object) -> Grasp:
     if grasp.hand is hand:
         return grasp  # type: ignore[return-value]
     where = f"the grasp was made on {grasp.hand!r}, not on {hand!r}"
+    if isinstance(grasp.hand, PlacedHand) and grasp.hand.original is hand:
+        where = "its contacts are placed on the tip spheres of this hand (graspopt.model.placed): pass grasp.hand"
     if np.shape(grasp.q) != (hand.nq,) or any(f not in {g.name for g in hand.fingers} for f in grasp.fingers):
         raise InvalidInput(f"grasp: expected a grasp of this hand; {where} (other joints or fingers)")
     contacts = hand.contact_points(grasp.q)
