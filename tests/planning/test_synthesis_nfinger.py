@@ -21,9 +21,9 @@ from graspopt.contact.frames import ContactFrame
 from graspopt.contact.materials import resolve_contact
 from graspopt.contact.wrench import gravity_wrench, object_mass, wrench_equilibrium
 from graspopt.model.generator import HandParameters
-from graspopt.planning.synthesis.nfinger import MIN_SHARE, ForceEquilibrium
 from graspopt.planning.synthesis.sets import SET_ADVANTAGE, SET_FACING_TOLERANCE
 from graspopt.planning.synthesis.synthesize import LIMIT_MARGIN
+from graspopt.solvers.nlp.forces import MIN_SHARE, ForceEquilibrium
 
 MATERIAL = "ecoflex-00-30"
 CONTACT = resolve_contact(MATERIAL)

@@ -23,7 +23,7 @@ says why the chosen one won. A grasp that cannot exist raises
 
 Three and four fingers (:mod:`~graspopt.planning.synthesis.sets`, a sphere; and any finger set
 against the object's weight, ``wrench="gravity"``): the same NLP with the n-finger equilibrium
-of :mod:`graspopt.contact.wrench` written as force rows (:mod:`~graspopt.planning.synthesis.nfinger`:
+of :mod:`graspopt.contact.wrench` written as force rows (:mod:`~graspopt.solvers.nlp.forces`:
 per fingertip a force at a corner of its clearance box inside the model's pyramid shrunk by the
 margin, force and torque balance); every grasp is confirmed by :func:`graspopt.equilibrium` with
 those fingers. ``fingers=None`` on a hand of three fingers or more also solves the best-started

@@ -161,7 +161,7 @@ class SynthesisNLP:
         equilibrium: None for two fingers (the smooth 16-line test, contacts a half-width
             apart), or a form whose ``build`` adds the equilibrium rows, variables and its own
             distance rows instead
-            (:class:`~graspopt.planning.synthesis.nfinger.ForceEquilibrium`: n fingers, a load).
+            (:class:`~graspopt.solvers.nlp.forces.ForceEquilibrium`: n fingers, a load).
 
     Attributes:
         row_names: A name per constraint row (for the residual reports).

@@ -3,7 +3,7 @@
 ``synthesize_grasp(hand, sphere, material, fingers=[three or four names])`` lands here
 (:func:`synthesize_set`); so does any finger set against a load (``wrench="gravity"``). The NLP
 is :class:`~graspopt.planning.synthesis.problem.SynthesisNLP` with the force form of
-:mod:`~graspopt.planning.synthesis.nfinger` as its equilibrium rows; every grasp it returns is
+:mod:`~graspopt.solvers.nlp.forces` as its equilibrium rows; every grasp it returns is
 confirmed by :func:`graspopt.equilibrium` with the same fingers and wrench (the n-finger corner
 model's branch and bound, an independent path) with margin >= ``min_margin``, and by Pinocchio
 FK (every contact on the surface to :data:`~graspopt.planning.synthesis.synthesize.ACCEPT_TOLERANCE`).
@@ -51,7 +51,7 @@ from ...errors import GraspNotFound, InvalidInput
 from ...model.grasp import Grasp, assemble_grasp
 from ...model.hand import Hand
 from ...model.objects import Sphere
-from .nfinger import ForceEquilibrium, least_apart
+from ...solvers.nlp.forces import ForceEquilibrium, least_apart
 from .problem import SynthesisNLP
 from .starts import _samples
 from .synthesize import (
@@ -92,7 +92,7 @@ CHOOSE_STARTS = 3
 #: 0 of 6 four-finger starts reached a grasp at the pairs' 10°, 5 of 6 at 25° (measured before
 #: the surface-normal cone rows, which only make 10° stricter). A tilted pad cannot widen the
 #: cone: each force also lies in the cone about the surface normal
-#: (:mod:`~graspopt.planning.synthesis.nfinger`). It stays below the stiffest material's λ
+#: (:mod:`~graspopt.solvers.nlp.forces`). It stays below the stiffest material's λ
 #: (Dragon Skin 30, 28°).
 SET_FACING_TOLERANCE = math.radians(25.0)
 #: How much a set's measure must beat the best pair's to replace it [-]. Chosen: 0.25, a quarter

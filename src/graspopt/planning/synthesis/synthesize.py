@@ -253,7 +253,7 @@ def synthesize_grasp(
             ``rotation`` are ignored: the synthesis places and turns it).
         material: Fingertip material (name or :class:`Material`) or a resolved contact.
         fingers: The grasping fingers: two (the 16-line test's NLP), three or four (a sphere:
-            the force form of :mod:`~graspopt.planning.synthesis.nfinger`, confirmed by
+            the force form of :mod:`~graspopt.solvers.nlp.forces`, confirmed by
             :func:`graspopt.equilibrium` with these fingers), or None: every pair, and on a
             hand of three fingers or more the best sets of three and four, which replace the
             best pair only when they clearly beat it (:mod:`~graspopt.planning.synthesis.sets`).

@@ -2,7 +2,8 @@
 
 :class:`ForceEquilibrium` is the equilibrium constraint of the synthesis NLP
 (:class:`~graspopt.planning.synthesis.problem.SynthesisNLP`, ``equilibrium=``) for three and four
-fingers (and for two fingers against a wrench). It writes issue 11's model
+fingers (and for two fingers against a wrench). It lives with the solvers (it was
+``planning/synthesis/nfinger.py``) so that the planner's step NLP can use the same rows. It writes issue 11's model
 (:mod:`graspopt.contact.wrench`) with the forces as decision variables, so that a point the NLP
 accepts is a solution of the model that :func:`graspopt.equilibrium` then confirms.
 
