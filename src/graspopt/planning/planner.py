@@ -415,6 +415,10 @@ def plan(
             # min-beta-change without restarts: β in the objective picks the branch, and a failing
             # solve costs a sixth (6 starts to 1; studies/any_hand.py completes the same motions)
             options = {"redundancy": rule, "min_margin": float(min_margin)}
+            if len(grasp.fingers) >= 3:  # the n-finger force rows carry the plan's load (step_forces.py)
+                from ..solvers.nlp.step_forces import wrench_key
+
+                options["wrench"] = wrench_key(wrench)
             if rule != "fixed-beta":
                 options["restart"] = False
             problems[rule] = cache.borrow(hand, grasp, contact, **options)
@@ -425,6 +429,8 @@ def plan(
     fallback = redundancy == "auto" and first == "fixed-beta"
 
     outcome: list[object] = [None, None]  # the last failed attempt's outcomes: first rule, fallback
+    # n >= 3 fingers: the force rows' corners, from equilibrium()'s certificate at the last accepted step
+    corners: list[object] = [None]
 
     def solve_step(targets, com, q):  # noqa: ANN001, ANN202 - (q, branches, frames or None, rule) or (None, why, None, best q)
         why, best = "", None
@@ -437,12 +443,12 @@ def plan(
             except GraspoptError as exc:
                 why, outcome[:] = str(exc), [exc, None]
         else:
-            result = problem(first).solve(targets, com, q)
+            result = problem(first).solve(targets, com, q, corners=corners[0])
             if result.success or (first == "min-beta-change" and _feasible(result, q)):
                 return result.q, dict.fromkeys(grasp.fingers), None, first
             why, best, outcome[:] = result.message, result.q, [result, None]
         if fallback:  # fixed β met a limit (or the workspace's edge): keep β as close as the finger allows
-            result = problem("min-beta-change").solve(targets, com, q)
+            result = problem("min-beta-change").solve(targets, com, q, corners=corners[0])
             if result.success or _feasible(result, q):
                 return result.q, dict.fromkeys(grasp.fingers), None, "min-beta-change"
             why, outcome[1] = f"{why}; with min-beta-change: {result.message}", result
@@ -514,6 +520,8 @@ def plan(
         q = q_new
         reached = s
         eq = solved[-1].equilibrium
+        if eq.wrench is not None and len(grasp.fingers) >= 3:
+            corners[0] = eq.wrench.corners
         if not bool(eq.holds):
             # The object would drop here: later steps would plan a motion nobody can execute.
             failed, lost, cause = k, True, "equilibrium-lost"

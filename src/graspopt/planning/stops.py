@@ -150,7 +150,7 @@ def step_cause(hand: Hand, outcome: object) -> str:
         return "workspace-edge"
     if any(n.startswith("limit[") for n in violated):
         return "joint-limit"
-    if any(n == "equilibrium" or n.startswith("cone[") for n in violated):
+    if any(n == "equilibrium" or n.startswith(("cone[", "equilibrium:")) for n in violated):
         return "equilibrium-margin"
     if _names(violated, "beta"):
         return "beta"

@@ -155,6 +155,13 @@ class _Builder:
         self._lam_x: ca.DM | None = None
         self._lam_g: ca.DM | None = None
         self._fold_rows: dict[str, list[ca.SX]] = {}
+        # Auxiliary variables after the joints (none by default; StepProblem's force rows add
+        # theirs with _add_variables): their bounds and the start of a solve without warm state.
+        self._aux = ca.SX(0, 1)
+        self._aux_lower = np.zeros(0)
+        self._aux_upper = np.zeros(0)
+        self._aux_start = np.zeros(0)
+        self._aux_warm: np.ndarray | None = None
 
     def _weights(self, weights: Mapping[str, float] | None) -> np.ndarray:
         w = np.ones(len(self.q_indices))
@@ -193,6 +200,21 @@ class _Builder:
         self._report_rows.append(report)
         self._names.append((name, equality, unit))
 
+    def _add_variables(self, z: ca.SX, lower: np.ndarray, upper: np.ndarray, start: np.ndarray) -> None:
+        """Append auxiliary variables ``z`` (not joints: no limit row, not in the objective's move)."""
+        self._aux = ca.vertcat(self._aux, z)
+        self._aux_lower = np.concatenate([self._aux_lower, lower])
+        self._aux_upper = np.concatenate([self._aux_upper, upper])
+        self._aux_start = np.concatenate([self._aux_start, start])
+
+    def _bounds_dm(self, lbx: np.ndarray, ubx: np.ndarray) -> tuple:
+        """The solver's bounds for joint bounds ``lbx``, ``ubx`` (the auxiliary variables' appended)."""
+        if lbx is self._lower and ubx is self._upper:
+            return self._lbx_dm, self._ubx_dm
+        if self._aux_start.size:
+            return np.concatenate([lbx, self._aux_lower]), np.concatenate([ubx, self._aux_upper])
+        return lbx, ubx
+
     def _jit_options(self) -> dict:
         if not self.jit:
             return {}
@@ -200,16 +222,21 @@ class _Builder:
         return {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"], "verbose": False}}
 
     def _finish(self, params: Sequence[ca.SX], extra_objective: ca.SX | None = None) -> None:
-        x = self._x
+        joints = self._x
+        x = ca.vertcat(joints, self._aux) if self._aux_start.size else joints  # the solver's variables
         self._p = ca.vertcat(*params)
         xp = self._q_prev[self._qi]
-        f = ca.sum1(ca.DM(self._w) * (x - xp) ** 2)
+        f = ca.sum1(ca.DM(self._w) * (joints - xp) ** 2)
         if extra_objective is not None:  # e.g. StepProblem's β change [rad²]
             f = f + extra_objective
         g = ca.vertcat(*self._g_rows) if self._g_rows else ca.SX(0, 1)
         lbg, ubg = np.array(self._lbg), np.array(self._ubg)
         self._nlp = {"x": x, "p": self._p, "f": f, "g": g}
         self._eq_rows = np.flatnonzero(lbg == ubg)
+        # The rows whose curvature enters the Hessian (_hessian): the equalities; every row when
+        # auxiliary variables are present (the force rows' inequalities are active at the optimum).
+        self._curved_rows = np.arange(lbg.size) if self._aux_start.size else self._eq_rows
+        self._nlp_x = x
         # The solvers are built on first use (~22 ms of a 47 ms problem on the prototype,
         # mostly for steps that Newton's method takes): _solver(); with JIT now, so that a
         # compiler error is raised here.
@@ -220,7 +247,7 @@ class _Builder:
             self._solver(False)
             self._solver(True)
         folds = self._fold()
-        folds_prev = ca.substitute(folds, x, xp)  # the same ratios at the previous configuration
+        folds_prev = ca.substitute(folds, joints, xp)  # the same ratios at the previous configuration
         ineq = np.flatnonzero(lbg != ubg)
         outs = [ca.vertcat(*self._report_rows), f, folds, folds_prev, g[ineq.tolist()]]
         self._report_fn = ca.Function("report", [x, self._p], outs, self._jit_options())
@@ -233,10 +260,11 @@ class _Builder:
         # its multipliers between solves, which a Newton answer has not).
         eq = np.flatnonzero(lbg == ubg)
         self._newton = None
-        if self.newton and self.solver == "ipopt" and eq.size == x.shape[0]:
+        if self.newton and self.solver == "ipopt" and eq.size == x.shape[0] and not self._aux_start.size:
             self._newton = step_function(x, self._p, g[eq.tolist()] - ca.DM(lbg[eq]), self._jit_options())
         self._lbg_dm, self._ubg_dm = ca.DM(lbg), ca.DM(ubg)
-        self._lbx_dm, self._ubx_dm = ca.DM(self._lower), ca.DM(self._upper)
+        self._lbx_dm = ca.DM(np.concatenate([self._lower, self._aux_lower]))
+        self._ubx_dm = ca.DM(np.concatenate([self._upper, self._aux_upper]))
         self._table = _Table(
             tuple(n for n, _, _ in self._names) + tuple(f"limit[{j}]" for j in self.joint_names),
             np.array([e for _, e, _ in self._names] + [False] * len(self.joint_names)),
@@ -248,8 +276,11 @@ class _Builder:
 
     def _solver(self, robust: bool) -> ca.Function:
         """The chosen solver, or (``robust``) the SQP/qrqp instance of the restarts; built on first use."""
-        if self.solver == "sqp" and self.qpsol == ROBUST_QPSOL:
-            robust = False  # the chosen solver is the robust one
+        if (self.solver == "sqp" and self.qpsol == ROBUST_QPSOL) or self._aux_start.size:
+            # the chosen solver is the robust one; or the problem has auxiliary variables (the
+            # force rows), on which SQP/qrqp ran out of its 50 iterations in 3 of 4 restart
+            # attempts of an Allegro tripod step, and took 4x IPOPT's time (step_forces.py)
+            robust = False
         solver = self._robust if robust else self._nlpsol
         if solver is not None:
             return solver
@@ -275,7 +306,7 @@ class _Builder:
             opts = dict(_SQP_OPTIONS, qpsol=self.qpsol, qpsol_options=dict(QP_SOLVERS[self.qpsol]))
             kind, plugin, name = "sqp", "sqpmethod", "graspopt_step"
         opts.update(self._jit_options())
-        opts["hess_lag"] = self._hessian(f, g, self._eq_rows, solver=kind)
+        opts["hess_lag"] = self._hessian(f, g, self._curved_rows, solver=kind)
         try:
             return ca.nlpsol(name, plugin, self._nlp, opts)
         except RuntimeError as exc:  # pragma: no cover - e.g. a JIT compiler that is missing
@@ -328,14 +359,14 @@ class _Builder:
         if eq.size:
             rows = eq.tolist()
             lag = lag + ca.dot(lam_g[rows], g[rows])
-        hess = ca.hessian(lag, self._x)[0]
+        hess = ca.hessian(lag, self._nlp_x)[0]
         if (solver or self.solver) == "ipopt":
             hess, out = ca.triu(hess), "triu_hess_gamma_x_x"
         else:
             out = "hess_gamma_x_x"
         return ca.Function(
             "nlp_hess_l",
-            [self._x, self._p, lam_f, lam_g],
+            [self._nlp_x, self._p, lam_f, lam_g],
             [hess],
             ["x", "p", "lam_f", "lam_g"],
             [out],

@@ -111,20 +111,42 @@ class ForceEquilibrium:
     Args:
         n: The number of fingertips (>= 2).
         loaded: Whether an external force acts (the weight); without it, the scale-free squeeze.
+        share: Least share of the squeeze per fingertip, as a fraction of an equal share [-]
+            (default :data:`MIN_SHARE`; 0 lets a fingertip idle, as the model does).
+        surface: Add the rows "inside the cone about the surface normal" (a sphere's inward
+            normal at the contact; default True). Without them, and with ``share=0``, the rows at
+            fixed corners are exactly the model's LP at those corners.
+        apart: Add the "contacts apart" rows (default True).
+        moment: Add a parameter: an external torque about the object's centre [N m] (default
+            False: the load acts at the centre, the weight).
 
-    The synthesis NLP calls :meth:`build` once while it is built; the caller appends
-    :meth:`values` to the NLP's parameters per solve.
+    The NLP calls :meth:`build` once while it is built; the caller appends :meth:`values` to the
+    NLP's parameters per solve. The synthesis uses the defaults; the planner's step
+    (:mod:`graspopt.solvers.nlp.step_forces`) ``share=0, surface=False, apart=False, moment=True``.
     """
 
-    def __init__(self, n: int, loaded: bool) -> None:
+    def __init__(
+        self,
+        n: int,
+        loaded: bool,
+        *,
+        share: float = MIN_SHARE,
+        surface: bool = True,
+        apart: bool = True,
+        moment: bool = False,
+    ) -> None:
         self.n = int(n)
         self.loaded = bool(loaded)
+        self.share = float(share)
+        self.surface = bool(surface)
+        self.apart = bool(apart)
+        self.moment = bool(moment)
         self.n_variables = self.n * EDGES + 1
 
     @property
     def key(self) -> tuple:
         """What distinguishes one built form from another (for the NLP cache)."""
-        return ("forces", self.n, self.loaded, EDGES)
+        return ("forces", self.n, self.loaded, EDGES, self.share, self.surface, self.apart, self.moment)
 
     def build(self, geo: Sequence, m: ca.SX, size: ca.SX, add: Callable) -> tuple[ca.SX, ca.SX, ca.SX]:
         """Add the rows through ``add(name, expr, lower, upper)``; returns (margin / λ, variables, parameters).
@@ -145,11 +167,12 @@ class ForceEquilibrium:
         load = ca.SX.sym("load", 3)  # the external force [N] (0 without a load)
         floor = ca.SX.sym("least_margin")  # m_min + GUARD [rad]
         apart = ca.SX.sym("apart")  # least distance between two contacts [m]
+        extra = ca.SX.sym("moment", 3 if self.moment else 0)  # external torque about m [N m]
         theta = lam - s
         cos_t, sin_t = ca.cos(theta), ca.sin(theta)
         cphi, sphi = ca.DM(np.cos(_PHI)), ca.DM(np.sin(_PHI))
         force = load
-        torque = ca.SX.zeros(3)
+        torque = extra if self.moment else ca.SX.zeros(3)
         normals = []
         for i, g in enumerate(geo):
             a = alpha[i * EDGES : (i + 1) * EDGES]
@@ -159,24 +182,25 @@ class ForceEquilibrium:
             force = force + f
             torque = torque + ca.cross(p - m, f)
             normals.append(cos_t * total)  # n_i · f_i (n ⟂ t1, t2)
-            inward = (m - g.c) / ca.norm_2(m - g.c)  # the object's inward normal at the contact
-            spread = ca.sqrt(ca.dot(f, f) + (1e-9 * scale) ** 2)
-            add(f"contact_cone[{i}]", (ca.dot(f, inward) - cos_t * spread) / scale, 0.0)
+            if self.surface:
+                inward = (m - g.c) / ca.norm_2(m - g.c)  # the object's inward normal at the contact
+                spread = ca.sqrt(ca.dot(f, f) + (1e-9 * scale) ** 2)
+                add(f"contact_cone[{i}]", (ca.dot(f, inward) - cos_t * spread) / scale, 0.0)
         for i, nf in enumerate(normals):
-            add(f"press[{i}]", nf / scale - MIN_SHARE / n, 0.0, 1.0 if self.loaded else math.inf)
+            add(f"press[{i}]", nf / scale - self.share / n, 0.0, 1.0 if self.loaded else math.inf)
         for k, axis in enumerate("xyz"):
             add(f"force[{axis}]", force[k] / scale, 0.0, 0.0)
         for k, axis in enumerate("xyz"):
             add(f"torque[{axis}]", torque[k] / (scale * size), 0.0, 0.0)
         if not self.loaded:
             add("squeeze", ca.sum1(ca.vertcat(*normals)) - 1.0, 0.0, 0.0)
-        for i in range(n):
+        for i in range(n if self.apart else 0):
             for j in range(i + 1, n):
                 w = geo[j].c - geo[i].c
                 add(f"apart[{i},{j}]", (ca.dot(w, w) - apart**2) / size**2, 0.0)
         add("margin", s - floor, 0.0)
         add("cone", theta, 0.0)
-        return s / lam, ca.vertcat(alpha, s), ca.vertcat(lam, r, sigma, scale, load, floor, apart)
+        return s / lam, ca.vertcat(alpha, s), ca.vertcat(lam, r, sigma, scale, load, floor, apart, extra)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Bounds of the form's variables ``(α, s)``: α >= 0, s in [0, π/2]."""
@@ -198,6 +222,9 @@ class ForceEquilibrium:
         grip: float = 1.0,
         load: np.ndarray | None = None,
         apart: float = 0.0,
+        *,
+        friction_angle: float | None = None,
+        moment: np.ndarray | None = None,
     ) -> np.ndarray:
         """The form's parameters: λ, r, the corner signs, the scale, the load [N], the least margin.
 
@@ -209,16 +236,22 @@ class ForceEquilibrium:
             grip: The grip force F_grip [N] with a load (ignored without one: the scale is 1).
             load: The external force [N] ``(3,)`` (None without a load).
             apart: The least distance between two contacts [m] (:func:`least_apart`).
+            friction_angle: λ [rad] (default: the contact's).
+            moment: With ``moment=True``, the external torque about the object's centre [N m]
+                ``(3,)`` (None: 0).
         """
         signs = CORNER_SIGNS[np.asarray(corners, dtype=int)].reshape(-1)
         f = np.zeros(3) if load is None else np.asarray(load, dtype=float)
         scale = float(grip) if self.loaded else 1.0
+        lam = contact.friction_angle if friction_angle is None else float(friction_angle)
+        tail = [np.zeros(3) if moment is None else np.asarray(moment, dtype=float)] if self.moment else []
         return np.concatenate(
             [
-                [contact.friction_angle, contact.clearance_radius],
+                [lam, contact.clearance_radius],
                 signs,
                 [scale],
                 f,
                 [float(min_margin) + GUARD, float(apart)],
+                *tail,
             ]
         )

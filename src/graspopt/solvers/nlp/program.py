@@ -96,6 +96,7 @@ class _Program(_Builder):
         """Forget the multipliers kept for warm-starting the next solve."""
         self._lam_x = None
         self._lam_g = None
+        self._aux_warm = None
 
     # -- solving
     def _run(
@@ -123,13 +124,15 @@ class _Program(_Builder):
         # numpy -> DM costs ~15 µs an array: convert p once (the report reads the numpy p), and
         # keep the default bounds as DM.
         pp = (p, ca.DM(p))
-        bx = (self._lbx_dm, self._ubx_dm) if lbx is self._lower and ubx is self._upper else (lbx, ubx)
+        bx = self._bounds_dm(lbx, ubx)
         duals = warm and self._lam_g is not None and self.solver == "sqp"
         best, out = self._attempt(x0, pp, bx, q_prev, lbx, ubx, extra, duals)
         if self.restart and best.status not in _NO_ITERATE and self._needs_restart(best, q_prev):
             best, out = self._restart(best, out, pp, bx, q_prev, lbx, ubx, extra)
         if best.success and out is not None:
             self._lam_x, self._lam_g = out[3], out[4]
+            if self._aux_start.size:  # the auxiliary variables' start of the next solve
+                self._aux_warm = best.aux
         if strict:
             best.raise_for_status()
         return best
@@ -248,6 +251,8 @@ class _Program(_Builder):
         q_out = q_prev.copy()
         p, pd = pp
         solver = self._solver(robust)
+        if self._aux_start.size:  # the auxiliary variables start where the last success left them
+            x0 = np.concatenate([x0, self._aux_start if self._aux_warm is None else self._aux_warm])
         args = [
             ca.DM(x0),
             pd,
@@ -283,6 +288,11 @@ class _Program(_Builder):
         status = str(stats.get("return_status", "unknown"))
         iterations = int(stats.get("iter_count", 0))
         x = np.array(out[0].elements())
+        aux = None
+        if self._aux_start.size:
+            x, aux = x[: len(self._qi)], x[len(self._qi) :]
+            if not np.isfinite(aux).all():
+                aux = None
 
         def failed(why: str, message: str):  # noqa: ANN202 - a failure result at the previous q
             return self._result(False, why, message, q_out, iterations, elapsed, p, lbx, ubx, extra, False), None
@@ -301,7 +311,7 @@ class _Program(_Builder):
                 f"bounds by {outside:.3g} rad (diverged); q is the previous configuration",
             )
         q_out[self._qi] = x
-        return self._result(converged, status, "", q_out, iterations, elapsed, p, lbx, ubx, extra, False), out
+        return self._result(converged, status, "", q_out, iterations, elapsed, p, lbx, ubx, extra, False, aux=aux), out
 
     def _result(
         self,
@@ -317,8 +327,12 @@ class _Program(_Builder):
         extra: Sequence[_Extra],
         strict: bool,
         evaluated: list[np.ndarray] | None = None,
+        aux: np.ndarray | None = None,
     ) -> StepResult:
         x = q[self._qa]
+        if self._aux_start.size:  # the report reads the auxiliary variables too (their start if none)
+            aux = self._aux_start if aux is None else aux
+            evaluated = self._report(np.concatenate([x, aux]), p) if evaluated is None else evaluated
         rep, fval, ratios, ratios_prev, _ = self._report(x, p) if evaluated is None else evaluated
         # The fold ratios (one a finger) in floats: a few numpy calls on 1–4 numbers cost more.
         rl, rp = ratios.tolist(), ratios_prev.tolist()
@@ -381,6 +395,7 @@ class _Program(_Builder):
             fold_measure=fold_measure,
             crossed_fold=crossed,
             _table=table,
+            aux=None if aux is None else aux.copy(),
         )
         if strict:
             result.raise_for_status()

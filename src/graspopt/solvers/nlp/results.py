@@ -102,6 +102,8 @@ class StepResult:
         crossed_fold: Some finger's ``det J`` has the opposite sign at ``q`` and at the
             previous configuration: ``q`` is on another branch than the previous one, across
             a fold.
+        aux: The auxiliary variables at ``q`` — the force rows' generator weights and margin
+            (:mod:`graspopt.solvers.nlp.forces`, a step of three fingers or more) — or None.
     """
 
     success: bool
@@ -121,10 +123,13 @@ class StepResult:
     fold_measure: float
     crossed_fold: bool
     _table: _Table = field(repr=False)
+    aux: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         for a in (self.q, self.constraint_values, self.constraint_violations):
             a.setflags(write=False)
+        if self.aux is not None:
+            self.aux.setflags(write=False)
 
     @cached_property
     def constraints(self) -> tuple[ConstraintValue, ...]:

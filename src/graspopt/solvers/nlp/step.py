@@ -11,6 +11,11 @@
   take over from the lines that held at the start. Its constraint row ``equilibrium`` reports
   ``g / sin 2λ`` [rad, approximately the margin left beyond ``min_margin``, on the
   conservative side by at most :func:`~graspopt.solvers.nlp.some_line.conservatism` / sin 2λ].
+- Three fingers or more, ``"some-line"``: the n-finger model of :mod:`graspopt.contact.wrench`
+  as force rows at box corners, with the plan's load (``wrench=``) and ``min_margin``
+  (:mod:`graspopt.solvers.nlp.step_forces`; the corners are a parameter of each solve). Its
+  rows are ``equilibrium`` (the margin beyond ``min_margin`` [rad]) and ``equilibrium:...``
+  (balance, squeeze, grip); a fingers set where no pair holds on its own plans.
 - ``"initial-lines"`` (the former rule, kept for comparison): each line that holds at
   ``grasp.q`` becomes two inequalities, one per end X ∈ {A, B}::
 
@@ -53,6 +58,7 @@ from .expressions import _beta_error_sx, _finger_numeric, _finger_sx
 from .program import _Program
 from .results import StepResult, _Extra
 from .some_line import some_line_sx
+from .step_forces import MARGIN_WEIGHT, StepForces
 
 #: The rules of :class:`StepProblem`'s two choices (module docstring).
 EQUILIBRIUM_RULES = ("some-line", "initial-lines")
@@ -118,6 +124,9 @@ class StepProblem(_Program):
         newton: With ``"ipopt"`` and square equalities (fixed β, four joints a finger), take
             a step by Newton's method where its root is IPOPT's optimum, to round-off
             (:mod:`graspopt.solvers.nlp.newton`; status ``"newton_converged"``).
+        wrench: The load of a grasp of three fingers or more, as :func:`graspopt.equilibrium`
+            takes it: None (the squeeze), ``"gravity"`` or a ``(6,)`` wrench (a tuple);
+            ignored with two fingers (the 16-line test has no load).
 
     Raises:
         InvalidInput: An unknown solver or QP solver, bad weights or tolerance, a grasp or
@@ -151,6 +160,7 @@ class StepProblem(_Program):
         redundancy: str = "fixed-beta",
         min_margin: float = 0.0,
         newton: bool = True,
+        wrench: object = None,
     ) -> None:
         check_grasp(hand, grasp)  # a Grasp, of this hand
         if not isinstance(contact, SoftContact):
@@ -203,7 +213,14 @@ class StepProblem(_Program):
         self.cone_lines: tuple[ConeLine, ...] = (
             self._cone_lines(grasp, contact) if cones and nf >= 2 and initial else ()
         )
-        if cones and nf >= 2 and not initial:
+        #: The n-finger force rows (three fingers or more, "some-line"), else None.
+        self.forces = StepForces(hand, grasp, contact, wrench, mm) if cones and nf >= 3 and not initial else None
+        force_params = []
+        if self.forces is not None:
+            z, fp = self.forces.build([geo[f] for f in self.fingers], com, self._add)
+            self._add_variables(z, *self.forces.form.bounds(), self.forces.form.start())
+            force_params = [fp]
+        elif cones and nf >= 2 and not initial:
             pairs = [(geo[a], geo[b]) for a, b in combinations(self.fingers, 2)]
             g = some_line_sx(pairs, contact.clearance_radius, thr)
             self._add("equilibrium", False, "rad", g, [0.0], [math.inf], g / ca.sin(2.0 * lam))
@@ -227,7 +244,9 @@ class StepProblem(_Program):
                     margin,
                 )
         extra = BETA_WEIGHT * ca.sum1(ca.vertcat(*beta_change)) if beta_change else None
-        self._finish([targets, com, self._q_prev, betas, lam, thr], extra)
+        if self.forces is not None:  # s, the largest margin of the chosen corners (step_forces.py)
+            extra = -MARGIN_WEIGHT * self._aux[-1] + (0.0 if extra is None else extra)
+        self._finish([targets, com, self._q_prev, betas, lam, thr, *force_params], extra)
         # The state of a configuration (contacts, β) for the continuation start of a restart.
         state = []
         for f in self.fingers:
@@ -274,6 +293,7 @@ class StepProblem(_Program):
         x0: object = None,
         warm_start: bool = True,
         strict: bool = False,
+        corners: object = None,
     ) -> StepResult:
         """Solve one step.
 
@@ -292,16 +312,27 @@ class StepProblem(_Program):
                 is warm-started from ``x0`` only; see :mod:`graspopt.solvers.nlp.builder`).
             strict: Raise :class:`~graspopt.errors.SolverFailed` instead of returning a
                 failure.
+            corners: With the n-finger rows (:attr:`forces`), per finger the corner of its
+                clearance box its force acts at (order of
+                :data:`graspopt.contact.frames.CORNER_SIGNS`; −1, an idle fingertip, is 0);
+                default: :attr:`StepForces.initial_corners`. A failed solve is re-tried once
+                with the corners of :func:`graspopt.equilibrium` at its point
+                (:mod:`graspopt.solvers.nlp.step_forces`).
 
         Returns:
             A :class:`StepResult` (``success`` False on failure; never NaN).
 
         Raises:
             InvalidInput: Missing/unknown fingers, wrong shapes, non-finite values, θ1 bounds
-                with lower > upper, λ outside (0, π/2).
+                with lower > upper, λ outside (0, π/2), corners of the wrong shape or range or
+                given to a problem without the n-finger rows.
             SolverFailed: Only with ``strict=True``, when the step fails.
         """
         p, qp, lbx, ubx, extra = self._inputs(targets, com, q_prev, betas, friction_angle, theta1_bounds)
+        if self.forces is not None:
+            return self.forces.solve(self, p, qp, self._check_x0(x0, qp), lbx, ubx, extra, strict, warm_start, corners)
+        if corners is not None:
+            raise InvalidInput("corners: only a step of three fingers or more with 'some-line' takes corners")
         return self._run(p, qp, self._check_x0(x0, qp), lbx, ubx, extra, strict, warm_start)
 
     def evaluate(
@@ -328,7 +359,9 @@ class StepProblem(_Program):
 
         Returns:
             A :class:`StepResult` with status ``"evaluated"``, ``q`` as given, ``success``
-            True when no constraint is violated beyond ``tolerance``.
+            True when no constraint is violated beyond ``tolerance``. With the n-finger rows
+            (:attr:`forces`) the forces are the NLP's own variables: they are solved for with
+            the joints held at ``q`` (at the initial corners), and the status is the solver's.
 
         Raises:
             InvalidInput: As for :meth:`solve`.
@@ -336,6 +369,8 @@ class StepProblem(_Program):
         qq = self.hand.check_q(q)
         ref = qq if q_prev is None else q_prev
         p, _, lbx, ubx, extra = self._inputs(targets, com, ref, betas, friction_angle, theta1_bounds)
+        if self.forces is not None:  # the forces are variables: solved with the joints held at q
+            return self.forces.evaluate(self, qq, p, lbx, ubx, extra)
         return self._result(True, "evaluated", "", qq.copy(), 0, 0.0, p, lbx, ubx, extra, False)
 
     def _plain_inputs(self, targets: object, com: object, q_prev: object) -> tuple | None:
