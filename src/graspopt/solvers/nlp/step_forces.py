@@ -54,11 +54,12 @@ from .forces import GUARD, ForceEquilibrium
 __all__ = ["MARGIN_WEIGHT", "StepForces", "wrench_key"]
 
 #: Weight of the margin s in the step's objective [rad² per rad] (−MARGIN_WEIGHT · s is added to
-#: the joints' squared move). Chosen: 1e-6 — s is then the largest margin of the chosen corners
-#: (IPOPT resolves a gradient of 1e-6 far above its 1e-12 tolerance), while a min-β-change step
-#: trades at most ~1e-8 rad of β for it (d(100 β²)/dβ = 200 β against 1e-6 ds/dβ); fixed-β
-#: steps' joints are fixed by their equalities and do not move at all.
-MARGIN_WEIGHT = 1e-6
+#: the joints' squared move). Chosen: 1e-3 — s is then the largest margin of the chosen corners to
+#: 1e-6 rad (with 1e-6 the interior point left the idle generator weights ~1e-5 off their bound and
+#: s 6e-6 rad short of it, measured on the Allegro set of tests/solvers/test_nlp_step_forces.py);
+#: a min-β-change step trades β for it only at d(100 β²)/dβ = 200 β = 1e-3 ds/dβ, i.e. ~1e-5 rad
+#: of β per rad/rad of margin sensitivity; fixed-β steps' joints are fixed by their equalities.
+MARGIN_WEIGHT = 1e-3
 
 
 def wrench_key(wrench: object) -> object:
