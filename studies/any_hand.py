@@ -32,6 +32,7 @@ as the same-process baseline).
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import sys
@@ -57,9 +58,9 @@ _L4 = HandParameters().l4
 
 #: The hands: name -> (load_hand source, load_hand keywords, object). Generated hands cover a
 #: wrist to lock, a mimic-coupled distal joint, three-joint fingers, a thumb opposing two fingers,
-#: a tip on the joint with an offset and axes rounded to 4 decimals (issue 10 §4); the last three
+#: a tip on the joint with an offset and axes rounded to 4 decimals (issue 10 §4); the last five
 #: rows are three- and four-finger grasps (:data:`FINGERS`): the Allegro's tripod and all four
-#: fingers, and a generated thumb opposing three fingers.
+#: fingers, a generated thumb opposing three fingers, and two sets whose pairs do not hold.
 HANDS = {
     "prototype": ("prototype", {}, go.Sphere(diameter=0.060)),
     "allegro-right": ("allegro-right", {}, go.Sphere(diameter=0.060)),
@@ -104,6 +105,13 @@ HANDS = {
     "allegro-tripod": ("allegro-right", {}, go.Sphere(diameter=0.060)),
     "allegro-four": ("allegro-right", {}, go.Sphere(diameter=0.060)),
     "gen-thumb-three": (HandParameters(name="thumb_three", n_fingers=4, thumb=True), {}, go.Sphere(diameter=0.060)),
+    # sets that hold where no pair of their fingers does (issue 10 §3: the CasADi step's n-finger rows)
+    "allegro-set-only": ("allegro-right", {}, go.Sphere(diameter=0.060)),
+    "trifinger-tripod": (
+        DATA / "trifinger_pro" / "trifingerpro.urdf",
+        {"tips": {f"f{k}": f"finger_tip_link_{k}" for k in (0, 120, 240)}},
+        go.Sphere(diameter=0.060),
+    ),
 }
 
 #: The LEAP Hand's contact points (tests/data/leap_hand): link plus offset [m] in the distal body's
@@ -128,7 +136,13 @@ FINGERS = {
     "allegro-tripod": ("index", "middle", "thumb"),
     "allegro-four": ("index", "middle", "ring", "thumb"),
     "gen-thumb-three": ("A", "B", "C", "D"),
+    "allegro-set-only": ("index", "ring", "thumb"),
+    "trifinger-tripod": ("f0", "f120", "f240"),
 }
+
+#: Further synthesis keywords of a row. The TriFinger tripod's grasp sits on the margin's floor
+#: (0.01°) by default, and a 1 mm move then loses it; 3° is the least margin asked here.
+SYNTHESIS = {"trifinger-tripod": {"min_margin": math.radians(3.0)}}
 
 
 def motions(grasp: go.Grasp) -> list[tuple[str, go.Displacement]]:
@@ -187,7 +201,7 @@ def run(names: list[str], n_motions: int) -> dict:
             continue
         t0, c0 = time.perf_counter(), time.process_time()
         try:
-            grasp = go.synthesize_grasp(hand, obj, MATERIAL, fingers=FINGERS.get(name))
+            grasp = go.synthesize_grasp(hand, obj, MATERIAL, fingers=FINGERS.get(name), **SYNTHESIS.get(name, {}))
         except go.GraspoptError as exc:
             rows.append({"hand": name, "object": obj.label, "synthesis": {"ok": False, "reason": str(exc)}})
             continue
@@ -238,6 +252,11 @@ def run(names: list[str], n_motions: int) -> dict:
                     ),
                     "measure": rep.measure,
                     "why": rep.why,
+                    # the best pair of the grasp's fingers on its own (< 0: only the set holds)
+                    "best_pair_margin": max(
+                        float(go.equilibrium(hand, grasp.q, MATERIAL, fingers=pair).margin)
+                        for pair in itertools.combinations(grasp.fingers, 2)
+                    ),
                 },
                 "motions": results,
                 "completion_rate": done / len(results) if results else 0.0,

@@ -169,6 +169,15 @@ def test_any_hand_study_names_an_impossible_motion(capsys) -> None:
     assert row["completion_rate"] == pytest.approx(2 / 3) and row["completion_rate_of_possible"] == 1.0
 
 
+def test_any_hand_study_plans_a_set_whose_pairs_do_not_hold(capsys) -> None:
+    """The TriFinger tripod: no pair holds on its own; its first motion completes (the n-finger step)."""
+    code, out = run_study("any_hand.py", ["--hands", "trifinger-tripod", "--motions", "1", "--json"], capsys)
+    assert code == 0
+    (row,) = json.loads(out)["hands"]
+    assert row["synthesis"]["confirmed"] and row["synthesis"]["best_pair_margin"] < 0.0
+    assert row["motions"][0]["completes"] and row["motions"][0]["max_contact_error"] <= 1e-6
+
+
 def test_bench_synthesis_sets_smoke(capsys) -> None:
     """One three-finger case: cold and warm timings beside the pair baseline, and a confirmed grasp."""
     code, out = run_study("bench_synthesis_sets.py", ["--cases", "thumb-three-tripod", "--json"], capsys)
