@@ -30,6 +30,8 @@ The parts, each next to its code (data flows down the list):
 - :mod:`~graspopt.solvers.nlp.program`: the solve (warm start, **restarts: finding the nearest
   branch**, the result).
 - :mod:`~graspopt.solvers.nlp.step`: :class:`StepProblem` and **the friction cones**.
+- :mod:`~graspopt.solvers.nlp.forces`: the n-finger equilibrium as force rows (synthesis and
+  step); :mod:`~graspopt.solvers.nlp.step_forces`: the step's use of them (three fingers or more).
 - :mod:`~graspopt.solvers.nlp.finger`: :class:`FingerProblem`.
 
 **Results.** A failed step is a :class:`StepResult`, not an exception: the solver's status,
