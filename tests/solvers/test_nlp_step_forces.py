@@ -214,3 +214,20 @@ def test_corners_and_wrench_errors_are_named(allegro, set_grasp, proto):
         StepProblem(allegro, set_grasp, CONTACT, wrench="wind")
     with pytest.raises(InvalidInput, match="wrench"):
         StepProblem(allegro, set_grasp, CONTACT, wrench=(1.0, 2.0))
+
+
+def test_corners_that_fail_are_rechosen_from_equilibrium_at_the_steps_joints(allegro, set_grasp, monkeypatch):
+    """With corner choices the rows cannot hold, the step fails without the re-choice and holds with it."""
+    prob = StepProblem(allegro, set_grasp, CONTACT, restart=False)
+    targets, com = _step(set_grasp, np.random.default_rng(5), 0.0005)
+    assert prob.solve(targets, com, set_grasp.q).success
+    rechoose = type(prob.forces).rechoose
+    monkeypatch.setattr(type(prob.forces), "rechoose", lambda *a: None)
+    choices = list(itertools.product(range(4), repeat=3))
+    np.random.default_rng(6).shuffle(choices)
+    bad = next(c for c in choices if not prob.solve(targets, com, set_grasp.q, corners=c).success)
+    monkeypatch.setattr(type(prob.forces), "rechoose", rechoose)
+    res = prob.solve(targets, com, set_grasp.q, corners=bad)
+    assert res.success, res.message
+    eq = _eq(allegro, set_grasp, res.q, com)
+    assert eq.holds and res.aux[-1] <= float(eq.margin) + TOL

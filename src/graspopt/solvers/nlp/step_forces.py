@@ -26,10 +26,13 @@ negligible pull on the joints (:data:`MARGIN_WEIGHT`).
   accepted step (``GraspEquilibrium.wrench.corners``); the first step uses the certificate at
   the grasp itself (:attr:`StepForces.initial_corners`, computed once per problem);
 - a fingertip that carries no force in the certificate (corner −1) takes corner 0;
-- **re-choice:** when a solve fails and only the equilibrium rows are violated (positions, β
-  and limits met), :func:`graspopt.equilibrium` is evaluated at the failed point; if its
-  certificate holds with ``margin >= min_margin + GUARD`` and names other corners, the step is
-  solved once more from that point with them (:meth:`StepForces.rechoose`).
+- **re-choice:** when a solve fails, the same step is solved without the equilibrium rows (a
+  twin problem with ``cones=False``, built on the first failure) and :func:`graspopt.equilibrium`
+  is evaluated at its joints; if its certificate holds with ``margin >= min_margin + GUARD`` and
+  names other corners, the step is solved once more from those joints with them
+  (:meth:`StepForces.rechoose`). Measured on the study's two set-only rows
+  (``studies/any_hand.py``): of 13 failed solves, 9 had lost the equilibrium at every corner
+  choice, 2 could not meet their positions at all, and 2 held with other corners.
 
 Every step the planner accepts is then confirmed by :func:`graspopt.equilibrium` with the
 grasp's fingers and the plan's wrench (the independent path) and by Pinocchio FK.
@@ -97,6 +100,7 @@ class StepForces:
             len(grasp.fingers), self.wrench is not None, share=0.0, surface=False, apart=False, moment=True
         )
         self.mass = object_mass(grasp.obj) if self.wrench == "gravity" else None
+        self._twin = None  # the same step without equilibrium rows (rechoose), built on first use
         cert = self.certificate(grasp.q, grasp.com)
         #: Per finger the corner of :func:`graspopt.equilibrium`'s certificate at the grasp (0 for an idle one).
         self.initial_corners = self.corners_of(cert)
@@ -160,15 +164,39 @@ class StepForces:
         """The certificate's corners (0 for an idle fingertip)."""
         return self.check_corners(np.asarray(eq.wrench.corners, dtype=int))
 
-    def rechoose(self, result, corners: tuple[int, ...], com: np.ndarray) -> tuple[int, ...] | None:  # noqa: ANN001
-        """Other corners to try after a failed solve, or None (module docstring, "re-choice")."""
-        if not result.violated or not all(n.startswith("equilibrium") for n in result.violated):
+    def _twin_of(self, problem):  # noqa: ANN001, ANN202 - the StepProblem without equilibrium rows
+        if self._twin is None:
+            from .step import StepProblem  # the twin is a step problem too (step.py imports this module)
+
+            self._twin = StepProblem(
+                problem.hand,
+                problem.grasp,
+                problem.contact,
+                solver=problem.solver,
+                fix_beta=problem.fix_beta,
+                cones=False,
+                weights=dict(zip(problem.joint_names, problem._w.tolist(), strict=True)),  # noqa: SLF001
+                tolerance=problem.tolerance,
+                qpsol=problem.qpsol,
+                restart=problem.restart,
+                redundancy=problem.redundancy,
+                min_margin=problem.min_margin,
+                newton=problem.newton,
+            )
+        return self._twin
+
+    def rechoose(self, problem, p, q_prev, x0, lbx, ubx, extra, corners):  # noqa: ANN001, ANN201
+        """(other corners, joints to start from) after a failed solve, or None (module docstring, "re-choice")."""
+        twin = self._twin_of(problem)
+        free = twin._run(p, q_prev, x0, lbx, ubx, extra, False, False)  # noqa: SLF001 - same inputs, same layout
+        if free.violated:
             return None
-        eq = self.certificate(result.q, com)
+        nf = len(self.grasp.fingers)
+        eq = self.certificate(free.q, p[3 * nf : 3 * nf + 3])
         if not eq.holds or float(eq.margin) < self.min_margin + GUARD:
             return None
         better = self.corners_of(eq)
-        return better if better != tuple(corners) else None
+        return (better, free.q[list(problem.q_indices)]) if better != tuple(corners) else None
 
     # -- solving (StepProblem.solve and .evaluate with the force rows)
     def _params(self, p: np.ndarray, corners: Sequence[int]) -> np.ndarray:
@@ -179,10 +207,9 @@ class StepForces:
         """One step of ``problem`` at the given (or initial) corners, re-chosen once on failure."""
         chosen = self.initial_corners if corners is None else self.check_corners(corners)
         res = problem._run(self._params(p, chosen), q_prev, x0, lbx, ubx, extra, False, warm)  # noqa: SLF001
-        other = None if res.success else self.rechoose(res, chosen, p[3 * len(chosen) : 3 * len(chosen) + 3])
+        other = None if res.success else self.rechoose(problem, p, q_prev, x0, lbx, ubx, extra, chosen)
         if other is not None:
-            x = res.q[list(problem.q_indices)]
-            res = problem._run(self._params(p, other), q_prev, x, lbx, ubx, extra, False, warm)  # noqa: SLF001
+            res = problem._run(self._params(p, other[0]), q_prev, other[1], lbx, ubx, extra, False, warm)  # noqa: SLF001
         if strict:
             res.raise_for_status()
         return res
