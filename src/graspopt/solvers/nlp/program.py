@@ -109,6 +109,7 @@ class _Program(_Builder):
         extra: Sequence[_Extra],
         strict: bool,
         warm: bool,
+        restart: bool = True,
     ) -> StepResult:
         if np.any(lbx > ubx):
             k = int(np.argmax(lbx > ubx))
@@ -127,7 +128,7 @@ class _Program(_Builder):
         bx = self._bounds_dm(lbx, ubx)
         duals = warm and self._lam_g is not None and self.solver == "sqp"
         best, out = self._attempt(x0, pp, bx, q_prev, lbx, ubx, extra, duals)
-        if self.restart and best.status not in _NO_ITERATE and self._needs_restart(best, q_prev):
+        if restart and self.restart and best.status not in _NO_ITERATE and self._needs_restart(best, q_prev):
             best, out = self._restart(best, out, pp, bx, q_prev, lbx, ubx, extra)
         if best.success and out is not None:
             self._lam_x, self._lam_g = out[3], out[4]

@@ -26,13 +26,17 @@ negligible pull on the joints (:data:`MARGIN_WEIGHT`).
   accepted step (``GraspEquilibrium.wrench.corners``); the first step uses the certificate at
   the grasp itself (:attr:`StepForces.initial_corners`, computed once per problem);
 - a fingertip that carries no force in the certificate (corner −1) takes corner 0;
-- **re-choice:** when a solve fails, the same step is solved without the equilibrium rows (a
-  twin problem with ``cones=False``, built on the first failure) and :func:`graspopt.equilibrium`
-  is evaluated at its joints; if its certificate holds with ``margin >= min_margin + GUARD`` and
-  names other corners, the step is solved once more from those joints with them
-  (:meth:`StepForces.rechoose`). Measured on the study's two set-only rows
-  (``studies/any_hand.py``): of 13 failed solves, 9 had lost the equilibrium at every corner
-  choice, 2 could not meet their positions at all, and 2 held with other corners.
+- **re-choice:** each solve first solves the same step without the equilibrium rows (a twin
+  problem with ``cones=False``, built once: its Newton step and restarts pick the joints'
+  branch, as for two fingers), then the step with the rows from the twin's joints, without
+  restarts of its own. When that fails, :func:`graspopt.equilibrium` is evaluated at the twin's
+  joints; if its certificate holds with ``margin >= min_margin + GUARD`` and names other
+  corners, the step is solved once more with them (:meth:`StepForces.rechoose`). Measured on the
+  study's two set-only rows (``studies/any_hand.py``, 115 solves): 17 failed, 3 of them were
+  re-chosen and held; the rest had lost the equilibrium at every corner choice or could not
+  meet their positions. Branch first, then forces: the restarts with the force rows as
+  variables cost 6 IPOPT solves of ~100 variables a step (Allegro tripod: 145 ms CPU a solve,
+  now 55 ms).
 
 Every step the planner accepts is then confirmed by :func:`graspopt.equilibrium` with the
 grasp's fingers and the plan's wrench (the independent path) and by Pinocchio FK.
@@ -185,10 +189,8 @@ class StepForces:
             )
         return self._twin
 
-    def rechoose(self, problem, p, q_prev, x0, lbx, ubx, extra, corners):  # noqa: ANN001, ANN201
-        """(other corners, joints to start from) after a failed solve, or None (module docstring, "re-choice")."""
-        twin = self._twin_of(problem)
-        free = twin._run(p, q_prev, x0, lbx, ubx, extra, False, False)  # noqa: SLF001 - same inputs, same layout
+    def rechoose(self, free, p, corners):  # noqa: ANN001, ANN201
+        """Other corners after a failed solve, from the twin's answer ``free``, or None (module docstring)."""
         if free.violated:
             return None
         nf = len(self.grasp.fingers)
@@ -196,7 +198,7 @@ class StepForces:
         if not eq.holds or float(eq.margin) < self.min_margin + GUARD:
             return None
         better = self.corners_of(eq)
-        return (better, free.q[list(problem.q_indices)]) if better != tuple(corners) else None
+        return better if better != tuple(corners) else None
 
     # -- solving (StepProblem.solve and .evaluate with the force rows)
     def _params(self, p: np.ndarray, corners: Sequence[int]) -> np.ndarray:
@@ -206,10 +208,13 @@ class StepForces:
     def solve(self, problem, p, q_prev, x0, lbx, ubx, extra, strict, warm, corners):  # noqa: ANN001, ANN201, PLR0913
         """One step of ``problem`` at the given (or initial) corners, re-chosen once on failure."""
         chosen = self.initial_corners if corners is None else self.check_corners(corners)
-        res = problem._run(self._params(p, chosen), q_prev, x0, lbx, ubx, extra, False, warm)  # noqa: SLF001
-        other = None if res.success else self.rechoose(problem, p, q_prev, x0, lbx, ubx, extra, chosen)
+        # the joints' branch first, by the twin without equilibrium rows (its Newton step and restarts)
+        free = self._twin_of(problem)._run(p, q_prev, x0, lbx, ubx, extra, False, warm)  # noqa: SLF001
+        start = x0 if free.violated else free.q[list(problem.q_indices)]
+        res = problem._run(self._params(p, chosen), q_prev, start, lbx, ubx, extra, False, warm, restart=False)  # noqa: SLF001
+        other = None if res.success else self.rechoose(free, p, chosen)
         if other is not None:
-            res = problem._run(self._params(p, other[0]), q_prev, other[1], lbx, ubx, extra, False, warm)  # noqa: SLF001
+            res = problem._run(self._params(p, other), q_prev, start, lbx, ubx, extra, False, warm, restart=False)  # noqa: SLF001
         if strict:
             res.raise_for_status()
         return res
