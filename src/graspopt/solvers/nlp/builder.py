@@ -276,11 +276,8 @@ class _Builder:
 
     def _solver(self, robust: bool) -> ca.Function:
         """The chosen solver, or (``robust``) the SQP/qrqp instance of the restarts; built on first use."""
-        if (self.solver == "sqp" and self.qpsol == ROBUST_QPSOL) or self._aux_start.size:
-            # the chosen solver is the robust one; or the problem has auxiliary variables (the
-            # force rows), on which SQP/qrqp ran out of its 50 iterations in 3 of 4 restart
-            # attempts of an Allegro tripod step, and took 4x IPOPT's time (step_forces.py)
-            robust = False
+        if self.solver == "sqp" and self.qpsol == ROBUST_QPSOL:
+            robust = False  # the chosen solver is the robust one
         solver = self._robust if robust else self._nlpsol
         if solver is not None:
             return solver

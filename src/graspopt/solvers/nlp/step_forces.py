@@ -34,9 +34,9 @@ negligible pull on the joints (:data:`MARGIN_WEIGHT`).
   corners, the step is solved once more with them (:meth:`StepForces.rechoose`). Measured on the
   study's two set-only rows (``studies/any_hand.py``, 115 solves): 17 failed, 3 of them were
   re-chosen and held; the rest had lost the equilibrium at every corner choice or could not
-  meet their positions. Branch first, then forces: the restarts with the force rows as
-  variables cost 6 IPOPT solves of ~100 variables a step (Allegro tripod: 145 ms CPU a solve,
-  now 55 ms).
+  meet their positions. Branch first, then forces: restarts with the force rows as
+  variables cost 4-6 solves of ~100 variables a step on the Allegro tripod (the restarts' SQP/qrqp
+  ran out of its 50 iterations in 3 of 4; with IPOPT instead, 145 ms CPU a solve; now 55 ms).
 
 Every step the planner accepts is then confirmed by :func:`graspopt.equilibrium` with the
 grasp's fingers and the plan's wrench (the independent path) and by Pinocchio FK.
