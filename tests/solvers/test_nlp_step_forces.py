@@ -231,3 +231,24 @@ def test_corners_that_fail_are_rechosen_from_equilibrium_at_the_steps_joints(all
     assert res.success, res.message
     eq = _eq(allegro, set_grasp, res.q, com)
     assert eq.holds and res.aux[-1] <= float(eq.margin) + TOL
+
+
+def test_a_six_vector_wrench_is_the_weight_when_it_equals_it(trifinger):
+    """The weight given as a (6,) wrench about the world origin at the step's centre: the same step as "gravity"."""
+    from graspopt.contact.wrench import gravity_wrench, object_mass
+
+    hand, grasp = trifinger
+    targets, com = _step(grasp, np.random.default_rng(2), 0.001)
+    w = tuple(gravity_wrench(object_mass(grasp.obj), com))
+    a = StepProblem(hand, grasp, CONTACT, redundancy="min-beta-change", wrench="gravity", restart=False)
+    b = StepProblem(hand, grasp, CONTACT, redundancy="min-beta-change", wrench=w, restart=False)
+    ra, rb = a.solve(targets, com, grasp.q), b.solve(targets, com, grasp.q)
+    assert not ra.violated and not rb.violated
+    np.testing.assert_allclose(rb.q, ra.q, atol=1e-9)
+    assert rb.aux[-1] == pytest.approx(ra.aux[-1], abs=1e-9)
+    # a torque the fingers cannot give without more margin changes the answer: the rows read it
+    c = StepProblem(
+        hand, grasp, CONTACT, redundancy="min-beta-change", wrench=(*w[:3], *(np.array(w[3:]) + 0.02)), restart=False
+    )
+    rc = c.solve(targets, com, grasp.q)
+    assert rc.violated or abs(rc.aux[-1] - ra.aux[-1]) > 1e-4
