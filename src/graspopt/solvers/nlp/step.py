@@ -316,8 +316,8 @@ class StepProblem(_Program):
                 clearance box its force acts at (order of
                 :data:`graspopt.contact.frames.CORNER_SIGNS`; −1, an idle fingertip, is 0);
                 default: :attr:`StepForces.initial_corners`. A failed solve is re-tried once
-                with the corners of :func:`graspopt.equilibrium` at its point
-                (:mod:`graspopt.solvers.nlp.step_forces`).
+                with the corners of :func:`graspopt.equilibrium` at the step's joints found
+                without the equilibrium rows (:mod:`graspopt.solvers.nlp.step_forces`).
 
         Returns:
             A :class:`StepResult` (``success`` False on failure; never NaN).
