@@ -58,8 +58,8 @@ _L4 = HandParameters().l4
 
 #: The hands: name -> (load_hand source, load_hand keywords, object). Generated hands cover a
 #: wrist to lock, a mimic-coupled distal joint, three-joint fingers, a thumb opposing two fingers,
-#: a tip on the joint with an offset and axes rounded to 4 decimals (issue 10 §4); the last five
-#: rows are three- and four-finger grasps (:data:`FINGERS`): the Allegro's tripod and all four
+#: a tip on the joint with an offset and axes rounded to 4 decimals (issue 10 §4); five rows
+#: are three- and four-finger grasps (:data:`FINGERS`): the Allegro's tripod and all four
 #: fingers, a generated thumb opposing three fingers, and two sets whose pairs do not hold.
 HANDS = {
     "prototype": ("prototype", {}, go.Sphere(diameter=0.060)),
@@ -254,7 +254,7 @@ def run(names: list[str], n_motions: int) -> dict:
                     "why": rep.why,
                     # the best pair of the grasp's fingers on its own (< 0: only the set holds)
                     "best_pair_margin": max(
-                        float(go.equilibrium(hand, grasp.q, MATERIAL, fingers=pair).margin)
+                        float(go.equilibrium(grasp.hand, grasp.q, MATERIAL, fingers=pair).margin)
                         for pair in itertools.combinations(grasp.fingers, 2)
                     ),
                 },
