@@ -38,7 +38,7 @@ from collections.abc import Callable
 import numpy as np
 
 import graspopt
-from graspopt.contact import wrench_many
+from graspopt.contact import wrench
 from graspopt.contact.cones import pair_equilibrium
 from graspopt.contact.fingertips import contact_frames
 from graspopt.contact.wrench import gravity_wrench, object_mass, wrench_equilibrium
@@ -67,19 +67,21 @@ def near(hand: graspopt.Hand, q0: np.ndarray, n: int, spread: float, seed: int) 
 
 
 def lps_asked(fn: Callable[[], object]) -> tuple[int, object]:
-    """The LPs ``fn`` asks (counted at the driver of :mod:`graspopt.contact.wrench_many`), its result."""
+    """The LPs ``fn`` asks (counted by :func:`graspopt.contact.wrench_many.search_many`), its result."""
     count = [0]
-    answer = wrench_many._answer
+    search = wrench.search_many
 
-    def counting(groups, *args):  # noqa: ANN001, ANN002, ANN202
-        count[0] += sum(len(g) for _, g in groups)
-        return answer(groups, *args)
+    def counting(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        lps = np.zeros(len(args[0]), dtype=np.int64)
+        out = search(*args, **kwargs, lp_counts=lps)
+        count[0] += int(lps.sum())
+        return out
 
-    wrench_many._answer = counting
+    wrench.search_many = counting
     try:
         res = fn()
     finally:
-        wrench_many._answer = answer
+        wrench.search_many = search
     return count[0], res
 
 

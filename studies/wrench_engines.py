@@ -1,8 +1,8 @@
 """The n >= 3 equilibrium's two LP engines on seeded grasps: verdicts and margins compared.
 
-The default engine (``backend="auto"``: the batched numpy simplex of
-:mod:`graspopt.contact.wrench_lp` for rounds of many LPs) against the reference engine
-(``backend="highs"``: HiGHS through CasADi, the same LPs and search), on seeded grasps of
+The default engine (``backend="auto"``: the search compiled by numba, each LP on the simplex of
+:mod:`graspopt.contact.wrench_lp`) against the reference engine (``backend="highs"``: the same
+search in CPython, each LP on HiGHS through CasADi), on seeded grasps of
 
 - the Allegro (index, middle, thumb; and with the ring finger), uniform in its joint limits;
 - the generated three-finger hand, within ±``--spread`` rad of its ring start;

@@ -1,4 +1,4 @@
-"""The n >= 3 search of :mod:`graspopt.contact.wrench_many`: the batched numpy simplex against
+"""The n >= 3 search of :mod:`graspopt.contact.wrench_many`: the compiled simplex against
 HiGHS (the reference engine, ``backend="highs"``: the same LPs and search), and each leaf's
 Crouzeix–Ferland–Schaible optimum against a bisection written here with HiGHS."""
 
@@ -49,12 +49,12 @@ def seeded_frames(source: str, n: int, count: int, seed: int) -> tuple[list[Cont
         ("generated", 3, True, 0.0),  # r = 0: rigid point contacts, one leaf
     ],
 )
-def test_numpy_engine_equals_highs(source: str, n: int, loaded: bool, radius: float | None) -> None:
+def test_compiled_engine_equals_highs(source: str, n: int, loaded: bool, radius: float | None) -> None:
     contact = resolve_contact("dragon-skin-30")
     r = contact.clearance_radius if radius is None else radius
     frames, w = seeded_frames(source, n, 4, seed=7 * n + loaded)
     load = w if loaded else None
-    fast = wrench_equilibrium(frames, contact.friction_coefficient, r, load, backend="numpy")
+    fast = wrench_equilibrium(frames, contact.friction_coefficient, r, load, backend="compiled")
     ref = wrench_equilibrium(frames, contact.friction_coefficient, r, load, backend="highs")
     np.testing.assert_allclose(fast.margin, ref.margin, atol=AGREE)
     clear = np.abs(ref.margin) > AGREE
@@ -74,22 +74,23 @@ def test_zero_margin_boundary_and_exact_leaves() -> None:
     first = wrench_equilibrium(frames, contact.friction_coefficient, r)
     theta = float(first.friction_angle[0] - first.margin[0])
     assert (first.corners[0] >= 0).all()  # a three-finger leaf, not a pair
-    for backend in ("numpy", "highs", "auto"):
+    for backend in ("compiled", "highs", "auto"):
         edge = wrench_equilibrium(frames, math.tan(theta), r, backend=backend)
         assert abs(float(edge.margin[0])) < 1e-9
         assert bool(edge.holds[0]) == (float(edge.margin[0]) >= 0.0)
     # the reported leaf: bisection of the HiGHS feasibility LP at its fixed corners
     from graspopt.contact import wrench_many as wm
 
-    pts = np.stack([f.interval_points(r)[0][k] for f, k in zip(frames, first.corners[0], strict=True)])
-    normal = np.stack([f.normal[0] for f in frames])
-    t1, t2 = np.stack([f.tangent1[0] for f in frames]), np.stack([f.tangent2[0] for f in frames])
+    pts = np.stack([f.interval_points(r)[0] for f in frames])  # (3, 4, 3)
+    axes = np.stack([np.stack([f.normal[0], f.tangent1[0], f.tangent2[0]]) for f in frames], axis=1)
+    g = (pts, axes, np.zeros(6), False, 1.0, wm._angles(24))
+    sc = wm._scratch(3, 24)
+    choice = np.asarray(first.corners[0], dtype=np.int64)
     lo, hi = 0.0, math.pi / 2 - 1e-9
     while hi - lo > 1e-10:
         mid = 0.5 * (lo + hi)
-        q = {"points": pts, "normal": normal, "t1": t1, "t2": t2, "w": None, "grip": 1.0, "theta": mid}
-        a, b = wm._feasibility_lp(wm._geometry([q], (1, 1, 1), 24), (1, 1, 1), np.array([mid]))
-        feasible, _, _ = wm._highs(a[0], b[0], None)
+        rows, cols, _ = wm._feasibility_lp(g, choice, 3, mid, sc)  # every corner fixed: the leaf
+        feasible, _, _ = wm._highs(np.ascontiguousarray(sc[0][:cols, :rows].T), sc[1][0][:rows].copy(), None)
         lo, hi = (lo, mid) if feasible else (mid, hi)
     # HiGHS accepts a primal violation of 1e-7: its bisection ends a little low (seen: 1e-8 rad)
     assert hi - 1e-10 <= theta <= hi + 5e-8
@@ -100,7 +101,7 @@ def test_coincident_contacts_and_bad_backend_are_refused() -> None:
     same = [frames[0], frames[0], frames[1]]
     with pytest.raises(InvalidInput, match="coincident contacts"):
         wrench_equilibrium(same, 0.5, 0.002)
-    with pytest.raises(InvalidInput, match="backend: expected one of auto, numpy, highs"):
+    with pytest.raises(InvalidInput, match="backend: expected one of auto, compiled, highs"):
         wrench_equilibrium(frames, 0.5, 0.002, backend="glpk")
 
 
@@ -108,8 +109,8 @@ def test_threads_agree() -> None:
     from concurrent.futures import ThreadPoolExecutor
 
     frames, w = seeded_frames("generated", 3, 3, seed=2)
-    one = wrench_equilibrium(frames, 0.5, 0.002, w, backend="numpy")
+    one = wrench_equilibrium(frames, 0.5, 0.002, w, backend="compiled")
     with ThreadPoolExecutor(3) as pool:
-        outs = list(pool.map(lambda _: wrench_equilibrium(frames, 0.5, 0.002, w, backend="numpy"), range(3)))
+        outs = list(pool.map(lambda _: wrench_equilibrium(frames, 0.5, 0.002, w, backend="compiled"), range(3)))
     for out in outs:
         np.testing.assert_array_equal(out.margin, one.margin)

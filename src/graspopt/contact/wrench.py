@@ -74,9 +74,10 @@ and bound over the corners (:mod:`graspopt.contact.wrench_many`): a node fixes t
 the first fingertips and spreads the others' forces over their four corners (a relaxation of
 every choice below it), nodes that cannot beat the best θ found by more than ``tolerance`` are
 cut, and θ* of a leaf is found exactly (to round-off) as a generalized linear-fractional
-program, a few LPs of the Crouzeix–Ferland–Schaible method. The LPs of a whole batch are
-answered together by a batched simplex in numpy (:mod:`graspopt.contact.wrench_lp`), or by
-HiGHS through CasADi (``backend="highs"``, the reference: the same LPs and search). Without the
+program, a few LPs of the Crouzeix–Ferland–Schaible method. The search and its LPs run
+compiled by numba, each LP answered by a small dense simplex (:mod:`graspopt.contact.wrench_lp`),
+or in CPython with HiGHS through CasADi (``backend="highs"``, the reference: the same code, LPs
+and search). Without the
 binaries (the root node) the problem is the *spread relaxation*: the force may pass through any
 point of the box face and the face may carry a torsional moment (a contact patch); it contains
 every choice of one point per face (a force at ``Σ w_k p_ik`` is the sum of the forces
@@ -92,7 +93,7 @@ model), and no choice is better by more than ``tolerance`` (default 1e-9 rad).
 The cost: the closed forms are vectorised (µs per grasp, ``studies/bench_equilibrium.py``);
 the n >= 3 path solves 40–60 small LPs per grasp (``studies/bench_wrench.py``).
 
-Thread safety: see :mod:`graspopt.contact.wrench_many` (the numpy path shares no state).
+Thread safety: see :mod:`graspopt.contact.wrench_many` (the compiled path shares no state).
 """
 
 from __future__ import annotations
@@ -501,11 +502,11 @@ def wrench_equilibrium(
         edges: Generators of each polygonal cone (n >= 3), >= 3.
         tolerance: n >= 3: no corner choice beats the reported θ* by more than this [rad]
             (the spread relaxation's bisection tolerance).
-        backend: The LP engine of n >= 3: ``"numpy"`` (the batched simplex of
-            :mod:`graspopt.contact.wrench_lp`), ``"highs"`` (HiGHS through CasADi, the
-            reference: the same LPs and search) or ``"auto"`` (numpy for rounds of many LPs,
-            HiGHS for few: :data:`graspopt.contact.wrench_many.NUMPY_MIN`). The engines' margins
-            agree to ~1e-8 rad (HiGHS's feasibility tolerance).
+        backend: The LP engine of n >= 3: ``"compiled"`` or ``"auto"`` (the search compiled
+            by numba with the simplex of :mod:`graspopt.contact.wrench_lp`; the first call of a
+            process compiles it or loads numba's cache), ``"highs"`` (the same search in
+            CPython, each LP on HiGHS through CasADi: the reference). The engines' margins agree
+            to ~1e-8 rad (HiGHS's feasibility tolerance).
 
     Returns:
         A :class:`WrenchEquilibrium` with batch shape ``B``.

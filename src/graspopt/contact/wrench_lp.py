@@ -1,57 +1,269 @@
-"""Many small LPs at once: a batched two-phase revised simplex in numpy.
+"""Small dense LPs, one at a time: a two-phase revised simplex written for numba.
 
-The n-finger equilibrium (:mod:`graspopt.contact.wrench_many`) asks, many times per grasp and
-for many grasps, small LPs in standard form ``min c · x  s.t.  A x = b, x >= 0`` with ``A`` of
-7 to 14 rows and about a hundred columns. One HiGHS call through CasADi takes ~1.6 ms for such
-a problem, nearly all of it set-up. :func:`solve` answers a whole batch ``A (B, R, m)``,
-``b (B, R)``, ``c (B, m)`` in lockstep with the textbook revised simplex:
+The n-finger equilibrium (:mod:`graspopt.contact.wrench_many`) asks, 20–80 times per grasp,
+small LPs in standard form ``min c · x  s.t.  A x = b, x >= 0`` with 7 to 14 rows and about a
+hundred to four hundred columns. One HiGHS call through CasADi takes ~1.6 ms for such a problem,
+nearly all of it set-up; :func:`simplex` is the textbook revised simplex on a dense ``A``,
+compiled by numba inside the search (:func:`graspopt.contact.wrench_many.search_many`), where
+it costs microseconds:
 
 - phase 1: ``min 1 · a  s.t.  A x + D a = b, x, a >= 0``, ``D = diag(sign b)``, from the
   all-artificial basis (``a = |b|``). ``1 · a = 0`` at its optimum iff the LP is feasible;
   otherwise the simplex multipliers ``y = c_B B⁻¹`` are a Farkas certificate (``y · A_j <= 0``
   for every column, ``y · b > 0``);
-- phase 2 (when ``c`` is given, on the feasible ones): ``min c · x`` from phase 1's basis,
+- phase 2 (when a cost is given, on a feasible LP): ``min c · x`` from phase 1's basis,
   artificials barred from entering and pivoted out wherever their row is touched.
 
 Pricing: Dantzig's rule (most negative reduced cost) for the first :data:`DANTZIG_STEPS`
 pivots of a phase, then Bland's rule (lowest index; lowest basic index on ties), which cannot
 cycle, so every phase ends in finitely many pivots. The basis inverse is updated in product
-form and refactorised every :data:`REFACTOR_EVERY` pivots; finished problems leave the working
-set. A problem still pivoting after ``max_pivots`` (never seen on these LPs) is reported
-unsolved for the caller to hand to an exact fallback. Tolerances are absolute, for columns and
-right-hand sides of order one (the caller scales them so).
+form and recomputed from the basis columns (Gauss–Jordan, partial pivoting) every
+:data:`REFACTOR_EVERY` pivots. An LP still pivoting after ``max_pivots`` (never seen on these
+LPs) is reported unsolved for the caller to hand to HiGHS. Tolerances are absolute, for columns
+and right-hand sides of order one (the caller scales them so).
+
+The matrix is stored column-major, ``at[j, r] = A[r, j]`` (a column is contiguous). Every
+function here is plain Python that numba compiles (``register_jitable`` in
+:mod:`graspopt.contact.wrench_many`); :func:`solve` runs it on a batch for the tests.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["DANTZIG_STEPS", "PIVOT_TOLERANCE", "REFACTOR_EVERY", "LPBatch", "solve"]
+__all__ = ["DANTZIG_STEPS", "PIVOT_TOLERANCE", "REFACTOR_EVERY", "LPBatch", "simplex", "solve"]
 
 #: Pivots priced by Dantzig's rule before switching to Bland's (chosen: the LPs here end in
 #: 7–30 pivots; Bland's rule alone takes about twice as many).
 DANTZIG_STEPS = 40
-#: Refactorise the basis inverse from its columns every this many pivots.
+#: Recompute the basis inverse from its columns every this many pivots.
 REFACTOR_EVERY = 16
 #: Smallest pivot element and reduced cost that count as non-zero (columns are O(1)).
 PIVOT_TOLERANCE = 1e-11
 #: Phase-1 optimum below which an LP counts as feasible, relative to ``1 + max |b|``.
 FEASIBILITY = 1e-10
+#: Pivots per phase after which an LP is reported unsolved.
+MAX_PIVOTS = 400
+
+# the answer of simplex(): infeasible, feasible (optimal with a cost), pivot limit
+INFEASIBLE, OPTIMAL, UNSOLVED = 0, 1, 2
+
+
+def _workspace(rows, cols):  # noqa: ANN001, ANN202
+    """The scratch arrays of :func:`simplex` for up to rows x cols (numba-compatible).
+
+    Basis (rows,), B⁻¹ (rows, rows), the Gauss–Jordan matrix (rows, 2 rows), per row (basic
+    values, multipliers, entering column, signs) (4, rows), per column (reduced costs, costs)
+    (2, cols + rows).
+    """
+    return (
+        np.zeros(rows, dtype=np.int64),
+        np.zeros((rows, rows)),
+        np.zeros((rows, 2 * rows)),
+        np.zeros((4, rows)),
+        np.zeros((2, cols + rows)),
+    )
+
+
+def _column(at, sign, cols, j, r):  # noqa: ANN001, ANN202
+    """Entry r of column j of ``[A, D]`` (D the artificials' signs)."""
+    if j < cols:
+        return at[j, r]
+    return sign[r] if j - cols == r else 0.0
+
+
+def _refactor(at, sign, rows, cols, basis, binv, mat):  # noqa: ANN001, ANN202
+    """Binv = B⁻¹ of the basis columns by Gauss–Jordan with partial pivoting; False if singular."""
+    for r in range(rows):
+        for s in range(rows):
+            mat[r, s] = _column(at, sign, cols, basis[s], r)
+            mat[r, rows + s] = 1.0 if r == s else 0.0
+    for p in range(rows):
+        best, piv = -1.0, p
+        for r in range(p, rows):
+            if abs(mat[r, p]) > best:
+                best, piv = abs(mat[r, p]), r
+        if best <= PIVOT_TOLERANCE:
+            return False
+        if piv != p:
+            for s in range(2 * rows):
+                mat[p, s], mat[piv, s] = mat[piv, s], mat[p, s]
+        inv = 1.0 / mat[p, p]
+        for s in range(2 * rows):
+            mat[p, s] *= inv
+        for r in range(rows):
+            if r != p and mat[r, p] != 0.0:
+                f = mat[r, p]
+                for s in range(2 * rows):
+                    mat[r, s] -= f * mat[p, s]
+    for r in range(rows):
+        for s in range(rows):
+            binv[r, s] = mat[r, rows + s]
+    return True
+
+
+def _phase(at, b, sign, rows, cols, first_barred, max_pivots, ws):  # noqa: ANN001, ANN202
+    """Pivot to optimality of ``cost`` (ws); columns >= first_barred may not enter. True if solved."""
+    basis, binv, mat, per_row, per_col = ws
+    xb, y, col = per_row[0], per_row[1], per_row[2]
+    reduced, cost = per_col[0], per_col[1]
+    total = cols + rows
+    for step in range(max_pivots + 1):
+        if step % REFACTOR_EVERY == REFACTOR_EVERY - 1 and _refactor(at, sign, rows, cols, basis, binv, mat):
+            for r in range(rows):
+                acc = 0.0
+                for s in range(rows):
+                    acc += binv[r, s] * b[s]
+                xb[r] = acc
+        for s in range(rows):  # y = c_B B⁻¹
+            acc = 0.0
+            for r in range(rows):
+                acc += cost[basis[r]] * binv[r, s]
+            y[s] = acc
+        enter, low = -1, -PIVOT_TOLERANCE
+        for j in range(first_barred):
+            if j < cols:
+                acc = 0.0
+                for r in range(rows):
+                    acc += y[r] * at[j, r]
+                d = cost[j] - acc
+            else:
+                d = cost[j] - y[j - cols] * sign[j - cols]
+            if d < low:
+                enter = j
+                if step >= DANTZIG_STEPS:
+                    break  # Bland: the lowest index
+                low = d  # Dantzig: the most negative (the first of equal ones)
+        if enter < 0:
+            return True
+        if step == max_pivots:
+            return False
+        for r in range(rows):
+            acc = 0.0
+            for s in range(rows):
+                acc += binv[r, s] * _column(at, sign, cols, enter, s)
+            col[r] = acc
+        best = math.inf
+        for r in range(rows):
+            if basis[r] >= first_barred and abs(col[r]) > PIVOT_TOLERANCE:
+                ratio = 0.0  # a barred column in the basis leaves where the entering one touches it
+            elif col[r] > PIVOT_TOLERANCE:
+                ratio = max(xb[r], 0.0) / col[r]
+            else:
+                continue
+            reduced[r] = ratio
+            if ratio < best:
+                best = ratio
+        if best == math.inf:
+            return False  # unbounded: impossible in phase 1 and on these LPs
+        leave, low_basis = -1, total + 1
+        for r in range(rows):  # on ties, the lowest basic index leaves (Bland's rule)
+            if basis[r] >= first_barred and abs(col[r]) > PIVOT_TOLERANCE:
+                ratio = 0.0
+            elif col[r] > PIVOT_TOLERANCE:
+                ratio = reduced[r]
+            else:
+                continue
+            if ratio <= best * (1.0 + 1e-12) + 1e-300 and basis[r] < low_basis:
+                leave, low_basis = r, basis[r]
+        piv = col[leave]
+        for s in range(rows):
+            binv[leave, s] /= piv
+        xr = xb[leave] / piv
+        for r in range(rows):
+            if r != leave and col[r] != 0.0:
+                f = col[r]
+                for s in range(rows):
+                    binv[r, s] -= f * binv[leave, s]
+                xb[r] -= f * xr
+        xb[leave] = xr
+        basis[leave] = enter
+    return False
+
+
+def simplex(at, b, c, rows, cols, with_cost, x, ws):  # noqa: ANN001, ANN201
+    """``min c · x, A x = b, x >= 0`` on the leading ``rows`` x ``cols`` of ``at`` (A transposed).
+
+    Args:
+        at: ``(>= cols, >= rows)`` the constraint matrix, column-major (``at[j, r] = A[r, j]``).
+        b: ``(>= rows,)`` the right-hand side.
+        c: ``(>= cols,)`` the cost (read only if ``with_cost``).
+        rows: The number of rows.
+        cols: The number of columns.
+        with_cost: False: phase 1 only (feasibility).
+        x: Written: ``(>= cols,)`` the optimum (a feasible point without a cost), clipped at 0.
+        ws: :func:`_workspace` arrays for at least rows x cols.
+
+    Returns:
+        ``(status, value)``: :data:`OPTIMAL` with ``c · x`` (0 without a cost),
+        :data:`INFEASIBLE` with the phase-1 optimum ``1 · a > 0`` (``y`` in ``ws[3][1]`` is then a
+        Farkas certificate), or :data:`UNSOLVED` (pivot limit) with 0.
+    """
+    basis, binv, per_row, cost = ws[0], ws[1], ws[3], ws[4][1]
+    xb, y, sign = per_row[0], per_row[1], per_row[3]
+    for r in range(rows):
+        sign[r] = 1.0 if b[r] >= 0.0 else -1.0
+    total = cols + rows
+    for r in range(rows):
+        basis[r] = cols + r
+        xb[r] = abs(b[r])
+        for s in range(rows):
+            binv[r, s] = sign[r] if r == s else 0.0
+    for j in range(total):
+        cost[j] = 0.0 if j < cols else 1.0
+    if not _phase(at, b, sign, rows, cols, total, MAX_PIVOTS, ws):
+        return UNSOLVED, 0.0
+    infeasibility, scale = 0.0, 0.0
+    for r in range(rows):
+        infeasibility += y[r] * b[r]  # = 1 · a at the phase-1 optimum (duality)
+        scale = max(scale, abs(b[r]))
+    if infeasibility > FEASIBILITY * (1.0 + scale):
+        return INFEASIBLE, infeasibility
+    value = 0.0
+    if with_cost:
+        for j in range(total):
+            cost[j] = c[j] if j < cols else 0.0
+        if not _phase(at, b, sign, rows, cols, cols, MAX_PIVOTS, ws):
+            return UNSOLVED, 0.0
+    if _refactor(at, sign, rows, cols, basis, binv, ws[2]):  # the solution from a fresh inverse
+        for r in range(rows):
+            acc = 0.0
+            for s in range(rows):
+                acc += binv[r, s] * b[s]
+            xb[r] = acc
+    for j in range(cols):
+        x[j] = 0.0
+    for r in range(rows):
+        if basis[r] < cols:
+            x[basis[r]] = max(xb[r], 0.0)
+    if with_cost:
+        for j in range(cols):
+            value += c[j] * x[j]
+    return OPTIMAL, value
+
+
+def _solve_batch(at, b, c, with_cost, x, status, value, y):  # noqa: ANN001, ANN202
+    """:func:`simplex` on each LP of a batch (compiled by :func:`solve`)."""
+    rows, cols = b.shape[1], at.shape[1]
+    ws = _workspace(rows, cols)
+    for k in range(b.shape[0]):
+        st, v = simplex(at[k], b[k], c[k], rows, cols, with_cost, x[k], ws)
+        status[k], value[k] = st, v
+        y[k, :] = ws[3][1]
 
 
 @dataclass(frozen=True)
 class LPBatch:
-    """The answers for a batch of ``min c · x, A x = b, x >= 0``.
+    """The answers for a batch of ``min c · x, A x = b, x >= 0`` (:func:`solve`).
 
     Attributes:
         feasible: ``(B,)`` whether a solution exists.
         x: ``(B, m)`` the optimum (a feasible point without ``c``) where feasible, clipped at 0.
-        y: ``(B, R)`` simplex multipliers: the phase-1 Farkas certificate where infeasible,
-            the phase-2 duals where optimal.
-        value: ``(B,)`` ``c · x`` where feasible (0 without ``c``), else the phase-1 optimum
-            ``1 · a > 0`` (how far from feasible).
+        y: ``(B, R)`` simplex multipliers: the phase-1 Farkas certificate where infeasible.
+        value: ``(B,)`` ``c · x`` where feasible (0 without ``c``), else the phase-1 optimum.
         solved: ``(B,)`` False where a phase hit the pivot limit (the answer is then unknown).
     """
 
@@ -62,95 +274,14 @@ class LPBatch:
     solved: np.ndarray
 
 
-def _phase(full, rhs, basis, binv, cost, barred, max_pivots):  # noqa: ANN001, ANN202
-    """Pivot every problem of the batch to optimality of ``cost``; in place on basis/binv.
+def solve(a: np.ndarray, b: np.ndarray, c: np.ndarray | None = None) -> LPBatch:
+    """:func:`simplex` (compiled) on a batch ``A (B, R, m)``, ``b (B, R)``, ``c (B, m)`` or None."""
+    from .wrench_many import compiled
 
-    ``barred`` (m,) columns (or None) may not enter, and leave the basis wherever their row is
-    touched. Returns ``(xb (B, R), y (B, R), solved (B,))``.
-    """
-    nb, rows, _ = full.shape
-    xb_out, y_out = np.zeros((nb, rows)), np.zeros((nb, rows))
-    solved = np.zeros(nb, dtype=bool)
-    ids = np.arange(nb)
-    f, r_, co, bas, bi = full, rhs, cost, basis.copy(), binv.copy()
-    xb = np.einsum("brs,bs->br", bi, r_)
-    cb = np.take_along_axis(co, bas, axis=1)
-    big = np.iinfo(basis.dtype).max
-    for step in range(max_pivots + 1):
-        if step % REFACTOR_EVERY == REFACTOR_EVERY - 1:
-            try:
-                bi = np.linalg.inv(np.take_along_axis(f, bas[:, None, :], axis=2))
-            except np.linalg.LinAlgError:  # keep the product-form inverse of a singular one
-                pass
-            xb = np.einsum("brs,bs->br", bi, r_)
-        y = np.matmul(cb[:, None, :], bi)[:, 0]
-        reduced = co - np.matmul(y[:, None, :], f)[:, 0]
-        if barred is not None:
-            reduced[:, barred] = np.inf
-        enter = np.argmin(reduced, axis=1) if step < DANTZIG_STEPS else np.argmax(reduced < -PIVOT_TOLERANCE, axis=1)
-        k = ids.size
-        rk = np.arange(k)
-        done = reduced[rk, enter] >= -PIVOT_TOLERANCE
-        col = np.einsum("brs,bs->br", bi, f[rk, :, enter])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ratio = np.where(col > PIVOT_TOLERANCE, np.maximum(xb, 0.0) / col, np.inf)
-        if barred is not None:  # a barred column in the basis leaves where the entering one touches it
-            ratio = np.where(barred[bas] & (np.abs(col) > PIVOT_TOLERANCE), 0.0, ratio)
-        best = ratio.min(axis=1)
-        stop = done | ~np.isfinite(best) | (step == max_pivots)  # unbounded: impossible in phase 1
-        if stop.any():
-            out = ids[stop]
-            solved[out] = done[stop] & (step < max_pivots)
-            xb_out[out], y_out[out] = xb[stop], y[stop]
-            basis[out], binv[out] = bas[stop], bi[stop]
-            go = ~stop
-            if not go.any():
-                break
-            ids, f, r_, co, bas, bi, xb, cb = ids[go], f[go], r_[go], co[go], bas[go], bi[go], xb[go], cb[go]
-            col, ratio, best, enter = col[go], ratio[go], best[go], enter[go]
-            rk = np.arange(ids.size)
-        # on ties, the lowest basic index leaves (Bland's rule; harmless under Dantzig)
-        ties = ratio <= best[:, None] * (1.0 + 1e-12) + 1e-300
-        leave = np.argmin(np.where(ties, bas, big), axis=1)
-        row_r = bi[rk, leave] / col[rk, leave][:, None]
-        bi -= col[:, :, None] * row_r[:, None, :]
-        bi[rk, leave] = row_r
-        xr = xb[rk, leave] / col[rk, leave]
-        xb -= col * xr[:, None]
-        xb[rk, leave] = xr
-        bas[rk, leave] = enter
-        cb[rk, leave] = co[rk, enter]
-    return xb_out, y_out, solved
-
-
-def solve(a: np.ndarray, b: np.ndarray, c: np.ndarray | None = None, *, max_pivots: int = 400) -> LPBatch:
-    """Solve ``min c · x, A x = b, x >= 0`` for a batch (module docstring).
-
-    Args:
-        a: The constraint matrices ``(B, R, m)``.
-        b: The right-hand sides ``(B, R)``.
-        c: The costs ``(B, m)``, or None (feasibility only: phase 1).
-        max_pivots: Per phase; a problem past it is reported unsolved.
-    """
     nb, rows, m = a.shape
-    sign = np.where(b >= 0.0, 1.0, -1.0)
-    full = np.concatenate([a, sign[:, :, None] * np.eye(rows)[None]], axis=2)  # (B, R, m + R)
-    basis = np.broadcast_to(m + np.arange(rows), (nb, rows)).copy()
-    binv = sign[:, :, None] * np.eye(rows)[None]  # D⁻¹ = D
-    cost1 = np.broadcast_to(np.concatenate([np.zeros(m), np.ones(rows)]), (nb, m + rows))
-    xb, y, solved = _phase(full, b, basis, binv, cost1, None, max_pivots)
-    infeasibility = np.einsum("br,br->b", y, b)  # = 1 · a at the phase-1 optimum (duality)
-    feasible = solved & (infeasibility <= FEASIBILITY * (1.0 + np.abs(b).max(axis=1)))
-    value = np.where(feasible, 0.0, infeasibility)
-    if c is not None and feasible.any():
-        f = np.flatnonzero(feasible)
-        cost2 = np.concatenate([c[f], np.zeros((f.size, rows))], axis=1)
-        barred = np.concatenate([np.zeros(m, dtype=bool), np.ones(rows, dtype=bool)])
-        bas2, binv2 = basis[f], binv[f]
-        xb2, y2, ok2 = _phase(full[f], b[f], bas2, binv2, cost2, barred, max_pivots)
-        basis[f], xb[f], y[f] = bas2, xb2, y2
-        solved[f] &= ok2
-        value[f] = np.einsum("br,br->b", np.take_along_axis(cost2, bas2, axis=1), np.maximum(xb2, 0.0))
-    x = np.zeros((nb, m + rows))
-    np.put_along_axis(x, basis, np.maximum(xb, 0.0), axis=1)
-    return LPBatch(feasible=feasible, x=x[:, :m], y=y, value=value, solved=solved)
+    at = np.ascontiguousarray(np.transpose(a, (0, 2, 1)), dtype=float)
+    cc = np.zeros((nb, m)) if c is None else np.ascontiguousarray(c, dtype=float)
+    x, y = np.zeros((nb, m)), np.zeros((nb, rows))
+    status, value = np.zeros(nb, dtype=np.int64), np.zeros(nb)
+    compiled().solve_batch(at, np.ascontiguousarray(b, dtype=float), cc, c is not None, x, status, value, y)
+    return LPBatch(feasible=status == OPTIMAL, x=x, y=y, value=value, solved=status != UNSOLVED)

@@ -16,8 +16,7 @@ half-angle that holds. This module finds θ* of each grasp of a batch with two k
   ``min t  s.t.  Σ_j v_ij − s u_i <= t D_i`` (+ the wrench and scale / grip rows) with
   ``D_i > 0`` the previous step's normal forces: value ``t >= 0`` proves that no forces of the
   leaf hold below s (for any D >= 0), else the new forces' pyramid level is below s and is the
-  next s. It converges superlinearly: 2–6 steps to round-off (``RATIO_STOP``), where the
-  previous code bisected each leaf to 1e-4 rad in ~14 feasibility LPs.
+  next s. It converges superlinearly: 2–6 steps to round-off (``RATIO_STOP``).
 
 The search (one grasp, :func:`_search`)
 ---------------------------------------
@@ -37,42 +36,44 @@ sum of the forces ``w_k f`` at the corners); the root spreads all, a leaf fixes 
 So θ* is exact (to round-off) for the leaf it reports, and no other leaf is better by more than
 ``tolerance``.
 
-The answers (a batch, :func:`search_many`)
-------------------------------------------
-Each grasp's search is a generator that yields its next question and receives the answer; the
-driver gathers the questions of every unfinished grasp, builds their LPs as arrays (padded to
-one width per kind) and answers them with one call of the batched simplex
-(:func:`graspopt.contact.wrench_lp.solve`). A question the simplex leaves unsolved (pivot
-limit, not seen), and every question when ``backend="highs"``, goes to HiGHS through CasADi's
-``conic``: the reference path, the same LPs and the same search.
-``tests/contact/test_wrench_many.py`` compares the two on seeded grasps.
+One implementation, two LP engines
+----------------------------------
+The search, the LPs' assembly and the simplex are plain Python written for numba (loops over
+scalars and preallocated arrays). :func:`search_many` runs them compiled (``backend="auto"``
+or ``"compiled"``): numba compiles :func:`_search_batch` on first use in a process and caches
+the machine code (``cache=True``, as :mod:`graspopt.contact.lines`), and every LP is answered
+by :func:`graspopt.contact.wrench_lp.simplex`. With ``backend="highs"`` the very same Python
+runs in CPython and :func:`_lp` hands each LP to HiGHS through CasADi's ``conic``: the
+reference path, the same LPs and the same search (``tests/contact/test_wrench_many.py`` and
+``studies/wrench_engines.py`` compare the two). :func:`_lp` is that switch: in CPython it calls
+HiGHS, compiled it is overloaded by the simplex. A grasp on which the simplex hits its pivot
+limit (never seen) is searched again on HiGHS. numba's cache is keyed on this file's
+modification time only: after an edit of :mod:`graspopt.contact.wrench_lp` alone, touch this
+file (an install writes both anew).
 
-Thread safety: the HiGHS solver objects are cached per problem shape; each solve holds a lock,
-so threads share them safely (and serialise on them); the numpy path shares no state.
+Thread safety: the compiled search allocates its scratch arrays per call and releases the GIL
+(``nogil``); the compilation runs once under a lock; the HiGHS solver objects are cached per
+problem shape and each solve holds a lock, so threads share them safely (and serialise on them).
 """
 
 from __future__ import annotations
 
 import math
 import threading
-from collections.abc import Generator
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
 
 from ..errors import SolverFailed
-from .wrench_lp import solve
+from . import wrench_lp
+from .wrench_lp import INFEASIBLE, OPTIMAL, UNSOLVED, _workspace, simplex
 
-__all__ = ["BACKENDS", "search_many"]
+__all__ = ["BACKENDS", "compiled", "search_many"]
 
-#: The LP engines: ``"auto"`` (the numpy simplex for a round of at least :data:`NUMPY_MIN`
-#: questions of a kind, HiGHS for fewer), the batched numpy simplex, HiGHS through CasADi.
-BACKENDS = ("auto", "numpy", "highs")
-#: Questions of one kind in a round from which ``"auto"`` takes the numpy simplex (chosen, on
-#: LPs captured from a four-finger search, load ~8: per LP, numpy 2.0 / 2.2 / 1.1 / 0.27 ms at
-#: batch 1 / 4 / 16 / 256 against HiGHS's 2.0–2.7 ms at any; a three-finger plan, which asks
-#: one grasp at a time, took 408 ms per step numpy-only and 124 ms on HiGHS).
-NUMPY_MIN = 8
+#: The LP engines: ``"auto"`` (the compiled simplex), ``"compiled"`` (the same), ``"highs"``
+#: (HiGHS through CasADi, the reference).
+BACKENDS = ("auto", "compiled", "highs")
 
 _MIN_LENGTH = 1e-9  # [m] the shortest moment arm scale (as wrench.MIN_CONTACT_DISTANCE)
 #: Most Crouzeix–Ferland–Schaible steps per leaf (seen: 2–6 to round-off).
@@ -83,123 +84,463 @@ RATIO_STOP = 1e-12
 #: the step's certificate valid; zero would pin an idle fingertip at the level).
 LOAD_FLOOR = 1e-3
 
-# questions: ("feasible", choice, θ) or ("ratio", leaf, s, D); answers: (True, forces per
-# fingertip and point) or (False, φ: the phase-1 infeasibility, None from HiGHS) to the first,
-# (LP value t, forces or None) to the second
-Answer = tuple[Any, Any]
+_TOP = math.pi / 2 - 1e-9  # the highest level asked: cos θ > 0 (the normalisation and grip need it)
 
 
 # --------------------------------------------------------------------------------------------
-# The LPs of a node, built for a group of questions of one shape, and their two engines
+# The LPs of a node, assembled column-major into scratch arrays
 # --------------------------------------------------------------------------------------------
 
 
-def _frame(allp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Moments about the points' centroid o per length ρ (rows of one size): (o, ρ) per batch row."""
-    o = allp.mean(axis=-2)
-    rho = np.maximum(np.linalg.norm(allp - o[..., None, :], axis=-1).max(axis=-1), _MIN_LENGTH)
-    return o, rho
+def _frame(pts, count, w, loaded, wb):  # noqa: ANN001, ANN202
+    """Moments about the points' centroid o per length ρ; the wrench rows ``wb`` in that frame.
+
+    Returns ``(o0, o1, o2, ρ)``; ``wb[:6]`` = ``−(F, (τ − o × F) / ρ)`` (zeros without a load).
+    """
+    o0, o1, o2 = 0.0, 0.0, 0.0
+    for p in range(count):
+        o0 += pts[p, 0]
+        o1 += pts[p, 1]
+        o2 += pts[p, 2]
+    o0, o1, o2 = o0 / count, o1 / count, o2 / count
+    rho = 0.0
+    for p in range(count):
+        d0, d1, d2 = pts[p, 0] - o0, pts[p, 1] - o1, pts[p, 2] - o2
+        rho = max(rho, math.sqrt(d0 * d0 + d1 * d1 + d2 * d2))
+    rho = max(rho, _MIN_LENGTH)
+    for r in range(6):
+        wb[r] = 0.0
+    if loaded:
+        f0, f1, f2 = w[0], w[1], w[2]
+        wb[0], wb[1], wb[2] = -f0, -f1, -f2
+        wb[3] = -(w[3] - (o1 * f2 - o2 * f1)) / rho
+        wb[4] = -(w[4] - (o2 * f0 - o0 * f2)) / rho
+        wb[5] = -(w[5] - (o0 * f1 - o1 * f0)) / rho
+    return o0, o1, o2, rho
 
 
-def _geometry(group: list[dict], per: tuple[int, ...], edges: int) -> dict:
-    """Stacked arrays of a group: points (G, P, 3) and per point its normal, edge directions, arm."""
-    owner = np.repeat(np.arange(len(per)), per)
-    allp = np.stack([q["points"] for q in group])
-    normal = np.stack([q["normal"] for q in group])
-    t1 = np.stack([q["t1"] for q in group])[:, owner]
-    t2 = np.stack([q["t2"] for q in group])[:, owner]
-    o, rho = _frame(allp)
-    phi = 2.0 * math.pi * np.arange(edges) / edges
-    e = np.cos(phi)[None, None, :, None] * t1[:, :, None] + np.sin(phi)[None, None, :, None] * t2[:, :, None]
-    out = {"owner": owner, "normal": normal[:, owner], "e": e, "arm": (allp - o[:, None]) / rho[:, None, None]}
-    if group[0]["w"] is not None:
-        w = np.stack([q["w"] for q in group])
-        out["w"] = np.concatenate([w[:, :3], (w[:, 3:] - np.cross(o, w[:, :3])) / rho[:, None]], axis=1)
-        out["grip"] = np.array([q["grip"] for q in group])
-    return out
+def _column(at, j, g0, g1, g2, a0, a1, a2):  # noqa: ANN001, ANN202
+    """Column j's wrench rows: a force g at arm a (moment per ρ)."""
+    at[j, 0], at[j, 1], at[j, 2] = g0, g1, g2
+    at[j, 3] = a1 * g2 - a2 * g1
+    at[j, 4] = a2 * g0 - a0 * g2
+    at[j, 5] = a0 * g1 - a1 * g0
 
 
-def _wrench_rows(arm: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """The six equilibrium rows of forces along ``d (G, P, K, 3)`` at ``arm (G, P, 3)``: (G, 6, P K)."""
-    g = d.shape[0]
-    rows = np.concatenate([d, np.cross(arm[:, :, None], d)], axis=-1)  # (G, P, K, 6)
-    return rows.reshape(g, -1, 6).transpose(0, 2, 1)
-
-
-def _feasibility_lp(geo: dict, per: tuple[int, ...], theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _feasibility_lp(g, choice, k, theta, sc):  # noqa: ANN001, ANN202
     """Forces on the pyramids' generators at θ balance the wrench: ``A x = b, x >= 0``.
 
     Columns: (point, edge) generators ``cos θ n + sin θ e_j``, then a grip slack per fingertip
     (loaded). Rows: the wrench (force, moment about the centroid per ρ), then ``Σ n · f = 1``
-    (no load) or ``n_i · f_i + slack_i = F_grip`` (loaded).
+    (no load) or ``n_i · f_i + slack_i = F_grip`` (loaded). Points: fingertip i < k through its
+    chosen corner, the others through their four. Returns ``(rows, cols, points)``.
     """
-    n = len(per)
-    cos, sin = np.cos(theta), np.sin(theta)
-    gen = cos[:, None, None, None] * geo["normal"][:, :, None] + sin[:, None, None, None] * geo["e"]
-    count, points, edges = gen.shape[:3]
-    cols = points * edges
-    loaded = "w" in geo
+    points, axes, w, loaded, grip, phis = g
+    normal, t1, t2, cphi, sphi = axes[0], axes[1], axes[2], phis[0], phis[1]
+    at, b, pts, own = sc[0], sc[1][0], sc[2], sc[3]
+    n, edges = points.shape[0], cphi.shape[0]
+    count = 0
+    for i in range(n):
+        for q in range(1 if i < k else 4):
+            corner = choice[i] if i < k else q
+            for c in range(3):
+                pts[count, c] = points[i, corner, c]
+            own[count] = i
+            count += 1
+    o0, o1, o2, rho = _frame(pts, count, w, loaded, b)
+    cos, sin = math.cos(theta), math.sin(theta)
+    gens = count * edges
     rows = 6 + (n if loaded else 1)
-    a = np.zeros((count, rows, cols + (n if loaded else 0)))
-    a[:, :6, :cols] = _wrench_rows(geo["arm"], gen)
-    b = np.zeros((count, rows))
+    cols = gens + (n if loaded else 0)
+    for p in range(count):
+        i = own[p]
+        a0, a1, a2 = (pts[p, 0] - o0) / rho, (pts[p, 1] - o1) / rho, (pts[p, 2] - o2) / rho
+        for m in range(edges):
+            j = p * edges + m
+            e0 = cphi[m] * t1[i, 0] + sphi[m] * t2[i, 0]
+            e1 = cphi[m] * t1[i, 1] + sphi[m] * t2[i, 1]
+            e2 = cphi[m] * t1[i, 2] + sphi[m] * t2[i, 2]
+            g0, g1, g2 = cos * normal[i, 0] + sin * e0, cos * normal[i, 1] + sin * e1, cos * normal[i, 2] + sin * e2
+            _column(at, j, g0, g1, g2, a0, a1, a2)
+            for r in range(6, rows):
+                at[j, r] = 0.0
+            at[j, 6 + i if loaded else 6] = cos
     if loaded:
-        col_owner = np.repeat(geo["owner"], edges)
-        b[:, :6], b[:, 6:] = -geo["w"], geo["grip"][:, None]
         for i in range(n):
-            a[:, 6 + i, :cols] = np.where(col_owner == i, cos[:, None], 0.0)
-            a[:, 6 + i, cols + i] = 1.0
+            for r in range(rows):
+                at[gens + i, r] = 0.0
+            at[gens + i, 6 + i] = 1.0
+            b[6 + i] = grip
     else:
-        a[:, 6, :cols] = cos[:, None]
-        b[:, 6] = 1.0
-    return a, b
+        b[6] = 1.0
+    return rows, cols, count
 
 
-def _ratio_lp(geo: dict, s: np.ndarray, load: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _ratio_lp(g, choice, s, load, sc):  # noqa: ANN001, ANN202
     """One Crouzeix–Ferland–Schaible step of a leaf: ``min t`` over forces through one point each.
 
-    Force ``f_i = u_i n_i + Σ_j v_ij e_ij`` (u, v >= 0; tangent part in ``Σ_j v_ij`` times the
-    24-gon of the e_j), constraints ``Σ_j v_ij − s u_i <= t D_i`` with ``D_i = load[:, i]``
-    (the previous step's normal forces) and the wrench / scale / grip rows of
-    :func:`_feasibility_lp`. Columns: u (n), v (n m), ratio slacks (n), grip slacks (n, loaded),
-    t⁺, t⁻; rows: wrench (6), scale (1) or grip (n), ratio (n).
+    Force ``f_i = u_i n_i + Σ_j v_ij e_ij`` (u, v >= 0), constraints ``Σ_j v_ij − s u_i <= t
+    D_i`` (as ``(Σ_j v_ij − s u_i) / (1 + s) <= t' D_i``, ``t' = t / (1 + s)``: entries of
+    order one) with ``D_i = load[i]`` and the wrench / scale / grip rows of
+    :func:`_feasibility_lp`.
+    Columns: u (n), v (n m), ratio slacks (n), grip slacks (n, loaded), t⁺, t⁻; rows: wrench
+    (6), scale (1) or grip (n), ratio (n). Returns ``(rows, cols)``.
     """
-    normal, e = geo["normal"], geo["e"]
-    count, n, edges = e.shape[:3]
-    loaded = "w" in geo
-    nv = n * edges
-    grip_rows = n if loaded else 1
-    rows = 6 + grip_rows + n
-    cols = n + nv + n + (n if loaded else 0) + 2
-    a = np.zeros((count, rows, cols))
-    a[:, :6, :n] = _wrench_rows(geo["arm"], normal[:, :, None])
-    a[:, :6, n : n + nv] = _wrench_rows(geo["arm"], e)
-    b = np.zeros((count, rows))
-    ix = np.arange(n)
-    if loaded:
-        b[:, :6], b[:, 6 : 6 + n] = -geo["w"], geo["grip"][:, None]
-        a[:, 6 + ix, ix] = 1.0
-        a[:, 6 + ix, 2 * n + nv + ix] = 1.0
-    else:
-        a[:, 6, :n] = 1.0
-        b[:, 6] = 1.0
-    r0 = 6 + grip_rows
+    points, axes, w, loaded, grip, phis = g
+    normal, t1, t2, cphi, sphi = axes[0], axes[1], axes[2], phis[0], phis[1]
+    at, b, c, pts = sc[0], sc[1][0], sc[1][1], sc[2]
+    n, edges = points.shape[0], cphi.shape[0]
     for i in range(n):
-        a[:, r0 + i, i] = -s
-        a[:, r0 + i, n + i * edges : n + (i + 1) * edges] = 1.0
-        a[:, r0 + i, n + nv + i] = 1.0
-    a[:, r0 : r0 + n, -2] = -load
-    a[:, r0 : r0 + n, -1] = load
-    c = np.zeros((count, cols))
-    c[:, -2], c[:, -1] = 1.0, -1.0
-    return a, b, c
+        for q in range(3):
+            pts[i, q] = points[i, choice[i], q]
+    o0, o1, o2, rho = _frame(pts, n, w, loaded, b)
+    nv = n * edges
+    r0 = 6 + (n if loaded else 1)
+    rows = r0 + n
+    cols = 3 * n + nv + (n if loaded else 0) + 2
+    # the ratio rows scaled to O(1) entries (s reaches tan(π/2 − 1e-9) = 1e9), t with them: the
+    # LP's t is the step's t / (1 + s), of the same sign, and of order one
+    scale = 1.0 / (1.0 + s)
+    for j in range(cols):
+        c[j] = 0.0
+        for r in range(rows):
+            at[j, r] = 0.0
+    for i in range(n):
+        a0, a1, a2 = (pts[i, 0] - o0) / rho, (pts[i, 1] - o1) / rho, (pts[i, 2] - o2) / rho
+        _column(at, i, normal[i, 0], normal[i, 1], normal[i, 2], a0, a1, a2)
+        at[i, 6 + i if loaded else 6] = 1.0
+        at[i, r0 + i] = -s * scale
+        for m in range(edges):
+            j = n + i * edges + m
+            e0 = cphi[m] * t1[i, 0] + sphi[m] * t2[i, 0]
+            e1 = cphi[m] * t1[i, 1] + sphi[m] * t2[i, 1]
+            e2 = cphi[m] * t1[i, 2] + sphi[m] * t2[i, 2]
+            _column(at, j, e0, e1, e2, a0, a1, a2)
+            at[j, r0 + i] = scale
+        at[n + nv + i, r0 + i] = scale
+        if loaded:
+            at[2 * n + nv + i, 6 + i] = 1.0
+            b[6 + i] = grip
+        at[cols - 2, r0 + i] = -load[i]
+        at[cols - 1, r0 + i] = load[i]
+        b[r0 + i] = 0.0
+    if not loaded:
+        b[6] = 1.0
+    c[cols - 2], c[cols - 1] = 1.0, -1.0
+    return rows, cols
 
+
+def _lp(at, b, c, rows, cols, with_cost, x, ws):  # noqa: ANN001, ANN202
+    """One LP, :func:`graspopt.contact.wrench_lp.simplex`'s arguments and answer: here HiGHS.
+
+    This is the CPython body (the reference engine); in compiled code :func:`compiled`
+    overloads it with the simplex. HiGHS gives no phase-1 value: an infeasible answer's is −1.
+    """
+    a = np.ascontiguousarray(at[:cols, :rows].T)
+    feasible, xs, value = _highs(a, b[:rows].copy(), c[:cols].copy() if with_cost else None)
+    if not feasible:
+        return INFEASIBLE, -1.0
+    x[:cols] = xs
+    return OPTIMAL, value if with_cost else 0.0
+
+
+def _ask(g, choice, k, theta, out, sc, stats):  # noqa: ANN001, ANN202
+    """Feasibility of the node (first k corners fixed) at θ; its forces into ``out (n, 4, 3)``.
+
+    Fingertip i < k's force goes to ``out[i, 0]``, the others' to their corners. Returns
+    ``(feasible, φ)``: φ the phase-1 infeasibility (−1 where unknown).
+    """
+    at, b, c, x, ws = sc[0], sc[1][0], sc[1][1], sc[1][2], sc[4]
+    n, edges = g[0].shape[0], g[5].shape[1]
+    rows, cols, count = _feasibility_lp(g, choice, k, theta, sc)
+    stats[0] += 1
+    status, value = _lp(at, b, c, rows, cols, False, x, ws)
+    if status == UNSOLVED:
+        stats[1] += 1  # the grasp is searched again on HiGHS; meanwhile: infeasible
+    if status != OPTIMAL:
+        return False, value if status == INFEASIBLE else -1.0
+    own = sc[3]
+    p = 0
+    for i in range(n):
+        for q in range(1 if i < k else 4):
+            f0, f1, f2 = 0.0, 0.0, 0.0
+            for m in range(edges):
+                j = p * edges + m
+                f0 += x[j] * at[j, 0]
+                f1 += x[j] * at[j, 1]
+                f2 += x[j] * at[j, 2]
+            out[own[p], q, 0], out[own[p], q, 1], out[own[p], q, 2] = f0, f1, f2
+            p += 1
+    return True, 0.0
+
+
+def _ask_ratio(g, choice, s, load, out, sc, stats):  # noqa: ANN001, ANN202
+    """One ratio step of a leaf: ``(feasible, LP value t)``, the forces into ``out[:, 0]``."""
+    at, b, c, x, ws = sc[0], sc[1][0], sc[1][1], sc[1][2], sc[4]
+    n, edges = g[0].shape[0], g[5].shape[1]
+    rows, cols = _ratio_lp(g, choice, s, load, sc)
+    stats[0] += 1
+    status, value = _lp(at, b, c, rows, cols, True, x, ws)
+    if status == UNSOLVED:
+        stats[1] += 1
+    if status != OPTIMAL:
+        return False, math.inf
+    for i in range(n):
+        for q in range(3):
+            acc = x[i] * at[i, q]
+            for m in range(edges):
+                j = n + i * edges + m
+                acc += x[j] * at[j, q]
+            out[i, 0, q] = acc
+    return True, value
+
+
+# --------------------------------------------------------------------------------------------
+# One grasp's search
+# --------------------------------------------------------------------------------------------
+
+
+def _dot3(f, v):  # noqa: ANN001, ANN202
+    return f[0] * v[0] + f[1] * v[1] + f[2] * v[2]
+
+
+def _level_of(g, forces, k):  # noqa: ANN001, ANN202
+    """The tangent of the smallest θ whose pyramids hold ``forces`` (fingertip i < k: one row)."""
+    normal, t1, t2 = g[1][0], g[1][1], g[1][2]
+    n, edges = normal.shape[0], g[5].shape[1]
+    scale = 1e-300
+    for i in range(n):
+        for q in range(1 if i < k else 4):
+            for c in range(3):
+                scale = max(scale, abs(forces[i, q, c]))
+    worst = 0.0
+    shrink = math.cos(math.pi / edges)
+    for i in range(n):
+        for q in range(1 if i < k else 4):
+            f = forces[i, q]
+            fn = _dot3(f, normal[i])
+            if fn > 1e-12 * scale:
+                x1, x2 = _dot3(f, t1[i]), _dot3(f, t2[i])
+                reach = -math.inf
+                for m in range(edges):  # the pyramids' facets, between generators
+                    reach = max(reach, g[5][2, m] * x1 + g[5][3, m] * x2)
+                worst = max(worst, max(reach, 0.0) / (shrink * fn))
+    return worst
+
+
+def _exact(g, choice, load, s, best, sc, stats):  # noqa: ANN001, ANN202
+    """θ* of a leaf below the level ``tan θ = s`` by ratio steps (−1: none); forces in ``best[:, 0]``.
+
+    ``load`` holds the normal forces of a solution nearby (the parent's), the first
+    denominators. A step's LP value >= 0 proves that no forces of the leaf hold below its level.
+    """
+    n = g[0].shape[0]
+    got, d = sc[5][0], sc[9][0, :n]
+    found, level = -1.0, s
+    for _ in range(RATIO_STEPS):
+        top = 0.0
+        for i in range(n):
+            top = max(top, load[i])
+        for i in range(n):
+            d[i] = max(load[i] / top, LOAD_FLOOR) if top > 0.0 else 1.0
+        ok, value = _ask_ratio(g, choice, level, d, got, sc, stats)
+        if not ok or value >= -RATIO_STOP:
+            break  # no forces of the leaf at all, or none below its level
+        s_new = _level_of(g, got, n)
+        if s_new >= level:
+            break  # no progress (round-off)
+        found, s_old, level = math.atan(s_new), level, s_new
+        for i in range(n):
+            best[i, 0, :] = got[i, 0, :]
+            load[i] = _dot3(got[i, 0], g[1][0, i])
+        if not s_old - s_new > RATIO_STOP * (1.0 + s_new):
+            break
+    return found
+
+
+def _bisect(g, lo, hi, best, tol, sc, stats):  # noqa: ANN001, ANN202
+    """The spread relaxation's θ* in (lo, hi]: halving, or the secant of the infeasibility."""
+    got = sc[5][1]
+    hi = min(hi, math.atan(_level_of(g, best, 0)))
+    ta, pa, tb, pb, seen = 0.0, 0.0, 0.0, 0.0, 0  # the last two (θ, φ > 0) of infeasible answers
+    halve = False
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        if not halve and seen >= 2 and pa > pb > 0.0 and tb > ta:
+            root = tb + pb * (tb - ta) / (pa - pb)
+            mid = min(max(root + 0.5 * tol, lo + 0.5 * tol), hi - 0.5 * tol)
+        width = hi - lo
+        ok, phi = _ask(g, sc[8][0], 0, mid, got, sc, stats)
+        if ok:
+            best[:] = got
+            hi = min(mid, math.atan(_level_of(g, got, 0)))
+        else:
+            lo = mid
+            if phi >= 0.0:
+                ta, pa, tb, pb, seen = tb, pb, mid, phi, seen + 1
+        halve = hi - lo > 0.5 * width  # little progress: halve next
+    return hi
+
+
+def _search(g, lam, corners, tol, known, known_f4, known_choice, sol, chosen, sc, stats):  # noqa: ANN001, ANN202, C901, PLR0912, PLR0915
+    """One grasp (module docstring): θ* and a status, the solution into ``sol``/``chosen``.
+
+    ``known`` is the best pair's θ (< 0: none) with its forces ``known_f4 (n, 4, 3)`` and corners.
+    Status: 1 a corner solution (``sol[i, chosen[i]]``), 2 the spread relaxation's forces
+    (``sol (n, 4, 3)``), 0 none at all (θ* = π/2).
+    """
+    n = g[0].shape[0]
+    spread, got, best, parent = sc[5][2], sc[5][3], sc[5][4], sc[5][5]
+    st, st_par, root, cur, load = sc[6], sc[7], sc[8][0, :n], sc[8][1, :n], sc[9][1, :n]
+    have = known >= 0.0 and corners
+    upper = known if have else math.pi / 2
+    if have:
+        sol[:] = known_f4
+        chosen[:] = known_choice
+    lower = 0.0
+    if have:
+        cap = min(upper - tol, _TOP)
+        if cap <= 0.0:
+            return upper, 1
+        ok, _ = _ask(g, root, 0, cap, spread, sc, stats)
+        if not ok:
+            return upper, 1  # the root (every choice) cannot beat the pair by the tolerance
+    else:
+        ok, _ = _ask(g, root, 0, lam, spread, sc, stats)
+        cap = lam
+        if not ok:
+            lower = lam
+            ok, _ = _ask(g, root, 0, _TOP, spread, sc, stats)
+            if not ok:
+                return math.pi / 2, 0
+            cap = _TOP
+        if not corners:
+            theta = _bisect(g, lower, cap, spread, tol, sc, stats)
+            sol[:] = spread
+            return theta, 2
+    while True:
+        # depth first over the corners below the level min(incumbent − tolerance, cap), the most
+        # loaded corner of the parent's solution first; a stacked leaf carries its parent's forces
+        top = 1
+        st[0, n], st[0, n + 1] = 0, 1  # the stack: choice, its length, whether it carries forces
+        st_par[0] = spread
+        while top > 0:
+            top -= 1
+            k, has = st[top, n], st[top, n + 1] == 1
+            cur[:] = st[top, :n]
+            if has:
+                parent[:] = st_par[top]
+            level = min(upper - tol, cap)
+            if level <= lower:
+                break
+            if k == n:  # a leaf: its exact θ* below the level
+                for j in range(n):
+                    load[j] = _dot3(parent[j, 0 if j < n - 1 else cur[n - 1]], g[1][0, j])
+                th = _exact(g, cur, load, math.tan(level), best, sc, stats)
+                if 0.0 <= th < upper:
+                    upper, have = th, True
+                    sol[:] = 0.0
+                    for i in range(n):
+                        sol[i, cur[i]] = best[i, 0]
+                    chosen[:] = cur
+                    st[top, n], st[top, n + 1] = 0, 0  # the root at the new level: it may end the search
+                    top += 1
+                continue
+            if k == 0 and has and level == cap:
+                ok = True  # the root held at this very level already
+                got[:] = parent
+            else:
+                ok, _ = _ask(g, cur, k, level, got, sc, stats)
+            if not ok:
+                if k == 0:
+                    break  # no choice beats the incumbent by more than the tolerance
+                continue
+            if k == 0 and not has:
+                continue  # a check of the root at a new level: the stack goes on
+            loads, order = sc[9][2, :4], sc[8][2, :4]
+            for q in range(4):
+                loads[q] = _dot3(got[k, q], g[1][0, k])
+            _ascending(loads, order)
+            for q in order:
+                st[top, :n] = cur
+                st[top, k] = q
+                st[top, n], st[top, n + 1] = k + 1, 1 if k == n - 1 else 0
+                if k == n - 1:  # leaves carry this node's solution
+                    st_par[top] = got
+                top += 1
+        if have or cap >= _TOP:
+            break
+        # no choice holds at λ: θ* is above it, search the rest up to π/2
+        ok, _ = _ask(g, root, 0, _TOP, spread, sc, stats)
+        if not ok:
+            break
+        lower, cap = max(lower, cap), _TOP
+    if not have:
+        return math.pi / 2, 0
+    return upper, 1
+
+
+def _ascending(v, order):  # noqa: ANN001, ANN202
+    """Indices sorting v ascending into ``order``, equal values in index order (insertion sort)."""
+    for i in range(v.shape[0]):
+        j = i
+        while j > 0 and v[order[j - 1]] > v[i]:
+            order[j] = order[j - 1]
+            j -= 1
+        order[j] = i
+
+
+def _angles(edges):  # noqa: ANN001, ANN202
+    """(cos, sin) of the generators' angles 2π j / m, then of the facets' 2π (j + ½) / m: (4, m)."""
+    phis = np.zeros((4, edges))
+    for j in range(edges):
+        phis[0, j], phis[1, j] = math.cos(2.0 * math.pi * j / edges), math.sin(2.0 * math.pi * j / edges)
+        phis[2, j] = math.cos(2.0 * math.pi * (j + 0.5) / edges)
+        phis[3, j] = math.sin(2.0 * math.pi * (j + 0.5) / edges)
+    return phis
+
+
+def _scratch(n, edges):  # noqa: ANN001, ANN202
+    """The scratch arrays of one grasp's search (numba-compatible; indices as used above)."""
+    rows = 6 + 2 * n
+    cols = max(4 * n * edges + n, 4 * n + n * edges + 2)
+    depth = 4 * n + 4
+    return (
+        np.zeros((cols, rows)),  # 0 the LP, column-major
+        np.zeros((3, cols)),  # 1 its right-hand side, cost, solution
+        np.zeros((4 * n, 3)),  # 2 the points of a node
+        np.zeros(4 * n, dtype=np.int64),  # 3 their fingertips
+        _workspace(rows, cols),  # 4 the simplex's
+        np.zeros((6, n, 4, 3)),  # 5 forces: ratio step, bisection step, root, node, a leaf's best, parent
+        np.zeros((depth, n + 2), dtype=np.int64),  # 6 the stack: choices, lengths, whether they carry forces
+        np.zeros((depth, n, 4, 3)),  # 7 the stack's forces
+        np.zeros((3, max(n, 4)), dtype=np.int64),  # 8 the root's (empty) choice, the popped one, an order
+        np.zeros((3, max(n, 4))),  # 9 a ratio step's denominators, a leaf's loads, a node's
+    )
+
+
+def _search_batch(
+    points, axes, lam, loaded, w, grip, edges, corners, tol, known, kf4, kch, theta, status, sol, chosen, stats
+):  # noqa: ANN001, ANN202, D417, E501
+    """:func:`_search` on every grasp of a batch (the compiled entry point; arrays as search_many)."""
+    m, n = points.shape[0], points.shape[1]
+    phis = _angles(edges)
+    sc = _scratch(n, edges)
+    for b in range(m):
+        g = (points[b], axes[b], w[b], loaded, grip[b], phis)
+        th, st = _search(g, lam[b], corners, tol, known[b], kf4[b], kch[b], sol[b], chosen[b], sc, stats[b])
+        theta[b], status[b] = th, st
+
+
+# --------------------------------------------------------------------------------------------
+# HiGHS, the reference engine
+# --------------------------------------------------------------------------------------------
 
 _HIGHS: dict[tuple[int, int, bool], Any] = {}
 _HIGHS_LOCK = threading.Lock()
 
 
-def _highs(a: np.ndarray, b: np.ndarray, c: np.ndarray | None) -> tuple[bool, np.ndarray, float] | None:
+def _highs(a: np.ndarray, b: np.ndarray, c: np.ndarray | None) -> tuple[bool, np.ndarray, float]:
     """HiGHS through CasADi's conic on one ``min c · x, A x = b, x >= 0``: (feasible, x, c · x)."""
     import casadi as ca  # the core's solver dependency; imported where it is used
 
@@ -233,231 +574,51 @@ def _highs(a: np.ndarray, b: np.ndarray, c: np.ndarray | None) -> tuple[bool, np
     return True, x, float(g @ x)
 
 
-def _answer(
-    groups: list[tuple[tuple[int, ...], list[dict]]], edges: int, kind: str, backend: str
-) -> list[list[Answer]]:
-    """Answers to questions of one kind, grouped by shape: built as arrays, solved in one batch.
+# --------------------------------------------------------------------------------------------
+# Compilation and the driver
+# --------------------------------------------------------------------------------------------
 
-    The groups' LPs are padded with zero columns (which never enter a basis) to one width.
+_COMPILED = None
+_LOCK = threading.Lock()
+
+
+def compiled() -> SimpleNamespace:
+    """The compiled entry points (``search_batch``, ``solve_batch``).
+
+    Compiled, or loaded from numba's cache, on first use in a process, under a lock.
     """
-    built = []
-    for per, group in groups:
-        geo = _geometry(group, per, edges)
-        if kind == "feasible":
-            theta = np.array([q["theta"] for q in group])
-            a, b = _feasibility_lp(geo, per, theta)
-            c = None
-            cos, sin = np.cos(theta)[:, None, None, None], np.sin(theta)[:, None, None, None]
-            extra = cos * geo["normal"][:, :, None] + sin * geo["e"]  # the generators
-        else:
-            a, b, c = _ratio_lp(geo, np.array([q["s"] for q in group]), np.stack([q["load"] for q in group]))
-            extra = geo
-        built.append((per, a, b, c, extra))
-    width = max(a.shape[2] for _, a, _, _, _ in built)
-    pad = [np.pad(a, ((0, 0), (0, 0), (0, width - a.shape[2]))) for _, a, _, _, _ in built]
-    a_all, b_all = np.concatenate(pad), np.concatenate([b for _, _, b, _, _ in built])
-    c_all = None
-    if kind == "ratio":
-        c_all = np.concatenate([np.pad(c, ((0, 0), (0, width - c.shape[1]))) for _, _, _, c, _ in built])
-    count = len(a_all)
-    numpy = backend == "numpy" or (backend == "auto" and count >= NUMPY_MIN)
-    if numpy:
-        res = solve(a_all, b_all, c_all)
-        feasible, x, value, solved = res.feasible, res.x, res.value, res.solved
-    else:
-        feasible, x, value = np.zeros(count, dtype=bool), np.zeros((count, width)), np.zeros(count)
-        solved = np.zeros(count, dtype=bool)
-    for k in np.flatnonzero(~solved):  # the reference engine, or the simplex's pivot limit
-        feasible[k], x[k], value[k] = _highs(a_all[k], b_all[k], None if c_all is None else c_all[k])
-    out, at = [], 0
-    for per, a, _, _, extra in built:
-        g = len(a)
-        sl = slice(at, at + g)
-        at += g
-        fe, xs, va = feasible[sl], x[sl], value[sl]
-        split = np.cumsum(per)[:-1]
-        if kind == "feasible":
-            p = extra.shape[1]
-            forces = np.einsum("gpm,gpmc->gpc", xs[:, : p * edges].reshape(g, p, edges), extra)
-            phi = [float(va[k]) if numpy and solved[sl][k] else None for k in range(g)]  # HiGHS: no φ
-            out.append([(True, np.split(forces[k], split)) if fe[k] else (False, phi[k]) for k in range(g)])
-        else:
-            n = len(per)
-            u, v = xs[:, :n], xs[:, n : n + n * edges].reshape(g, n, edges)
-            forces = u[:, :, None] * extra["normal"] + np.einsum("gim,gimc->gic", v, extra["e"])
-            out.append([(float(va[k]), list(forces[k][:, None])) if fe[k] else (math.inf, None) for k in range(g)])
-    return out
+    global _COMPILED
+    if _COMPILED is None:
+        with _LOCK:
+            if _COMPILED is None:
+                _COMPILED = _compile()
+    return _COMPILED
 
 
-# --------------------------------------------------------------------------------------------
-# One grasp's search, as a generator of questions
-# --------------------------------------------------------------------------------------------
+def _compile() -> SimpleNamespace:
+    import numba  # lazily: `import graspopt` and the HiGHS engine never load it
+    from numba.extending import overload, register_jitable
 
+    for fn in (
+        wrench_lp._workspace, wrench_lp._column, wrench_lp._refactor, wrench_lp._phase, simplex,
+        _frame, _column, _feasibility_lp, _ratio_lp, _ask, _ask_ratio, _dot3, _level_of, _exact,
+        _bisect, _search, _ascending, _angles, _scratch,
+    ):  # fmt: skip
+        register_jitable(fn)  # compiled inline where the entry points call them
 
-def _search(
-    points: np.ndarray,
-    normal: np.ndarray,
-    t1: np.ndarray,
-    t2: np.ndarray,
-    lam: float,
-    edges: int,
-    corners: bool,
-    tolerance: float,
-    known: tuple[float, np.ndarray, tuple[int, ...]] | None,
-) -> Generator[tuple, Any, tuple[float, np.ndarray | None, tuple[int, ...] | None]]:
-    """One grasp (module docstring): yields questions, returns (θ*, forces (n, 4, 3), corners)."""
-    n = points.shape[0]
-    top = math.pi / 2 - 1e-9  # cos θ > 0: the normalisation and the grip bound need it
-    phi = 2.0 * math.pi * (np.arange(edges) + 0.5) / edges  # the pyramids' facets, between generators
+    @overload(_lp)
+    def _lp_compiled(at, b, c, rows, cols, with_cost, x, ws):  # noqa: ANN001, ANN202, ARG001
+        return simplex  # in compiled code, the LP is the simplex's
 
-    def level_of(forces: list[np.ndarray]) -> float:
-        """The tangent of the smallest θ whose pyramids hold ``forces`` (a feasible level)."""
-        worst = 0.0
-        scale = max(1e-300, max(float(np.abs(f).max()) for f in forces))
-        for i, f in enumerate(forces):
-            fn = f @ normal[i]
-            reach = np.max(np.cos(phi) * (f @ t1[i])[:, None] + np.sin(phi) * (f @ t2[i])[:, None], axis=1)
-            loaded = fn > 1e-12 * scale
-            if loaded.any():
-                tan = np.maximum(reach[loaded], 0.0) / (math.cos(math.pi / edges) * fn[loaded])
-                worst = max(worst, float(tan.max()))
-        return worst
+    options = {"nogil": True, "error_model": "numpy"}
 
-    def exact(leaves: list[tuple[tuple[int, ...], np.ndarray]], s: float):  # noqa: ANN202
-        """θ* of leaves below the level ``tan θ = s``, side by side: [(θ*, forces) or None].
+    def jit(fn):  # noqa: ANN001, ANN202
+        try:
+            return numba.njit(cache=True, **options)(fn)
+        except RuntimeError:  # no cache location is writable (read-only install and home): this process only
+            return numba.njit(cache=False, **options)(fn)
 
-        Crouzeix–Ferland–Schaible steps per leaf; ``leaves`` are (choice, normal forces of a
-        solution nearby, the parent's), the first denominators. A step's LP value >= 0 proves
-        that no forces of that leaf hold below its level.
-        """
-        out: list = [None] * len(leaves)
-        level = [s] * len(leaves)
-        load = [np.asarray(ld, dtype=float) for _, ld in leaves]
-        live = list(range(len(leaves)))
-        for _ in range(RATIO_STEPS):
-            if not live:
-                break
-            asks = []
-            for j in live:
-                top_load = float(load[j].max(initial=0.0))
-                d = np.maximum(load[j] / top_load, LOAD_FLOOR) if top_load > 0.0 else np.ones(n)
-                asks.append(("ratio", leaves[j][0], level[j], d))
-            answers = yield asks
-            still = []
-            for j, (value, got) in zip(live, answers, strict=True):
-                if got is None or value >= -RATIO_STOP:
-                    continue  # no forces of the leaf at all, or none below its level
-                s_new = level_of(got)
-                if s_new >= level[j]:
-                    continue  # no progress (round-off)
-                out[j], s_old, level[j] = (math.atan(s_new), got), level[j], s_new
-                load[j] = np.array([float(f[0] @ normal[i]) for i, f in enumerate(got)])
-                if s_old - s_new > RATIO_STOP * (1.0 + s_new):
-                    still.append(j)
-            live = still
-        return out
-
-    def bisect(lo: float, hi: float, best: list[np.ndarray]):  # noqa: ANN202
-        """The spread relaxation's θ* in (lo, hi]: halving, or the secant of the infeasibility."""
-        hi = min(hi, math.atan(level_of(best)))
-        samples: list[tuple[float, float]] = []  # (θ, φ > 0) of infeasible answers
-        halve = False
-        while hi - lo > tolerance:
-            mid = 0.5 * (lo + hi)
-            if not halve and len(samples) >= 2:
-                (ta, pa), (tb, pb) = samples[-2], samples[-1]
-                if pa > pb > 0.0 and tb > ta:
-                    root = tb + pb * (tb - ta) / (pa - pb)
-                    mid = min(max(root + 0.5 * tolerance, lo + 0.5 * tolerance), hi - 0.5 * tolerance)
-            width = hi - lo
-            ((ok, got),) = yield [("feasible", (), mid)]
-            if ok:
-                best, hi = got, min(mid, math.atan(level_of(got)))
-            else:
-                lo = mid
-                if got is not None:
-                    samples.append((mid, got))
-            halve = hi - lo > 0.5 * width  # little progress: halve next
-        return hi, best
-
-    def expand(forces: list[np.ndarray], choice: tuple[int, ...]) -> np.ndarray:
-        out = np.zeros((n, 4, 3))
-        for i, f in enumerate(forces):
-            if i < len(choice):
-                out[i, choice[i]] = f[0]
-            else:
-                out[i] = f
-        return out
-
-    upper, sol, chosen = known if known is not None and corners else (math.pi / 2, None, None)
-    lower = 0.0
-    if sol is not None:
-        cap = min(upper - tolerance, top)
-        if cap <= 0.0:
-            return upper, sol, chosen
-        ((ok, got),) = yield [("feasible", (), cap)]
-        if not ok:
-            return upper, sol, chosen  # the root (every choice) cannot beat the pair by the tolerance
-        spread = got
-    else:
-        ((ok, got),) = yield [("feasible", (), lam)]
-        if ok:
-            spread, cap = got, lam
-        else:
-            lower = lam
-            ((ok, got),) = yield [("feasible", (), top)]
-            if not ok:
-                return math.pi / 2, None, None
-            spread, cap = got, top
-        if not corners:
-            theta, spread = yield from bisect(lower, cap, spread)
-            return theta, expand(spread, ()), None
-    while True:
-        # depth first over the corners below the level min(incumbent − tolerance, cap), the most
-        # loaded corner of the parent's solution first; a stacked node carries its parent's forces
-        stack: list[tuple[tuple[int, ...], Any]] = [((), spread)]
-        while stack:
-            choice, parent = stack.pop()
-            level = min(upper - tolerance, cap)
-            if level <= lower:
-                break
-            if len(choice) == n:  # a leaf: its exact θ* below the level
-                load = np.array([float(parent[j][0 if j < n - 1 else choice[-1]] @ normal[j]) for j in range(n)])
-                (found,) = yield from exact([(choice, load)], math.tan(level))
-                if found is not None and found[0] < upper:
-                    upper, sol, chosen = found[0], expand(found[1], choice), choice
-                    stack.append(((), None))  # the root at the new level: it may close the search
-                continue
-            if choice == () and parent is not None and level == cap:
-                ok, got = True, parent  # the root held at this very level already
-            else:
-                ((ok, got),) = yield [("feasible", choice, level)]
-            if not ok:
-                if choice == ():
-                    break  # no choice beats the incumbent by more than the tolerance
-                continue
-            if choice == () and parent is None:
-                continue  # a check of the root at a new level: the stack goes on
-            i = len(choice)
-            if i == n - 1:  # leaves carry this node's solution
-                stack.extend((choice + (int(k),), got) for k in np.argsort(got[i] @ normal[i]))
-            else:
-                stack.extend((choice + (int(k),), None) for k in np.argsort(got[i] @ normal[i]))
-        if sol is not None or cap >= top:
-            break
-        # no choice holds at λ: θ* is above it, search the rest up to π/2
-        ((ok, got),) = yield [("feasible", (), top)]
-        if not ok:
-            break
-        lower, cap, spread = max(lower, cap), top, got
-    if sol is None:
-        return math.pi / 2, None, None
-    return upper, sol, chosen
-
-
-# --------------------------------------------------------------------------------------------
-# The driver: every grasp's next question, answered together
-# --------------------------------------------------------------------------------------------
+    return SimpleNamespace(search_batch=jit(_search_batch), solve_batch=jit(wrench_lp._solve_batch))
 
 
 def search_many(  # noqa: D417 (the arrays are described together)
@@ -473,6 +634,7 @@ def search_many(  # noqa: D417 (the arrays are described together)
     tolerance: float,
     known: list | None,
     backend: str = "auto",
+    lp_counts: np.ndarray | None = None,
 ) -> list[tuple[float, np.ndarray | None, tuple[int, ...] | None]]:
     """θ* per grasp of a flat batch M (module docstring).
 
@@ -480,61 +642,48 @@ def search_many(  # noqa: D417 (the arrays are described together)
         points: ``(M, n, 4, 3)`` interval points [m]; normal, t1, t2: ``(M, n, 3)``.
         lam: ``(M,)`` λ [rad]; w: ``(M, 6)`` or None; grip: ``(M,)`` [N].
         known: per grasp None or a corner solution (θ, forces (n, 4, 3), corners).
-        backend: ``"auto"``, ``"numpy"`` or ``"highs"`` (:data:`BACKENDS`).
+        backend: ``"auto"``, ``"compiled"`` or ``"highs"`` (:data:`BACKENDS`).
+        lp_counts: ``(M,)`` int, written if given: the LPs asked per grasp.
 
     Returns:
         Per grasp (θ*, forces per fingertip and corner ``(n, 4, 3)`` or None, the corner
         choice or None).
     """
     m, n = points.shape[:2]
-    gens = {}
-    asks: dict[int, list[tuple]] = {}
-    results: list = [None] * m
+    f64 = np.ascontiguousarray
+    pts, axes = f64(points, dtype=float), f64(np.stack([normal, t1, t2], axis=1), dtype=float)
+    lam_f = f64(lam, dtype=float)
+    loaded = w is not None
+    w_f = f64(w, dtype=float) if loaded else np.zeros((m, 6))
+    kt, kf, kc = np.full(m, -1.0), np.zeros((m, n, 4, 3)), np.zeros((m, n), dtype=np.int64)
+    for b, kb in enumerate(known or []):
+        if kb is not None:
+            kt[b], kf[b], kc[b] = kb[0], kb[1], kb[2]
+    theta, status = np.zeros(m), np.zeros(m, dtype=np.int64)
+    sol, chosen = np.zeros((m, n, 4, 3)), np.zeros((m, n), dtype=np.int64)
+    stats = np.zeros((m, 2), dtype=np.int64)
+    grip_f = f64(grip, dtype=float)
+    if backend == "highs":
+        redo = np.arange(m)
+    else:
+        inputs = (pts, axes, lam_f, loaded, w_f, grip_f, edges, corners, tolerance, kt, kf, kc)
+        compiled().search_batch(*inputs, theta, status, sol, chosen, stats)
+        redo = np.flatnonzero(stats[:, 1] > 0)  # the simplex's pivot limit: the reference engine
+    if redo.size:
+        phis = _angles(edges)
+        sc = _scratch(n, edges)
+        for b in redo:
+            stats[b] = 0
+            g = (pts[b], axes[b], w_f[b], loaded, float(grip_f[b]), phis)
+            theta[b], status[b] = _search(
+                g, float(lam_f[b]), corners, tolerance, kt[b], kf[b], kc[b], sol[b], chosen[b], sc, stats[b]
+            )
+    if lp_counts is not None:
+        lp_counts[:] = stats[:, 0]
+    out: list = []
     for b in range(m):
-        kb = None if known is None else known[b]
-        gen = _search(points[b], normal[b], t1[b], t2[b], float(lam[b]), edges, corners, tolerance, kb)
-        gens[b] = gen
-        asks[b] = next(gen)
-    while asks:
-        answers: dict[tuple[int, int], Answer] = {}
-        for kind in ("feasible", "ratio"):
-            groups: dict[tuple[int, ...], list[tuple[int, int]]] = {}
-            for b, questions in asks.items():
-                for j, ask in enumerate(questions):
-                    if ask[0] == kind:
-                        k = len(ask[1])
-                        groups.setdefault(tuple([1] * k + [4] * (n - k)), []).append((b, j))
-            if not groups:
-                continue
-            batch = []
-            for per, members in groups.items():
-                qs = []
-                for b, j in members:
-                    ask = asks[b][j]
-                    choice = ask[1]
-                    k = len(choice)
-                    q = {
-                        "normal": normal[b],
-                        "t1": t1[b],
-                        "t2": t2[b],
-                        "w": None if w is None else w[b],
-                        "grip": grip[b],
-                    }
-                    q["points"] = np.concatenate([points[b, np.arange(k), list(choice)], points[b, k:].reshape(-1, 3)])
-                    if kind == "feasible":
-                        q["theta"] = ask[2]
-                    else:
-                        q["s"], q["load"] = ask[2], ask[3]
-                    qs.append(q)
-                batch.append((per, qs))
-            got = _answer(batch, edges, kind, backend)
-            for members, ans in zip(groups.values(), got, strict=True):
-                for key, a in zip(members, ans, strict=True):
-                    answers[key] = a
-        for b in list(asks):
-            try:
-                asks[b] = gens[b].send([answers[b, j] for j in range(len(asks[b]))])
-            except StopIteration as stop:
-                results[b] = stop.value
-                del asks[b]
-    return results
+        if status[b] == 0:
+            out.append((float(theta[b]), None, None))
+        else:
+            out.append((float(theta[b]), sol[b].copy(), tuple(int(k) for k in chosen[b]) if status[b] == 1 else None))
+    return out
