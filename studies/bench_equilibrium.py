@@ -281,7 +281,16 @@ def main(argv: list[str] | None = None) -> int:
         sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
         import bench_wrench
 
-        res["nfinger"] = bench_wrench.run(args.n, args.nfinger, args.repeat, args.spread, 0.1, args.seed, args.material)
+        res["nfinger"] = bench_wrench.run(
+            n=args.n,
+            n_many=args.nfinger,
+            n_ref=min(10, args.nfinger),
+            repeat=args.repeat,
+            spread=args.spread,
+            spread_many=0.1,
+            seed=args.seed,
+            material=args.material,
+        )
         print("\n".join(bench_wrench.lines(res["nfinger"])))
     if args.json:
         print(json.dumps(res))

@@ -14,13 +14,17 @@ In one process, on contact frames computed beforehand (forward kinematics not ti
   with the default LP engine (the batched numpy simplex); ``..._highs``: the first
   ``--n-reference`` of them with ``backend="highs"`` (HiGHS through CasADi, the reference
   engine: the same LPs and search), so the ratio holds on a noisy machine;
-  ``lps_per_grasp_...``: the LPs asked per grasp (deterministic);
+  ``lps_per_grasp_...`` / ``pivots_per_grasp_...``: the LPs asked and the compiled simplex's
+  pivots per grasp (deterministic);
 - ``plan3_step``: one step of a three-finger plan (the generated hand, a 5 mm lift with a 0.1 rad
   turn, ecoflex-00-30), every step checked with the n-finger model: the time of a plan of 2k
   steps minus that of k steps, over k, median of three (ms per step).
 
-Each figure is the fastest of ``--repeat`` runs after one warm-up, per grasp. Goals of the
-issue: n = 2 with gravity <= 20 µs, n = 4 <= 200 µs per grasp batched.
+Each figure is the fastest of ``--repeat`` runs after one warm-up, per grasp (the HiGHS rows:
+one run). ``first_call_cold_s`` / ``first_call_s``: a fresh interpreter's first n = 3 call less
+its second, with an empty numba cache of its own (the search's compilation) and with the
+package's cache (its load). Goals of the issue: n = 2 with gravity <= 20 µs, n = 4 <= 200 µs per
+grasp batched.
 
     python studies/bench_wrench.py [--n 20000] [--n-many 200] [--n-reference 10] [--json]
 """
@@ -31,7 +35,9 @@ import argparse
 import json
 import os
 import platform
+import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 
@@ -50,9 +56,10 @@ GOAL_N2_GRAVITY_US = 20.0  # [µs per grasp] issue 11 §4
 GOAL_N4_US = 200.0  # [µs per grasp] issue 11 §4
 
 
-def best_time(fn: Callable[[], object], repeat: int) -> float:
+def best_time(fn: Callable[[], object], repeat: int, warm_up: bool = True) -> float:
     """The fastest of ``repeat`` runs of ``fn`` after one warm-up [s]."""
-    fn()
+    if warm_up:
+        fn()
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -66,15 +73,17 @@ def near(hand: graspopt.Hand, q0: np.ndarray, n: int, spread: float, seed: int) 
     return lo + (hi - lo) * np.random.default_rng(seed).random((n, hand.nq))
 
 
-def lps_asked(fn: Callable[[], object]) -> tuple[int, object]:
-    """The LPs ``fn`` asks (counted by :func:`graspopt.contact.wrench_many.search_many`), its result."""
-    count = [0]
+def lps_asked(fn: Callable[[], object]) -> tuple[int, int, object]:
+    """The LPs ``fn`` asks and the simplex's pivots (counted by
+    :func:`graspopt.contact.wrench_many.search_many`), its result."""
+    count = [0, 0]
     search = wrench.search_many
 
     def counting(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
-        lps = np.zeros(len(args[0]), dtype=np.int64)
-        out = search(*args, **kwargs, lp_counts=lps)
+        lps, pivots = np.zeros(len(args[0]), dtype=np.int64), np.zeros(len(args[0]), dtype=np.int64)
+        out = search(*args, **kwargs, lp_counts=lps, pivot_counts=pivots)
         count[0] += int(lps.sum())
+        count[1] += int(pivots.sum())
         return out
 
     wrench.search_many = counting
@@ -82,7 +91,36 @@ def lps_asked(fn: Callable[[], object]) -> tuple[int, object]:
         res = fn()
     finally:
         wrench.search_many = search
-    return count[0], res
+    return count[0], count[1], res
+
+
+_FIRST_CALL = """
+import time, numpy as np, graspopt
+from graspopt.contact.fingertips import contact_frames
+from graspopt.contact.wrench import wrench_equilibrium
+from graspopt.planning.ring import ring_grasp
+hand = graspopt.load_hand(graspopt.HandParameters(name="ring3", n_fingers=3))
+g = ring_grasp(hand, graspopt.Sphere())
+fr = contact_frames(hand, np.tile(g.q, (2, 1)))
+frames = [fr[f] for f in g.fingers]
+times = []
+for _ in range(2):
+    t0 = time.perf_counter()
+    wrench_equilibrium(frames, 0.5, 0.002)
+    times.append(time.perf_counter() - t0)
+print(times[0] - times[1])
+"""
+
+
+def first_call_s(cold: bool) -> float:
+    """A fresh interpreter's first n = 3 call less its second [s]: numba's import and the search's
+    compilation (``cold``: into an empty ``NUMBA_CACHE_DIR`` of the child only) or cache load."""
+    env = dict(os.environ)
+    with tempfile.TemporaryDirectory() as cache:
+        if cold:
+            env["NUMBA_CACHE_DIR"] = cache
+        done = subprocess.run([sys.executable, "-c", _FIRST_CALL], capture_output=True, text=True, env=env, check=True)
+    return float(done.stdout.strip().splitlines()[-1])
 
 
 def plan_step_ms(k: int) -> float:
@@ -147,12 +185,13 @@ def run(
             cases[name + "_highs"] = (n_ref, lambda few=few, w=w: wrench_equilibrium(few, mu, r, w, backend="highs"))
             agree[name] = (few, w)
     for name, (size, fn) in cases.items():
-        if name[1] in "34":  # seconds per batch: the warm-up counts the LPs, one timed run
-            lps, res = lps_asked(fn)
-            t0 = time.perf_counter()
-            fn()
-            out[f"us_per_grasp_{name}"] = (time.perf_counter() - t0) / size * 1e6
+        if name[1] in "34":  # the warm-up counts the LPs and pivots, then the fastest of the runs
+            lps, pivots, res = lps_asked(fn)
+            runs = 1 if name.endswith("highs") else repeat
+            out[f"us_per_grasp_{name}"] = best_time(fn, runs, warm_up=False) / size * 1e6
             out[f"lps_per_grasp_{name}"] = lps / size
+            if not name.endswith("highs"):
+                out[f"pivots_per_grasp_{name}"] = pivots / size
         else:
             out[f"us_per_grasp_{name}"] = best_time(fn, repeat) / size * 1e6
             res = fn()
@@ -186,10 +225,20 @@ def lines(res: dict) -> list[str]:
         row = f"  {label:40s} {res['us_per_grasp_' + key]:12.2f} µs   {res['holds_fraction_' + key]:6.1%} hold"
         if "lps_per_grasp_" + key in res:
             row += f"   {res['lps_per_grasp_' + key]:6.1f} LPs"
+        if "pivots_per_grasp_" + key in res:
+            row += f" {res['pivots_per_grasp_' + key]:7.1f} pivots"
         if "max_margin_difference_" + key in res:
             row += f"   engines agree to {res['max_margin_difference_' + key]:.1e} rad"
         rows.append(row)
     rows.append(f"  three-finger plan step (every step checked):  {res['ms_per_step_plan3']:.1f} ms")
+    if "first_call_cold_s" in res:
+        rows.append(
+            f"  first n >= 3 call of a process, cold cache (numba import + compile): {res['first_call_cold_s']:.2f} s"
+        )
+    if "first_call_s" in res:
+        rows.append(
+            f"  first n >= 3 call of a process, warm cache (numba import + cache load): {res['first_call_s']:.2f} s"
+        )
     rows.append(
         f"  goals: n = 2 gravity <= {GOAL_N2_GRAVITY_US:g} µs ({'met' if res['meets_n2_gravity_goal'] else 'NOT met'}),"
         f" n = 4 <= {GOAL_N4_US:g} µs ({'met' if res['meets_n4_goal'] else 'NOT met'})"
@@ -209,13 +258,31 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--spread-many", type=float, default=0.1, help="three/four fingers: ± rad about the ring start")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--material", default="dragon-skin-30")
+    p.add_argument(
+        "--first-call",
+        choices=("both", "warm", "none"),
+        default="both",
+        help="fresh-interpreter first n = 3 call: cold cache (compile) and warm (cache load), warm only, or none",
+    )
     p.add_argument("--json", action="store_true", help="print a JSON object on the last line")
     args = p.parse_args(argv)
     if min(args.n, args.n_many, args.repeat, args.plan_steps) < 1 or not 1 <= args.n_reference <= args.n_many:
         p.error("expected --n, --n-many, --repeat, --plan-steps >= 1, 1 <= --n-reference <= --n-many")
     res = run(
-        args.n, args.n_many, args.n_reference, args.repeat, args.spread, args.spread_many, args.seed, args.material
+        args.n,
+        args.n_many,
+        args.n_reference,
+        args.repeat,
+        args.spread,
+        args.spread_many,
+        args.seed,
+        args.material,
+        args.plan_steps,
     )
+    if args.first_call == "both":
+        res["first_call_cold_s"] = first_call_s(cold=True)
+    if args.first_call != "none":
+        res["first_call_s"] = first_call_s(cold=False)
     print("\n".join(lines(res)))
     if args.json:
         print(json.dumps(res))

@@ -11,7 +11,21 @@ from test_studies import run_study
 def test_bench_wrench_prints_every_case(capsys) -> None:  # noqa: ANN001
     code, out = run_study(
         "bench_wrench.py",
-        ["--n", "200", "--n-many", "1", "--n-reference", "1", "--repeat", "1", "--plan-steps", "1", "--json"],
+        [
+            "--n",
+            "200",
+            "--n-many",
+            "1",
+            "--n-reference",
+            "1",
+            "--repeat",
+            "1",
+            "--plan-steps",
+            "1",
+            "--first-call",
+            "none",
+            "--json",
+        ],
         capsys,
     )
     res = json.loads(out.strip().splitlines()[-1])
@@ -19,6 +33,7 @@ def test_bench_wrench_prints_every_case(capsys) -> None:  # noqa: ANN001
     for case in ("sixteen_lines", "n2", "n2_gravity", "n3", "n3_gravity", "n4", "n4_gravity", "n4_gravity_highs"):
         assert res[f"us_per_grasp_{case}"] > 0
     assert res["holds_fraction_n2"] == res["holds_fraction_sixteen_lines"]  # near the start, pads face
+    assert res["pivots_per_grasp_n4"] > 0 and res["lps_per_grasp_n4"] > 0
 
 
 def test_fig9_gravity_table(tmp_path, capsys) -> None:  # noqa: ANN001

@@ -85,12 +85,13 @@ def test_zero_margin_boundary_and_exact_leaves() -> None:
     axes = np.stack([np.stack([f.normal[0], f.tangent1[0], f.tangent2[0]]) for f in frames], axis=1)
     g = (pts, axes, np.zeros(6), False, 1.0, wm._angles(24))
     sc = wm._scratch(3, 24)
-    choice = np.asarray(first.corners[0], dtype=np.int64)
+    # the root LP's columns (fingertip i, corner q, edge j) at (4 i + q) 24 + j: the leaf's only
+    keep = np.concatenate([(4 * i + k) * 24 + np.arange(24) for i, k in enumerate(first.corners[0])])
     lo, hi = 0.0, math.pi / 2 - 1e-9
     while hi - lo > 1e-10:
         mid = 0.5 * (lo + hi)
-        rows, cols, _ = wm._feasibility_lp(g, choice, 3, mid, sc)  # every corner fixed: the leaf
-        feasible, _, _ = wm._highs(np.ascontiguousarray(sc[0][:cols, :rows].T), sc[1][0][:rows].copy(), None)
+        rows, _ = wm._feasibility_lp(g, mid, sc)
+        feasible, _, _ = wm._highs(np.ascontiguousarray(sc[0][keep, :rows].T), sc[1][0][:rows].copy(), None)
         lo, hi = (lo, mid) if feasible else (mid, hi)
     # HiGHS accepts a primal violation of 1e-7: its bisection ends a little low (seen: 1e-8 rad)
     assert hi - 1e-10 <= theta <= hi + 5e-8

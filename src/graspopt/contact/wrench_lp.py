@@ -57,7 +57,7 @@ def _workspace(rows, cols):  # noqa: ANN001, ANN202
 
     Basis (rows,), B⁻¹ (rows, rows), the Gauss–Jordan matrix (rows, 2 rows), per row (basic
     values, multipliers, entering column, signs) (4, rows), per column (reduced costs, costs)
-    (2, cols + rows).
+    (2, cols + rows), which columns may enter (cols + rows,), the pivots made (a counter, (1,)).
     """
     return (
         np.zeros(rows, dtype=np.int64),
@@ -65,6 +65,8 @@ def _workspace(rows, cols):  # noqa: ANN001, ANN202
         np.zeros((rows, 2 * rows)),
         np.zeros((4, rows)),
         np.zeros((2, cols + rows)),
+        np.zeros(cols + rows, dtype=np.int8),
+        np.zeros(1, dtype=np.int64),
     )
 
 
@@ -105,9 +107,13 @@ def _refactor(at, sign, rows, cols, basis, binv, mat):  # noqa: ANN001, ANN202
     return True
 
 
-def _phase(at, b, sign, rows, cols, first_barred, max_pivots, ws):  # noqa: ANN001, ANN202
-    """Pivot to optimality of ``cost`` (ws); columns >= first_barred may not enter. True if solved."""
-    basis, binv, mat, per_row, per_col = ws
+def _phase(at, b, sign, rows, cols, purge, max_pivots, ws):  # noqa: ANN001, ANN202
+    """Pivot to optimality of ``cost`` (ws); True if solved.
+
+    Only columns marked in ``ws[5]`` may enter; with ``purge`` the unmarked ones in the basis
+    leave wherever the entering one touches them.
+    """
+    basis, binv, mat, per_row, per_col, ok, pivots = ws
     xb, y, col = per_row[0], per_row[1], per_row[2]
     reduced, cost = per_col[0], per_col[1]
     total = cols + rows
@@ -124,7 +130,9 @@ def _phase(at, b, sign, rows, cols, first_barred, max_pivots, ws):  # noqa: ANN0
                 acc += cost[basis[r]] * binv[r, s]
             y[s] = acc
         enter, low = -1, -PIVOT_TOLERANCE
-        for j in range(first_barred):
+        for j in range(total):
+            if ok[j] == 0:
+                continue
             if j < cols:
                 acc = 0.0
                 for r in range(rows):
@@ -148,7 +156,7 @@ def _phase(at, b, sign, rows, cols, first_barred, max_pivots, ws):  # noqa: ANN0
             col[r] = acc
         best = math.inf
         for r in range(rows):
-            if basis[r] >= first_barred and abs(col[r]) > PIVOT_TOLERANCE:
+            if purge and ok[basis[r]] == 0 and abs(col[r]) > PIVOT_TOLERANCE:
                 ratio = 0.0  # a barred column in the basis leaves where the entering one touches it
             elif col[r] > PIVOT_TOLERANCE:
                 ratio = max(xb[r], 0.0) / col[r]
@@ -161,7 +169,7 @@ def _phase(at, b, sign, rows, cols, first_barred, max_pivots, ws):  # noqa: ANN0
             return False  # unbounded: impossible in phase 1 and on these LPs
         leave, low_basis = -1, total + 1
         for r in range(rows):  # on ties, the lowest basic index leaves (Bland's rule)
-            if basis[r] >= first_barred and abs(col[r]) > PIVOT_TOLERANCE:
+            if purge and ok[basis[r]] == 0 and abs(col[r]) > PIVOT_TOLERANCE:
                 ratio = 0.0
             elif col[r] > PIVOT_TOLERANCE:
                 ratio = reduced[r]
@@ -169,6 +177,7 @@ def _phase(at, b, sign, rows, cols, first_barred, max_pivots, ws):  # noqa: ANN0
                 continue
             if ratio <= best * (1.0 + 1e-12) + 1e-300 and basis[r] < low_basis:
                 leave, low_basis = r, basis[r]
+        pivots[0] += 1
         piv = col[leave]
         for s in range(rows):
             binv[leave, s] /= piv
@@ -184,7 +193,7 @@ def _phase(at, b, sign, rows, cols, first_barred, max_pivots, ws):  # noqa: ANN0
     return False
 
 
-def simplex(at, b, c, rows, cols, with_cost, x, ws):  # noqa: ANN001, ANN201
+def simplex(at, b, c, rows, cols, with_cost, x, ws, allowed, warm):  # noqa: ANN001, ANN201
     """``min c · x, A x = b, x >= 0`` on the leading ``rows`` x ``cols`` of ``at`` (A transposed).
 
     Args:
@@ -196,37 +205,59 @@ def simplex(at, b, c, rows, cols, with_cost, x, ws):  # noqa: ANN001, ANN201
         with_cost: False: phase 1 only (feasibility).
         x: Written: ``(>= cols,)`` the optimum (a feasible point without a cost), clipped at 0.
         ws: :func:`_workspace` arrays for at least rows x cols.
+        allowed: ``(>= cols,)`` int8, 0 where the column is fixed at zero (the LP is that of the
+            other columns).
+        warm: Start from the basis in ``ws[0]`` (basic column indices, ``cols + r`` for row r's
+            artificial), a feasible basis of the LP of more columns: phase 1 then drives the
+            barred columns out of it (a child node from its parent's basis). A singular or
+            infeasible one is ignored.
 
     Returns:
         ``(status, value)``: :data:`OPTIMAL` with ``c · x`` (0 without a cost),
-        :data:`INFEASIBLE` with the phase-1 optimum ``1 · a > 0`` (``y`` in ``ws[3][1]`` is then a
-        Farkas certificate), or :data:`UNSOLVED` (pivot limit) with 0.
+        :data:`INFEASIBLE` with the phase-1 optimum ``> 0`` (the barred columns' and artificials'
+        least sum), or :data:`UNSOLVED` (pivot limit) with 0.
     """
-    basis, binv, per_row, cost = ws[0], ws[1], ws[3], ws[4][1]
-    xb, y, sign = per_row[0], per_row[1], per_row[3]
+    basis, binv, per_row, cost, ok = ws[0], ws[1], ws[3], ws[4][1], ws[5]
+    xb, sign = per_row[0], per_row[3]
+    scale = 0.0
     for r in range(rows):
         sign[r] = 1.0 if b[r] >= 0.0 else -1.0
-    total = cols + rows
-    for r in range(rows):
-        basis[r] = cols + r
-        xb[r] = abs(b[r])
-        for s in range(rows):
-            binv[r, s] = sign[r] if r == s else 0.0
-    for j in range(total):
-        cost[j] = 0.0 if j < cols else 1.0
-    if not _phase(at, b, sign, rows, cols, total, MAX_PIVOTS, ws):
-        return UNSOLVED, 0.0
-    infeasibility, scale = 0.0, 0.0
-    for r in range(rows):
-        infeasibility += y[r] * b[r]  # = 1 · a at the phase-1 optimum (duality)
         scale = max(scale, abs(b[r]))
+    total = cols + rows
+    if warm and _refactor(at, sign, rows, cols, basis, binv, ws[2]):
+        for r in range(rows):
+            acc = 0.0
+            for s in range(rows):
+                acc += binv[r, s] * b[s]
+            xb[r] = acc
+            if acc < -FEASIBILITY * (1.0 + scale):
+                warm = False  # not a feasible basis of this LP: start cold
+    else:
+        warm = False
+    if not warm:
+        for r in range(rows):
+            basis[r] = cols + r
+            xb[r] = abs(b[r])
+            for s in range(rows):
+                binv[r, s] = sign[r] if r == s else 0.0
+    for j in range(total):  # phase 1: min the sum of the barred columns and the artificials
+        free = j < cols and allowed[j] != 0
+        cost[j] = 0.0 if free else 1.0
+        ok[j] = 1 if free or (j >= cols and not warm) else 0
+    if not _phase(at, b, sign, rows, cols, False, MAX_PIVOTS, ws):
+        return UNSOLVED, 0.0
+    infeasibility = 0.0
+    for r in range(rows):
+        infeasibility += cost[basis[r]] * max(xb[r], 0.0)
     if infeasibility > FEASIBILITY * (1.0 + scale):
         return INFEASIBLE, infeasibility
     value = 0.0
     if with_cost:
         for j in range(total):
-            cost[j] = c[j] if j < cols else 0.0
-        if not _phase(at, b, sign, rows, cols, cols, MAX_PIVOTS, ws):
+            free = j < cols and allowed[j] != 0
+            cost[j] = c[j] if free else 0.0
+            ok[j] = 1 if free else 0
+        if not _phase(at, b, sign, rows, cols, True, MAX_PIVOTS, ws):
             return UNSOLVED, 0.0
     if _refactor(at, sign, rows, cols, basis, binv, ws[2]):  # the solution from a fresh inverse
         for r in range(rows):
@@ -237,7 +268,7 @@ def simplex(at, b, c, rows, cols, with_cost, x, ws):  # noqa: ANN001, ANN201
     for j in range(cols):
         x[j] = 0.0
     for r in range(rows):
-        if basis[r] < cols:
+        if basis[r] < cols and allowed[basis[r]] != 0:
             x[basis[r]] = max(xb[r], 0.0)
     if with_cost:
         for j in range(cols):
@@ -249,8 +280,9 @@ def _solve_batch(at, b, c, with_cost, x, status, value, y):  # noqa: ANN001, ANN
     """:func:`simplex` on each LP of a batch (compiled by :func:`solve`)."""
     rows, cols = b.shape[1], at.shape[1]
     ws = _workspace(rows, cols)
+    allowed = np.ones(cols, dtype=np.int8)
     for k in range(b.shape[0]):
-        st, v = simplex(at[k], b[k], c[k], rows, cols, with_cost, x[k], ws)
+        st, v = simplex(at[k], b[k], c[k], rows, cols, with_cost, x[k], ws, allowed, False)
         status[k], value[k] = st, v
         y[k, :] = ws[3][1]
 

@@ -28,10 +28,17 @@ sum of the forces ``w_k f`` at the corners); the root spreads all, a leaf fixes 
    with the other fingertips idle) less ``tolerance``; the root infeasible there proves the
    pair optimal in one LP. With a wrench, λ (then π/2 if nothing holds at λ).
 2. Depth first over the corners, the most loaded corner of the parent's LP solution first; a
-   node infeasible at the level ``min(incumbent − tolerance, cap)`` is cut (nothing below it
-   beats the incumbent by more than ``tolerance``); a leaf gets its exact θ* by ratio steps
-   from the level down; after a better leaf the root is asked again at the new level, and its
-   infeasibility ends the search.
+   node (a leaf too) infeasible at the level ``min(incumbent − tolerance, cap)`` is cut
+   (nothing below it beats the incumbent by more than ``tolerance``); a feasible leaf gets its
+   exact θ* by ratio steps from its forces' own level down; after a better leaf the root is
+   asked again at the new level, and its infeasibility ends the search.
+
+Every node's LP is the root's at the same θ with the columns of the corners it does not choose
+fixed at zero, in one moment frame per grasp, so a node starts from its parent's final basis:
+phase 1 then only drives the dropped columns out (1–2 pivots where the node is feasible, 6–8
+where not, against 18–24 from the all-artificial basis), and a leaf's ratio steps start from the
+previous step's basis. The simplex checks that a start is a feasible basis of the LP asked (a
+level that changed since may have made it infeasible) and otherwise starts cold.
 
 So θ* is exact (to round-off) for the leaf it reports, and no other leaf is better by more than
 ``tolerance``.
@@ -84,6 +91,12 @@ RATIO_STOP = 1e-12
 #: the step's certificate valid; zero would pin an idle fingertip at the level).
 LOAD_FLOOR = 1e-3
 
+#: A leaf is first asked the feasibility LP at the level (warm, from its parent's basis) where
+#: ``tan(level) <=`` this; above it (θ > 89.94°, the LP's grip rows have coefficients
+#: ``cos θ < 1e-3``, and at π/2 − 1e-9 HiGHS answered "optimal" with forces 0.19 N off balance)
+#: the ratio steps start from the parent's loads, as they do on a failing check's level anyway.
+LEAF_CHECK = 1e3
+
 _TOP = math.pi / 2 - 1e-9  # the highest level asked: cos θ > 0 (the normalisation and grip need it)
 
 
@@ -127,33 +140,34 @@ def _column(at, j, g0, g1, g2, a0, a1, a2):  # noqa: ANN001, ANN202
     at[j, 5] = a0 * g1 - a1 * g0
 
 
-def _feasibility_lp(g, choice, k, theta, sc):  # noqa: ANN001, ANN202
-    """Forces on the pyramids' generators at θ balance the wrench: ``A x = b, x >= 0``.
+def _feasibility_lp(g, theta, sc):  # noqa: ANN001, ANN202
+    """The root's LP at θ: forces on the pyramids' generators balance the wrench, ``A x = b, x >= 0``.
 
-    Columns: (point, edge) generators ``cos θ n + sin θ e_j``, then a grip slack per fingertip
-    (loaded). Rows: the wrench (force, moment about the centroid per ρ), then ``Σ n · f = 1``
-    (no load) or ``n_i · f_i + slack_i = F_grip`` (loaded). Points: fingertip i < k through its
-    chosen corner, the others through their four. Returns ``(rows, cols, points)``.
+    Columns: (fingertip i, corner q, edge j) generators ``cos θ n_i + sin θ e_ij`` at column
+    ``(4 i + q) m + j``, then a grip slack per fingertip (loaded). Rows: the wrench (force,
+    moment about the centroid of all interval points per ρ), then ``Σ n · f = 1`` (no load) or
+    ``n_i · f_i + slack_i = F_grip`` (loaded). A node's LP is this one with the columns of the
+    corners it does not choose fixed at zero (:func:`_ask`), so a child can start from its
+    parent's basis. Built once per θ (kept in ``sc[12]``). Returns ``(rows, cols)``.
     """
     points, axes, w, loaded, grip, phis = g
     normal, t1, t2, cphi, sphi = axes[0], axes[1], axes[2], phis[0], phis[1]
-    at, b, pts, own = sc[0], sc[1][0], sc[2], sc[3]
+    at, b, pts, memo = sc[0], sc[1][0], sc[2], sc[12]
     n, edges = points.shape[0], cphi.shape[0]
-    count = 0
-    for i in range(n):
-        for q in range(1 if i < k else 4):
-            corner = choice[i] if i < k else q
-            for c in range(3):
-                pts[count, c] = points[i, corner, c]
-            own[count] = i
-            count += 1
-    o0, o1, o2, rho = _frame(pts, count, w, loaded, b)
-    cos, sin = math.cos(theta), math.sin(theta)
-    gens = count * edges
     rows = 6 + (n if loaded else 1)
+    gens = 4 * n * edges
     cols = gens + (n if loaded else 0)
-    for p in range(count):
-        i = own[p]
+    if memo[0] == theta:
+        return rows, cols
+    memo[0] = theta
+    for i in range(n):
+        for q in range(4):
+            for c in range(3):
+                pts[4 * i + q, c] = points[i, q, c]
+    o0, o1, o2, rho = _frame(pts, 4 * n, w, loaded, b)
+    cos, sin = math.cos(theta), math.sin(theta)
+    for p in range(4 * n):
+        i = p // 4
         a0, a1, a2 = (pts[p, 0] - o0) / rho, (pts[p, 1] - o1) / rho, (pts[p, 2] - o2) / rho
         for m in range(edges):
             j = p * edges + m
@@ -173,7 +187,7 @@ def _feasibility_lp(g, choice, k, theta, sc):  # noqa: ANN001, ANN202
             b[6 + i] = grip
     else:
         b[6] = 1.0
-    return rows, cols, count
+    return rows, cols
 
 
 def _ratio_lp(g, choice, s, load, sc):  # noqa: ANN001, ANN202
@@ -188,7 +202,7 @@ def _ratio_lp(g, choice, s, load, sc):  # noqa: ANN001, ANN202
     """
     points, axes, w, loaded, grip, phis = g
     normal, t1, t2, cphi, sphi = axes[0], axes[1], axes[2], phis[0], phis[1]
-    at, b, c, pts = sc[0], sc[1][0], sc[1][1], sc[2]
+    at, b, c, pts = sc[10], sc[11][0], sc[11][1], sc[2]
     n, edges = points.shape[0], cphi.shape[0]
     for i in range(n):
         for q in range(3):
@@ -230,57 +244,75 @@ def _ratio_lp(g, choice, s, load, sc):  # noqa: ANN001, ANN202
     return rows, cols
 
 
-def _lp(at, b, c, rows, cols, with_cost, x, ws):  # noqa: ANN001, ANN202
+def _lp(at, b, c, rows, cols, with_cost, x, ws, allowed, warm):  # noqa: ANN001, ANN202, ARG001
     """One LP, :func:`graspopt.contact.wrench_lp.simplex`'s arguments and answer: here HiGHS.
 
-    This is the CPython body (the reference engine); in compiled code :func:`compiled`
-    overloads it with the simplex. HiGHS gives no phase-1 value: an infeasible answer's is −1.
+    This is the CPython body (the reference engine: the LP of the allowed columns, no warm
+    start); in compiled code :func:`compiled` overloads it with the simplex. HiGHS gives no
+    phase-1 value: an infeasible answer's is −1.
     """
-    a = np.ascontiguousarray(at[:cols, :rows].T)
-    feasible, xs, value = _highs(a, b[:rows].copy(), c[:cols].copy() if with_cost else None)
+    keep = np.flatnonzero(allowed[:cols])
+    a = np.ascontiguousarray(at[keep, :rows].T)
+    feasible, xs, value = _highs(a, b[:rows].copy(), c[keep].copy() if with_cost else None)
     if not feasible:
         return INFEASIBLE, -1.0
-    x[:cols] = xs
+    x[:cols] = 0.0
+    x[keep] = xs
     return OPTIMAL, value if with_cost else 0.0
 
 
-def _ask(g, choice, k, theta, out, sc, stats):  # noqa: ANN001, ANN202
+def _ask(g, choice, k, theta, out, sc, stats, start, warm):  # noqa: ANN001, ANN202
     """Feasibility of the node (first k corners fixed) at θ; its forces into ``out (n, 4, 3)``.
 
-    Fingertip i < k's force goes to ``out[i, 0]``, the others' to their corners. Returns
-    ``(feasible, φ)``: φ the phase-1 infeasibility (−1 where unknown).
+    Fingertip i < k's force goes to ``out[i, 0]``, the others' to their corners. With ``warm``
+    the simplex starts from the basis ``start`` (the parent's, at the same θ). Returns
+    ``(feasible, φ)``: φ the phase-1 infeasibility (−1 where unknown); the LP's final basis is
+    left in the simplex's workspace.
     """
-    at, b, c, x, ws = sc[0], sc[1][0], sc[1][1], sc[1][2], sc[4]
+    at, b, c, x, ws, allowed = sc[0], sc[1][0], sc[1][1], sc[1][2], sc[4], sc[13]
     n, edges = g[0].shape[0], g[5].shape[1]
-    rows, cols, count = _feasibility_lp(g, choice, k, theta, sc)
+    rows, cols = _feasibility_lp(g, theta, sc)
+    for i in range(n):
+        for q in range(4):
+            on = 1 if i >= k or q == choice[i] else 0
+            for m in range(edges):
+                allowed[(4 * i + q) * edges + m] = on
+    for j in range(4 * n * edges, cols):
+        allowed[j] = 1
+    if warm:
+        for r in range(rows):
+            ws[0][r] = start[r]
     stats[0] += 1
-    status, value = _lp(at, b, c, rows, cols, False, x, ws)
+    status, value = _lp(at, b, c, rows, cols, False, x, ws, allowed, warm)
     if status == UNSOLVED:
         stats[1] += 1  # the grasp is searched again on HiGHS; meanwhile: infeasible
     if status != OPTIMAL:
         return False, value if status == INFEASIBLE else -1.0
-    own = sc[3]
-    p = 0
     for i in range(n):
-        for q in range(1 if i < k else 4):
+        for q in range(4):
+            if i < k and q != choice[i]:
+                continue
             f0, f1, f2 = 0.0, 0.0, 0.0
             for m in range(edges):
-                j = p * edges + m
+                j = (4 * i + q) * edges + m
                 f0 += x[j] * at[j, 0]
                 f1 += x[j] * at[j, 1]
                 f2 += x[j] * at[j, 2]
-            out[own[p], q, 0], out[own[p], q, 1], out[own[p], q, 2] = f0, f1, f2
-            p += 1
+            slot = 0 if i < k else q
+            out[i, slot, 0], out[i, slot, 1], out[i, slot, 2] = f0, f1, f2
     return True, 0.0
 
 
-def _ask_ratio(g, choice, s, load, out, sc, stats):  # noqa: ANN001, ANN202
-    """One ratio step of a leaf: ``(feasible, LP value t)``, the forces into ``out[:, 0]``."""
-    at, b, c, x, ws = sc[0], sc[1][0], sc[1][1], sc[1][2], sc[4]
+def _ask_ratio(g, choice, s, load, out, sc, stats, warm):  # noqa: ANN001, ANN202
+    """One ratio step of a leaf: ``(feasible, LP value t)``, the forces into ``out[:, 0]``.
+
+    With ``warm`` the simplex starts from the basis the last LP left (the leaf's previous step).
+    """
+    at, b, c, x, ws, allowed = sc[10], sc[11][0], sc[11][1], sc[11][2], sc[4], sc[14]
     n, edges = g[0].shape[0], g[5].shape[1]
     rows, cols = _ratio_lp(g, choice, s, load, sc)
     stats[0] += 1
-    status, value = _lp(at, b, c, rows, cols, True, x, ws)
+    status, value = _lp(at, b, c, rows, cols, True, x, ws, allowed, warm)
     if status == UNSOLVED:
         stats[1] += 1
     if status != OPTIMAL:
@@ -337,13 +369,13 @@ def _exact(g, choice, load, s, best, sc, stats):  # noqa: ANN001, ANN202
     n = g[0].shape[0]
     got, d = sc[5][0], sc[9][0, :n]
     found, level = -1.0, s
-    for _ in range(RATIO_STEPS):
+    for step in range(RATIO_STEPS):
         top = 0.0
         for i in range(n):
             top = max(top, load[i])
         for i in range(n):
             d[i] = max(load[i] / top, LOAD_FLOOR) if top > 0.0 else 1.0
-        ok, value = _ask_ratio(g, choice, level, d, got, sc, stats)
+        ok, value = _ask_ratio(g, choice, level, d, got, sc, stats, step > 0)
         if not ok or value >= -RATIO_STOP:
             break  # no forces of the leaf at all, or none below its level
         s_new = _level_of(g, got, n)
@@ -370,7 +402,7 @@ def _bisect(g, lo, hi, best, tol, sc, stats):  # noqa: ANN001, ANN202
             root = tb + pb * (tb - ta) / (pa - pb)
             mid = min(max(root + 0.5 * tol, lo + 0.5 * tol), hi - 0.5 * tol)
         width = hi - lo
-        ok, phi = _ask(g, sc[8][0], 0, mid, got, sc, stats)
+        ok, phi = _ask(g, sc[8][0], 0, mid, got, sc, stats, sc[8][3], False)
         if ok:
             best[:] = got
             hi = min(mid, math.atan(_level_of(g, got, 0)))
@@ -392,6 +424,9 @@ def _search(g, lam, corners, tol, known, known_f4, known_choice, sol, chosen, sc
     n = g[0].shape[0]
     spread, got, best, parent = sc[5][2], sc[5][3], sc[5][4], sc[5][5]
     st, st_par, root, cur, load = sc[6], sc[7], sc[8][0, :n], sc[8][1, :n], sc[9][1, :n]
+    st_basis, st_level, basis, ws_basis, root_basis = sc[3], sc[15], sc[8][3], sc[4][0], sc[8][4]
+    rows = basis.shape[0]
+    sc[12][0] = -1.0  # no feasibility LP of this grasp built yet
     have = known >= 0.0 and corners
     upper = known if have else math.pi / 2
     if have:
@@ -402,15 +437,15 @@ def _search(g, lam, corners, tol, known, known_f4, known_choice, sol, chosen, sc
         cap = min(upper - tol, _TOP)
         if cap <= 0.0:
             return upper, 1
-        ok, _ = _ask(g, root, 0, cap, spread, sc, stats)
+        ok, _ = _ask(g, root, 0, cap, spread, sc, stats, basis, False)
         if not ok:
             return upper, 1  # the root (every choice) cannot beat the pair by the tolerance
     else:
-        ok, _ = _ask(g, root, 0, lam, spread, sc, stats)
+        ok, _ = _ask(g, root, 0, lam, spread, sc, stats, basis, False)
         cap = lam
         if not ok:
             lower = lam
-            ok, _ = _ask(g, root, 0, _TOP, spread, sc, stats)
+            ok, _ = _ask(g, root, 0, _TOP, spread, sc, stats, basis, False)
             if not ok:
                 return math.pi / 2, 0
             cap = _TOP
@@ -424,6 +459,9 @@ def _search(g, lam, corners, tol, known, known_f4, known_choice, sol, chosen, sc
         top = 1
         st[0, n], st[0, n + 1] = 0, 1  # the stack: choice, its length, whether it carries forces
         st_par[0] = spread
+        st_basis[0, :rows] = ws_basis[:rows]  # the root's basis at cap: its LP was the last asked
+        root_basis[:] = ws_basis[:rows]
+        st_level[0] = cap
         while top > 0:
             top -= 1
             k, has = st[top, n], st[top, n + 1] == 1
@@ -431,12 +469,28 @@ def _search(g, lam, corners, tol, known, known_f4, known_choice, sol, chosen, sc
             if has:
                 parent[:] = st_par[top]
             level = min(upper - tol, cap)
+            # start from the parent's basis (the simplex checks that it is feasible at this level)
+            warm = st_level[top] >= 0.0
+            basis[:] = st_basis[top, :rows]
             if level <= lower:
                 break
-            if k == n:  # a leaf: its exact θ* below the level
-                for j in range(n):
-                    load[j] = _dot3(parent[j, 0 if j < n - 1 else cur[n - 1]], g[1][0, j])
-                th = _exact(g, cur, load, math.tan(level), best, sc, stats)
+            if k == n:  # a leaf: feasible at the level (from its parent's basis), then its exact θ*
+                s0 = math.tan(level)
+                checked = s0 <= LEAF_CHECK
+                if checked:
+                    ok, _ = _ask(g, cur, n, level, got, sc, stats, basis, warm)
+                    if not ok:
+                        continue
+                    s0 = min(_level_of(g, got, n), s0)
+                    for j in range(n):
+                        best[j, 0] = got[j, 0]
+                        load[j] = _dot3(got[j, 0], g[1][0, j])
+                else:  # near π/2: ratio steps from the parent's loads
+                    for j in range(n):
+                        load[j] = _dot3(parent[j, 0 if j < n - 1 else cur[n - 1]], g[1][0, j])
+                th = _exact(g, cur, load, s0, best, sc, stats)
+                if th < 0.0 and checked:
+                    th = math.atan(s0)  # no ratio step went below the leaf's own forces
                 if 0.0 <= th < upper:
                     upper, have = th, True
                     sol[:] = 0.0
@@ -444,13 +498,19 @@ def _search(g, lam, corners, tol, known, known_f4, known_choice, sol, chosen, sc
                         sol[i, cur[i]] = best[i, 0]
                     chosen[:] = cur
                     st[top, n], st[top, n + 1] = 0, 0  # the root at the new level: it may end the search
+                    st_basis[top, :rows] = root_basis  # from its last basis
+                    st_level[top] = level
                     top += 1
                 continue
             if k == 0 and has and level == cap:
                 ok = True  # the root held at this very level already
                 got[:] = parent
             else:
-                ok, _ = _ask(g, cur, k, level, got, sc, stats)
+                ok, _ = _ask(g, cur, k, level, got, sc, stats, basis, warm)
+                basis[:] = ws_basis[:rows]
+                warm = True  # the children start from this node's basis
+                if ok and k == 0:
+                    root_basis[:] = basis
             if not ok:
                 if k == 0:
                     break  # no choice beats the incumbent by more than the tolerance
@@ -467,11 +527,13 @@ def _search(g, lam, corners, tol, known, known_f4, known_choice, sol, chosen, sc
                 st[top, n], st[top, n + 1] = k + 1, 1 if k == n - 1 else 0
                 if k == n - 1:  # leaves carry this node's solution
                     st_par[top] = got
+                st_basis[top, :rows] = basis  # and the other nodes its basis
+                st_level[top] = level if warm else -1.0
                 top += 1
         if have or cap >= _TOP:
             break
         # no choice holds at λ: θ* is above it, search the rest up to π/2
-        ok, _ = _ask(g, root, 0, _TOP, spread, sc, stats)
+        ok, _ = _ask(g, root, 0, _TOP, spread, sc, stats, basis, False)
         if not ok:
             break
         lower, cap = max(lower, cap), _TOP
@@ -505,17 +567,27 @@ def _scratch(n, edges):  # noqa: ANN001, ANN202
     rows = 6 + 2 * n
     cols = max(4 * n * edges + n, 4 * n + n * edges + 2)
     depth = 4 * n + 4
+    memo = np.zeros(1)
+    memo[0] = -1.0  # no feasibility LP built yet
     return (
-        np.zeros((cols, rows)),  # 0 the LP, column-major
+        np.zeros((cols, rows)),  # 0 the feasibility LP, column-major
         np.zeros((3, cols)),  # 1 its right-hand side, cost, solution
-        np.zeros((4 * n, 3)),  # 2 the points of a node
-        np.zeros(4 * n, dtype=np.int64),  # 3 their fingertips
+        np.zeros((4 * n, 3)),  # 2 the points of an LP
+        np.zeros((depth, rows), dtype=np.int64),  # 3 the stack's bases
         _workspace(rows, cols),  # 4 the simplex's
         np.zeros((6, n, 4, 3)),  # 5 forces: ratio step, bisection step, root, node, a leaf's best, parent
         np.zeros((depth, n + 2), dtype=np.int64),  # 6 the stack: choices, lengths, whether they carry forces
         np.zeros((depth, n, 4, 3)),  # 7 the stack's forces
-        np.zeros((3, max(n, 4)), dtype=np.int64),  # 8 the root's (empty) choice, the popped one, an order
+        np.zeros(
+            (5, max(n, rows)), dtype=np.int64
+        ),  # 8 the root's (empty) choice, the popped one, an order, a basis, the root's
         np.zeros((3, max(n, 4))),  # 9 a ratio step's denominators, a leaf's loads, a node's
+        np.zeros((cols, rows)),  # 10 the ratio LP, column-major
+        np.zeros((3, cols)),  # 11 its right-hand side, cost, solution
+        memo,  # 12 the θ of the feasibility LP built
+        np.ones(cols, dtype=np.int8),  # 13 the feasibility LP's allowed columns
+        np.ones(cols, dtype=np.int8),  # 14 the ratio LP's (all)
+        np.zeros(depth),  # 15 the θ at which the stack's bases were found (−1: none)
     )
 
 
@@ -528,8 +600,10 @@ def _search_batch(
     sc = _scratch(n, edges)
     for b in range(m):
         g = (points[b], axes[b], w[b], loaded, grip[b], phis)
+        sc[4][6][0] = 0
         th, st = _search(g, lam[b], corners, tol, known[b], kf4[b], kch[b], sol[b], chosen[b], sc, stats[b])
         theta[b], status[b] = th, st
+        stats[b, 2] = sc[4][6][0]  # the simplex's pivots
 
 
 # --------------------------------------------------------------------------------------------
@@ -549,8 +623,16 @@ def _highs(a: np.ndarray, b: np.ndarray, c: np.ndarray | None) -> tuple[bool, np
     with _HIGHS_LOCK:
         if key not in _HIGHS:
             sp = {"a": ca.Sparsity.dense(rows, cols), "h": ca.Sparsity(cols, cols)}
-            # presolve off, dual simplex: on these small dense LPs half the time of HiGHS's defaults
-            highs = {"output_flag": False, "presolve": "off", "solver": "simplex", "simplex_strategy": 1}
+            # presolve off, dual simplex: on these small dense LPs half the time of HiGHS's defaults;
+            # feasibility to 1e-10 (HiGHS's default 1e-7 let a leaf's forces beat the optimum by 3e-9 rad)
+            highs = {
+                "output_flag": False,
+                "presolve": "off",
+                "solver": "simplex",
+                "simplex_strategy": 1,
+                "primal_feasibility_tolerance": 1e-10,
+                "dual_feasibility_tolerance": 1e-10,
+            }
             _HIGHS[key] = (
                 ca.conic("wrench_lp", "highs", sp, {"error_on_fail": False, "highs": highs}),
                 threading.Lock(),
@@ -607,7 +689,7 @@ def _compile() -> SimpleNamespace:
         register_jitable(fn)  # compiled inline where the entry points call them
 
     @overload(_lp)
-    def _lp_compiled(at, b, c, rows, cols, with_cost, x, ws):  # noqa: ANN001, ANN202, ARG001
+    def _lp_compiled(at, b, c, rows, cols, with_cost, x, ws, allowed, warm):  # noqa: ANN001, ANN202, ARG001
         return simplex  # in compiled code, the LP is the simplex's
 
     options = {"nogil": True, "error_model": "numpy"}
@@ -635,6 +717,7 @@ def search_many(  # noqa: D417 (the arrays are described together)
     known: list | None,
     backend: str = "auto",
     lp_counts: np.ndarray | None = None,
+    pivot_counts: np.ndarray | None = None,
 ) -> list[tuple[float, np.ndarray | None, tuple[int, ...] | None]]:
     """θ* per grasp of a flat batch M (module docstring).
 
@@ -644,6 +727,8 @@ def search_many(  # noqa: D417 (the arrays are described together)
         known: per grasp None or a corner solution (θ, forces (n, 4, 3), corners).
         backend: ``"auto"``, ``"compiled"`` or ``"highs"`` (:data:`BACKENDS`).
         lp_counts: ``(M,)`` int, written if given: the LPs asked per grasp.
+        pivot_counts: ``(M,)`` int, written if given: the compiled simplex's pivots per grasp
+            (0 on HiGHS).
 
     Returns:
         Per grasp (θ*, forces per fingertip and corner ``(n, 4, 3)`` or None, the corner
@@ -661,7 +746,7 @@ def search_many(  # noqa: D417 (the arrays are described together)
             kt[b], kf[b], kc[b] = kb[0], kb[1], kb[2]
     theta, status = np.zeros(m), np.zeros(m, dtype=np.int64)
     sol, chosen = np.zeros((m, n, 4, 3)), np.zeros((m, n), dtype=np.int64)
-    stats = np.zeros((m, 2), dtype=np.int64)
+    stats = np.zeros((m, 3), dtype=np.int64)  # LPs, LPs unsolved, pivots
     grip_f = f64(grip, dtype=float)
     if backend == "highs":
         redo = np.arange(m)
@@ -680,6 +765,8 @@ def search_many(  # noqa: D417 (the arrays are described together)
             )
     if lp_counts is not None:
         lp_counts[:] = stats[:, 0]
+    if pivot_counts is not None:
+        pivot_counts[:] = stats[:, 2]
     out: list = []
     for b in range(m):
         if status[b] == 0:
