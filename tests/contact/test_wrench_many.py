@@ -91,7 +91,7 @@ def test_zero_margin_boundary_and_exact_leaves() -> None:
     while hi - lo > 1e-10:
         mid = 0.5 * (lo + hi)
         rows, _ = wm._feasibility_lp(g, mid, sc)
-        feasible, _, _ = wm._highs(np.ascontiguousarray(sc[0][keep, :rows].T), sc[1][0][:rows].copy(), None)
+        feasible, _, _ = wm._highs(np.ascontiguousarray(sc[0][:rows, keep]), sc[1][0][:rows].copy(), None)
         lo, hi = (lo, mid) if feasible else (mid, hi)
     # HiGHS accepts a primal violation of 1e-7: its bisection ends a little low (seen: 1e-8 rad)
     assert hi - 1e-10 <= theta <= hi + 5e-8

@@ -22,7 +22,7 @@ form and recomputed from the basis columns (Gauss–Jordan, partial pivoting) ev
 LPs) is reported unsolved for the caller to hand to HiGHS. Tolerances are absolute, for columns
 and right-hand sides of order one (the caller scales them so).
 
-The matrix is stored column-major, ``at[j, r] = A[r, j]`` (a column is contiguous). Every
+The matrix ``at`` is ``A`` row-major (a row is contiguous: pricing runs along it). Every
 function here is plain Python that numba compiles (``register_jitable`` in
 :mod:`graspopt.contact.wrench_many`); :func:`solve` runs it on a batch for the tests.
 """
@@ -73,7 +73,7 @@ def _workspace(rows, cols):  # noqa: ANN001, ANN202
 def _column(at, sign, cols, j, r):  # noqa: ANN001, ANN202
     """Entry r of column j of ``[A, D]`` (D the artificials' signs)."""
     if j < cols:
-        return at[j, r]
+        return at[r, j]
     return sign[r] if j - cols == r else 0.0
 
 
@@ -129,17 +129,20 @@ def _phase(at, b, sign, rows, cols, purge, max_pivots, ws):  # noqa: ANN001, ANN
             for r in range(rows):
                 acc += cost[basis[r]] * binv[r, s]
             y[s] = acc
+        for j in range(total):  # reduced costs c_j − y · A_j, row by row (contiguous)
+            reduced[j] = cost[j]
+        for r in range(rows):
+            yr = y[r]
+            if yr != 0.0:
+                row = at[r]
+                for j in range(cols):
+                    reduced[j] -= yr * row[j]
+            reduced[cols + r] -= yr * sign[r]
         enter, low = -1, -PIVOT_TOLERANCE
         for j in range(total):
             if ok[j] == 0:
                 continue
-            if j < cols:
-                acc = 0.0
-                for r in range(rows):
-                    acc += y[r] * at[j, r]
-                d = cost[j] - acc
-            else:
-                d = cost[j] - y[j - cols] * sign[j - cols]
+            d = reduced[j]
             if d < low:
                 enter = j
                 if step >= DANTZIG_STEPS:
@@ -194,10 +197,10 @@ def _phase(at, b, sign, rows, cols, purge, max_pivots, ws):  # noqa: ANN001, ANN
 
 
 def simplex(at, b, c, rows, cols, with_cost, x, ws, allowed, warm):  # noqa: ANN001, ANN201
-    """``min c · x, A x = b, x >= 0`` on the leading ``rows`` x ``cols`` of ``at`` (A transposed).
+    """``min c · x, A x = b, x >= 0`` on the leading ``rows`` x ``cols`` of ``at``.
 
     Args:
-        at: ``(>= cols, >= rows)`` the constraint matrix, column-major (``at[j, r] = A[r, j]``).
+        at: ``(>= rows, >= cols)`` the constraint matrix ``A``.
         b: ``(>= rows,)`` the right-hand side.
         c: ``(>= cols,)`` the cost (read only if ``with_cost``).
         rows: The number of rows.
@@ -278,7 +281,7 @@ def simplex(at, b, c, rows, cols, with_cost, x, ws, allowed, warm):  # noqa: ANN
 
 def _solve_batch(at, b, c, with_cost, x, status, value, y):  # noqa: ANN001, ANN202
     """:func:`simplex` on each LP of a batch (compiled by :func:`solve`)."""
-    rows, cols = b.shape[1], at.shape[1]
+    rows, cols = b.shape[1], at.shape[2]
     ws = _workspace(rows, cols)
     allowed = np.ones(cols, dtype=np.int8)
     for k in range(b.shape[0]):
@@ -311,7 +314,7 @@ def solve(a: np.ndarray, b: np.ndarray, c: np.ndarray | None = None) -> LPBatch:
     from .wrench_many import compiled
 
     nb, rows, m = a.shape
-    at = np.ascontiguousarray(np.transpose(a, (0, 2, 1)), dtype=float)
+    at = np.ascontiguousarray(a, dtype=float)
     cc = np.zeros((nb, m)) if c is None else np.ascontiguousarray(c, dtype=float)
     x, y = np.zeros((nb, m)), np.zeros((nb, rows))
     status, value = np.zeros(nb, dtype=np.int64), np.zeros(nb)

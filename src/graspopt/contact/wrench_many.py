@@ -134,10 +134,10 @@ def _frame(pts, count, w, loaded, wb):  # noqa: ANN001, ANN202
 
 def _column(at, j, g0, g1, g2, a0, a1, a2):  # noqa: ANN001, ANN202
     """Column j's wrench rows: a force g at arm a (moment per ρ)."""
-    at[j, 0], at[j, 1], at[j, 2] = g0, g1, g2
-    at[j, 3] = a1 * g2 - a2 * g1
-    at[j, 4] = a2 * g0 - a0 * g2
-    at[j, 5] = a0 * g1 - a1 * g0
+    at[0, j], at[1, j], at[2, j] = g0, g1, g2
+    at[3, j] = a1 * g2 - a2 * g1
+    at[4, j] = a2 * g0 - a0 * g2
+    at[5, j] = a0 * g1 - a1 * g0
 
 
 def _feasibility_lp(g, theta, sc):  # noqa: ANN001, ANN202
@@ -177,13 +177,13 @@ def _feasibility_lp(g, theta, sc):  # noqa: ANN001, ANN202
             g0, g1, g2 = cos * normal[i, 0] + sin * e0, cos * normal[i, 1] + sin * e1, cos * normal[i, 2] + sin * e2
             _column(at, j, g0, g1, g2, a0, a1, a2)
             for r in range(6, rows):
-                at[j, r] = 0.0
-            at[j, 6 + i if loaded else 6] = cos
+                at[r, j] = 0.0
+            at[6 + i if loaded else 6, j] = cos
     if loaded:
         for i in range(n):
             for r in range(rows):
-                at[gens + i, r] = 0.0
-            at[gens + i, 6 + i] = 1.0
+                at[r, gens + i] = 0.0
+            at[6 + i, gens + i] = 1.0
             b[6 + i] = grip
     else:
         b[6] = 1.0
@@ -218,25 +218,25 @@ def _ratio_lp(g, choice, s, load, sc):  # noqa: ANN001, ANN202
     for j in range(cols):
         c[j] = 0.0
         for r in range(rows):
-            at[j, r] = 0.0
+            at[r, j] = 0.0
     for i in range(n):
         a0, a1, a2 = (pts[i, 0] - o0) / rho, (pts[i, 1] - o1) / rho, (pts[i, 2] - o2) / rho
         _column(at, i, normal[i, 0], normal[i, 1], normal[i, 2], a0, a1, a2)
-        at[i, 6 + i if loaded else 6] = 1.0
-        at[i, r0 + i] = -s * scale
+        at[6 + i if loaded else 6, i] = 1.0
+        at[r0 + i, i] = -s * scale
         for m in range(edges):
             j = n + i * edges + m
             e0 = cphi[m] * t1[i, 0] + sphi[m] * t2[i, 0]
             e1 = cphi[m] * t1[i, 1] + sphi[m] * t2[i, 1]
             e2 = cphi[m] * t1[i, 2] + sphi[m] * t2[i, 2]
             _column(at, j, e0, e1, e2, a0, a1, a2)
-            at[j, r0 + i] = scale
-        at[n + nv + i, r0 + i] = scale
+            at[r0 + i, j] = scale
+        at[r0 + i, n + nv + i] = scale
         if loaded:
-            at[2 * n + nv + i, 6 + i] = 1.0
+            at[6 + i, 2 * n + nv + i] = 1.0
             b[6 + i] = grip
-        at[cols - 2, r0 + i] = -load[i]
-        at[cols - 1, r0 + i] = load[i]
+        at[r0 + i, cols - 2] = -load[i]
+        at[r0 + i, cols - 1] = load[i]
         b[r0 + i] = 0.0
     if not loaded:
         b[6] = 1.0
@@ -252,7 +252,7 @@ def _lp(at, b, c, rows, cols, with_cost, x, ws, allowed, warm):  # noqa: ANN001,
     phase-1 value: an infeasible answer's is −1.
     """
     keep = np.flatnonzero(allowed[:cols])
-    a = np.ascontiguousarray(at[keep, :rows].T)
+    a = np.ascontiguousarray(at[:rows, keep])
     feasible, xs, value = _highs(a, b[:rows].copy(), c[keep].copy() if with_cost else None)
     if not feasible:
         return INFEASIBLE, -1.0
@@ -295,9 +295,9 @@ def _ask(g, choice, k, theta, out, sc, stats, start, warm):  # noqa: ANN001, ANN
             f0, f1, f2 = 0.0, 0.0, 0.0
             for m in range(edges):
                 j = (4 * i + q) * edges + m
-                f0 += x[j] * at[j, 0]
-                f1 += x[j] * at[j, 1]
-                f2 += x[j] * at[j, 2]
+                f0 += x[j] * at[0, j]
+                f1 += x[j] * at[1, j]
+                f2 += x[j] * at[2, j]
             slot = 0 if i < k else q
             out[i, slot, 0], out[i, slot, 1], out[i, slot, 2] = f0, f1, f2
     return True, 0.0
@@ -319,10 +319,10 @@ def _ask_ratio(g, choice, s, load, out, sc, stats, warm):  # noqa: ANN001, ANN20
         return False, math.inf
     for i in range(n):
         for q in range(3):
-            acc = x[i] * at[i, q]
+            acc = x[i] * at[q, i]
             for m in range(edges):
                 j = n + i * edges + m
-                acc += x[j] * at[j, q]
+                acc += x[j] * at[q, j]
             out[i, 0, q] = acc
     return True, value
 
@@ -570,7 +570,7 @@ def _scratch(n, edges):  # noqa: ANN001, ANN202
     memo = np.zeros(1)
     memo[0] = -1.0  # no feasibility LP built yet
     return (
-        np.zeros((cols, rows)),  # 0 the feasibility LP, column-major
+        np.zeros((rows, cols)),  # 0 the feasibility LP
         np.zeros((3, cols)),  # 1 its right-hand side, cost, solution
         np.zeros((4 * n, 3)),  # 2 the points of an LP
         np.zeros((depth, rows), dtype=np.int64),  # 3 the stack's bases
@@ -582,7 +582,7 @@ def _scratch(n, edges):  # noqa: ANN001, ANN202
             (5, max(n, rows)), dtype=np.int64
         ),  # 8 the root's (empty) choice, the popped one, an order, a basis, the root's
         np.zeros((3, max(n, 4))),  # 9 a ratio step's denominators, a leaf's loads, a node's
-        np.zeros((cols, rows)),  # 10 the ratio LP, column-major
+        np.zeros((rows, cols)),  # 10 the ratio LP
         np.zeros((3, cols)),  # 11 its right-hand side, cost, solution
         memo,  # 12 the θ of the feasibility LP built
         np.ones(cols, dtype=np.int8),  # 13 the feasibility LP's allowed columns
