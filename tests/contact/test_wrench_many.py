@@ -15,7 +15,7 @@ from graspopt.contact.frames import ContactFrame
 from graspopt.contact.wrench import gravity_wrench, object_mass, wrench_equilibrium
 from graspopt.planning.ring import ring_grasp
 
-AGREE = 1e-8  # [rad] margins of the two engines (the search's tolerance is 1e-9)
+AGREE = 1e-9  # [rad] margins of the two engines (issue 11 §4; the search's tolerance is 1e-10)
 
 
 def seeded_frames(source: str, n: int, count: int, seed: int) -> tuple[list[ContactFrame], np.ndarray]:

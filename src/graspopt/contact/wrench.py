@@ -88,7 +88,7 @@ fingertips idle) is a corner solution too: the n-finger margin is never below th
 "spread"`` stops at the root (bisection to ``tolerance`` rad, an LP per step).
 
 So for n >= 3 the margin is exact for the choice it reports (to ~1e-12 rad, in the pyramid
-model), and no choice is better by more than ``tolerance`` (default 1e-9 rad).
+model), and no choice is better by more than ``tolerance`` (default 1e-10 rad).
 
 The cost: the closed forms are vectorised (µs per grasp, ``studies/bench_equilibrium.py``);
 the n >= 3 path solves 40–60 small LPs per grasp (``studies/bench_wrench.py``).
@@ -146,8 +146,10 @@ TORQUE_TOLERANCE = 1e-9
 #: Shortest distance between two contact centres [m] (1 nm, as cones.MIN_LINE_LENGTH).
 MIN_CONTACT_DISTANCE = 1e-9
 #: The n >= 3 search skips a corner choice that cannot beat the best found by more than this
-#: [rad] (chosen: the margins of different LP engines agree to it; each leaf is exact anyway).
-DEFAULT_TOLERANCE = 1e-9
+#: [rad] (chosen: the two LP engines' margins then agree to 3.0e-10 on 50 Allegro four-finger
+#: grasps, 3.0e-9 at 1e-9, where round-off takes them down different branches; LPs per grasp
+#: unchanged, 78.7 -> 79.5 on 100 four-finger ring grasps; each leaf is exact anyway).
+DEFAULT_TOLERANCE = 1e-10
 
 _GOLD = (math.sqrt(5.0) - 1.0) / 2.0
 
