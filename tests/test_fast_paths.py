@@ -140,6 +140,64 @@ def test_the_compiled_batch_is_the_numpy_reference_bit_for_bit(
     assert 0 < batch.holds.sum() < len(Q)
 
 
+@pytest.mark.parametrize(("mu", "r"), [(0.6834, 0.0042), (0.3, 0.0), ("per grasp", 0.001)])
+def test_a_small_batch_in_python_is_the_compiled_kernel_bit_for_bit(
+    hand: go.Hand, start: go.Grasp, mu: object, r: float
+) -> None:
+    from graspopt.contact import lines
+
+    Q = _configurations(hand, start, 60, seed=11)
+    frames = contact_frames(hand, Q)
+    rng = np.random.default_rng(12)
+    cases = [np.arange(k) for k in range(1, lines.SMALL_BATCH + 1)] + [rng.choice(len(Q), 8) for _ in range(20)]
+    fields = ("point", "normal", "tangent1", "tangent2")
+    for rows in cases:
+        fa = ContactFrame._trusted(*(getattr(frames["A"], a)[rows] for a in fields))
+        fb = ContactFrame._trusted(*(getattr(frames["B"], a)[rows] for a in fields))
+        m = np.random.default_rng(13).uniform(0.05, 2.0, len(rows)) if mu == "per grasp" else mu
+        small = cones.pair_equilibrium(fa, fb, m, r)
+        saved, lines.SMALL_BATCH = lines.SMALL_BATCH, 0  # every batch through the compiled kernel
+        try:
+            compiled = cones.pair_equilibrium(fa, fb, m, r)
+        finally:
+            lines.SMALL_BATCH = saved
+        _assert_same(small, compiled)
+
+
+def test_a_short_line_in_a_small_batch_is_named_as_the_kernel_names_it(hand: go.Hand, start: go.Grasp) -> None:
+    from graspopt.contact import lines
+
+    Q = _configurations(hand, start, 6, seed=14)[:6]
+    frames = contact_frames(hand, Q)
+    point = frames["A"].point.copy()
+    point[4] = frames["B"].point[4]  # r = 0 there: line 0 has length 0
+    point[2, 0] = np.nan  # an earlier grasp whose lines are not finite
+    a = ContactFrame._trusted(point, frames["A"].normal, frames["A"].tangent1, frames["A"].tangent2)
+    r = np.where(np.arange(6) == 4, 0.0, 0.002)
+    messages = []
+    for small in (lines.SMALL_BATCH, 0):
+        saved, lines.SMALL_BATCH = lines.SMALL_BATCH, small
+        try:
+            with pytest.raises(InvalidInput) as info:
+                cones.pair_equilibrium(a, frames["B"], 0.5, r)
+        finally:
+            lines.SMALL_BATCH = saved
+        messages.append(str(info.value))
+    assert messages[0] == messages[1]
+    assert messages[0].endswith("at batch index (2,), line 0")
+
+
+def test_three_finger_equilibrium_does_not_import_numba() -> None:
+    # a synthesis confirms a three-finger grasp with equilibrium(): its 3 pairs run in CPython
+    code = (
+        "import sys, graspopt as go\nhand = go.load_hand(go.HandParameters(name='t', n_fingers=3))\n"
+        "go.equilibrium(hand, hand.neutral(), 'ecoflex-00-30', fingers=('A', 'B', 'C'))\n"
+        "assert 'numba' not in sys.modules\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+
+
 def test_a_short_or_non_finite_line_is_named_at_its_grasp(hand: go.Hand, start: go.Grasp) -> None:
     Q = _configurations(hand, start, 3000, seed=5)
     frames = contact_frames(hand, Q)

@@ -228,7 +228,8 @@ def _evaluate(
     """The 16-line test on broadcast, checked inputs: :func:`graspopt.contact.lines.grasp_lines`.
 
     One grasp (batch shape ``()``) runs it in CPython floats; a batch runs it compiled by numba
-    over the grasps, components first (``(3, M)`` views of the frames), no loop in Python.
+    over the grasps, components first (``(3, M)`` views of the frames), no loop in Python (a
+    batch of at most :data:`graspopt.contact.lines.SMALL_BATCH` grasps in CPython, bit for bit).
     """
     if shape == ():
         va = [v.tolist() for v in (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal)]

@@ -28,6 +28,12 @@ __all__ = ["evaluate", "evaluate_one", "grasp_lines"]
 #: the first block that has one (the order in which the numpy kernel, in blocks of 2048, named it).
 _BLOCK = 2048
 
+#: Batches of at most this many grasps run :func:`grasp_lines` in CPython (about 40 µs a grasp)
+#: instead of the compiled kernel: the first compiled call of a process costs numba's import and
+#: cache load (0.6-0.7 s of CPU, 1.6-1.9 s wall on this machine), which a grasp synthesis paid to
+#: confirm one three-finger grasp (its 3 pairs). Chosen: 8, the pairs of four fingers (6) with room.
+SMALL_BATCH = 8
+
 _KERNEL = None
 _LOCK = threading.Lock()
 
@@ -137,6 +143,32 @@ def _batch(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, radius, shortest, neg_tiny, 
     return -1, -1
 
 
+def _batch_in_python(*args):  # noqa: ANN002, ANN202
+    """:func:`_batch` in CPython floats (a batch of at most :data:`SMALL_BATCH` grasps, one block).
+
+    The same calls of :func:`grasp_lines` in the same order, each grasp's vectors as Python
+    floats, its outputs written back row by row: the batch's numbers bit for bit, and its short
+    line (the lowest line, its first grasp) without importing numba.
+    """
+    *vectors, lam, radius, shortest, neg_tiny, pa, pb, ina, inb, hold, mg, hd, bl = args
+    cols = [v.T.tolist() for v in vectors]  # per vector, m lists of 3 floats
+    lams, radii = lam.tolist(), radius.tolist()
+    bad_line, bad_col = 16, -1
+    for g in range(pa.shape[0]):
+        out = ([0.0] * 12, [0.0] * 12, [False] * 16, [False] * 16, [False] * 16)
+        bad, x, h, bi = grasp_lines(
+            *(c[g] for c in cols), lams[g if len(lams) > 1 else 0], radii[g if len(radii) > 1 else 0],
+            shortest, neg_tiny, *out,
+        )  # fmt: skip
+        if bad >= 0:
+            if bad < bad_line:
+                bad_line, bad_col = bad, g
+            continue
+        pa[g], pb[g], ina[g], inb[g], hold[g] = out
+        mg[g], hd[g], bl[g] = x, h, bi
+    return (bad_line, bad_col) if bad_col >= 0 else (-1, -1)
+
+
 def _signature():  # noqa: ANN202
     """The kernel's one signature: read-only inputs of any layout (views are not copied), C-contiguous outputs."""
     from numba import types as t
@@ -180,7 +212,7 @@ def evaluate(
     shortest: float,
     neg_tiny: float,
 ) -> tuple[np.ndarray, ...] | tuple[int, int]:
-    """The compiled kernel on a batch of ``m`` grasps.
+    """The compiled kernel on a batch of ``m`` grasps (at most :data:`SMALL_BATCH`: the same in CPython).
 
     Args:
         frame_a: A's ``(c, t1, t2, n)``, each ``(3, m)`` [m, unit], world frame, components first.
@@ -203,7 +235,8 @@ def evaluate(
     mg = np.empty(m)
     hd = np.empty(m, dtype=bool)
     bl = np.empty(m, dtype=np.intp)
-    line, col = _compiled()(*frame_a, *frame_b, lam, radius, shortest, neg_tiny, pa, pb, *flags, mg, hd, bl)
+    run = _batch_in_python if m <= SMALL_BATCH else _compiled()
+    line, col = run(*frame_a, *frame_b, lam, radius, shortest, neg_tiny, pa, pb, *flags, mg, hd, bl)
     if col >= 0:
         return line, col
     return pa.reshape(m, 4, 3), pb.reshape(m, 4, 3), flags[0], flags[1], flags[2], mg, hd, bl
