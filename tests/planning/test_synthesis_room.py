@@ -30,12 +30,14 @@ def _contact_fk(hand, q, finger):
 
 @pytest.fixture(scope="module")
 def room_grasp(allegro):
-    return go.synthesize_grasp(allegro, SPHERE, MATERIAL, fingers=("middle", "thumb"), room=ROOM)
+    # index+thumb: the pair fingers=None chooses (with the room NLP's warm start; middle+thumb kept
+    # the room before it, and now falls back to the grasp without room)
+    return go.synthesize_grasp(allegro, SPHERE, MATERIAL, fingers=("index", "thumb"), room=ROOM)
 
 
 def test_every_auxiliary_target_is_reached_by_pinocchio_fk_within_the_limit_margin(allegro, room_grasp):
     g, rep = room_grasp, room_grasp.synthesis
-    assert rep.room == ROOM and set(rep.room_q) == {"middle", "thumb"}
+    assert rep.room == ROOM and set(rep.room_q) == {"index", "thumb"}
     assert "room" in rep.why
     lo, hi = allegro.lower, allegro.upper
     delta = LIMIT_MARGIN * (hi - lo)
@@ -132,3 +134,19 @@ def test_a_motion_margin_no_grasp_keeps_falls_back_to_the_grasp_with_min_margin(
 def test_bad_motion_margin_is_invalid_input(allegro, bad):
     with pytest.raises(go.InvalidInput, match="motion_margin"):
         go.synthesize_grasp(allegro, SPHERE, MATERIAL, motion_margin=bad)
+
+
+def test_the_room_nlp_warm_starts_on_the_rows_of_the_nlp_without_room(allegro):
+    contact = resolve_contact(MATERIAL)
+    small = _problem(allegro, ("index", "thumb"), "sphere", contact, 3, False)
+    large = _problem(allegro, ("index", "thumb"), "sphere", contact, 3, True)
+    assert tuple(np.array(large.row_names)[large._shared_rows]) == small.row_names  # the multipliers' rows
+
+
+def test_a_room_grasp_is_the_same_from_a_fresh_hand_and_the_same_seed(room_grasp):
+    fresh = go.load_hand("allegro-right")
+    again = go.synthesize_grasp(fresh, SPHERE, MATERIAL, fingers=("index", "thumb"), room=ROOM)
+    assert np.array_equal(again.q, room_grasp.q) and np.array_equal(again.com, room_grasp.com)
+    assert again.synthesis.measure == room_grasp.synthesis.measure and again.synthesis.room == ROOM
+    for f, qs in again.synthesis.room_q.items():
+        assert np.array_equal(qs, room_grasp.synthesis.room_q[f])

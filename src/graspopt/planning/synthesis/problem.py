@@ -73,7 +73,8 @@ and world direction ``e_k`` of :data:`ROOM_DIRECTIONS` (±x, ±y, ±z), auxiliar
 so every contact keeps reach ρ_room in each direction a study's ±5 mm motion moves it (a
 contact on its workspace's edge, the Allegro thumb's, has none outward). Only the contact is
 constrained at ``y``: the auxiliary poses are witnesses of reach, not grasps (no clearance or
-facing rows). With ``room=False`` none of this is built.
+facing rows). With ``room=False`` none of this is built. The two-finger room NLP starts from the
+grasp without room and its IPOPT multipliers (:data:`_WARM_IPOPT`).
 """
 
 from __future__ import annotations
@@ -115,6 +116,17 @@ _IPOPT = {
 #: (60 mm sphere, the 6 room solves of a search): with IPOPT's defaults every one of the left
 #: hand's ran out of its 100 iterations; with these 3 of 6 converged in 22-65 iterations.
 _ROOM_IPOPT = {"ipopt.mu_init": 1e-3, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6}
+
+#: The two-finger room NLP also starts from the multipliers of the grasp without room (its rows
+#: are the same, the room rows' multipliers start at 0): IPOPT's warm start. Measured on the 60 mm
+#: sphere (the room solves of one fingers=None search: iterations, accepted): Allegro right 663 ->
+#: 401, 3 -> 4, its grasp index+thumb at measure 1.09 (thumb+middle at 0.80 before); TriFinger
+#: 211 -> 107, 4 -> 5. The pair middle+thumb alone no longer keeps the room (index+thumb now does).
+_WARM_IPOPT = {
+    "ipopt.warm_start_init_point": "yes",
+    "ipopt.warm_start_bound_push": 1e-6,
+    "ipopt.warm_start_mult_bound_push": 1e-6,
+}
 
 #: Sharpness of the soft minimum over joints in the limits term L (module docstring). Chosen:
 #: 10 — a joint at its bound pulls L down by about a tenth even among eight joints at mid-range
@@ -314,6 +326,10 @@ class SynthesisNLP:
         self._lbg, self._ubg = np.array(lbg), np.array(ubg)
         self.lower, self.upper = lo, hi
         options = dict(_IPOPT, **_ROOM_IPOPT) if self.has_room else _IPOPT
+        if self.has_room and equilibrium is None:
+            options = dict(options, **_WARM_IPOPT)
+        #: The rows shared with the NLP without room (all but the room rows, in the same order).
+        self._shared_rows = np.array([not n.startswith("room[") for n in names])
         self._solver = ca.nlpsol("graspopt_synthesis", "ipopt", {"x": z, "p": p, "f": -measure, "g": g_all}, options)
         self._report = ca.Function("synthesis_report", [z, p], [g_all, ca.vertcat(margin, limits, cond, room, measure)])
         self.n_fixed = n_fixed
@@ -355,18 +371,37 @@ class SynthesisNLP:
 
     def solve(self, z0: np.ndarray, p: np.ndarray, limit_margin: float) -> tuple[np.ndarray, bool]:
         """One IPOPT run from ``z0`` = (x, m[, e]); returns the last iterate and IPOPT's success."""
+        z, ok, _ = self.solve_warm(z0, p, limit_margin)
+        return z, ok
+
+    def solve_warm(
+        self, z0: np.ndarray, p: np.ndarray, limit_margin: float, multipliers: tuple | None = None
+    ) -> tuple[np.ndarray, bool, tuple | None]:
+        """:meth:`solve`, also returning the multipliers ``(lam_g, lam_x)`` (None without an answer).
+
+        ``multipliers``: those of the NLP without room at the grasp ``z0`` starts from (the
+        two-finger room NLP only, :data:`_WARM_IPOPT`): its rows' multipliers, 0 for the room
+        rows and the auxiliary joints.
+        """
         lbx, ubx = self._bounds(limit_margin)
         z0 = np.clip(self.with_aux(z0), lbx, ubx)
+        warm = {}
+        if multipliers is not None:
+            lam_g, lam_x = np.zeros(len(self._lbg)), np.zeros(len(z0))
+            lam_g[self._shared_rows] = multipliers[0]
+            lam_x[: len(multipliers[1])] = multipliers[1]
+            warm = {"lam_g0": lam_g, "lam_x0": lam_x}
         with self.lock:
             try:
-                out = self._solver(x0=z0, p=p, lbx=lbx, ubx=ubx, lbg=self._lbg, ubg=self._ubg)
+                out = self._solver(x0=z0, p=p, lbx=lbx, ubx=ubx, lbg=self._lbg, ubg=self._ubg, **warm)
             except RuntimeError:  # an evaluation error (NaN) at a start: no answer from it
-                return z0, False
+                return z0, False, None
             ok = bool(self._solver.stats().get("success", False))
         z = np.array(out["x"]).reshape(-1)
-        if not np.isfinite(z).all():
-            return z0, False
-        return z, ok
+        mult = (np.array(out["lam_g"]).reshape(-1), np.array(out["lam_x"]).reshape(-1))
+        if not (np.isfinite(z).all() and all(np.isfinite(m).all() for m in mult)):
+            return z0, False, None
+        return z, ok, mult
 
     def _bounds(self, limit_margin: float) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds of z: joints (and auxiliary joints) inside the limit margin."""

@@ -427,7 +427,8 @@ def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room)
     First every pair's starts without room (the smaller NLP, margin >= ``min_margin`` [rad]).
     Then, pairs taken by their best grasp's measure, the room NLP (``room`` [m]) from the
     :data:`ROOM_STARTS` best grasps of the pair, its auxiliary joints started by :func:`_aux_start`
-    (a few Gauss-Newton steps to ``c ± room``), so it starts next to feasible. A pair whose best
+    (a few Gauss-Newton steps to ``c ± room``) and IPOPT's multipliers warm-started from that
+    grasp's (``SynthesisNLP.solve_warm``), so it starts next to feasible. A pair whose best
     grasp without room measures less than the best room grasp found is not solved with room: its
     room grasps, a subset of its grasps, cannot measure more at the optimum. Returns
     ``{room: (outcomes, best, best residual), 0.0: (...)}`` (one entry if ``room == 0``).
@@ -438,10 +439,10 @@ def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room)
     best: dict[float, tuple | None] = dict.fromkeys(rooms)
     best_residual = dict.fromkeys(rooms, math.inf)
 
-    def attempt(pair, nlp, r, start, geometry, helper):  # noqa: ANN001, ANN202
+    def attempt(pair, nlp, r, start, geometry, helper, warm=None):  # noqa: ANN001, ANN202
         """One solve, accepted (every row to ACCEPT_TOLERANCE) and scored by independent paths."""
         p = nlp.parameters(q_rest, contact, float(min_margin), *geometry, weights.as_tuple(), r)
-        z, _ = nlp.solve(start, p, limit_margin)
+        z, _, mult = nlp.solve_warm(start, p, limit_margin, warm)
         viol, _terms = nlp.violations(z, p, limit_margin)
         worst = float(viol.max(initial=0.0))
         if worst > ACCEPT_TOLERANCE:
@@ -456,7 +457,7 @@ def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room)
         scored = _score(on, placed, q, pair, contact, weights, float(min_margin), nlp)
         if scored is None:
             return worst, None
-        return worst, (scored[0], q, placed, scored[1], nlp.room_configurations(z, q), z, geometry, helper, on)
+        return worst, (scored[0], q, placed, scored[1], nlp.room_configurations(z, q), z, geometry, helper, on, mult)
 
     def record(r, pair, tried, residual, found, why=""):  # noqa: ANN001, ANN202
         best_residual[r] = min(best_residual[r], residual)
@@ -502,9 +503,9 @@ def _search(seeded, setting, min_margin, limit_margin, weights, max_pairs, room)
                 continue
             nlp = _problem(hand, pair, kind, contact, len(fixed), True)
             found, residual = None, math.inf
-            for _m, q, _placed, _terms, _rq, z, geometry, helper, _on in grasps[:ROOM_STARTS]:
+            for _m, q, _placed, _terms, _rq, z, geometry, helper, _on, mult in grasps[:ROOM_STARTS]:
                 start = _aux_start(hand, nlp, z, q, room, limit_margin)
-                worst, got = attempt(pair, nlp, room, start, geometry, helper)
+                worst, got = attempt(pair, nlp, room, start, geometry, helper, mult)
                 residual = min(residual, worst)
                 if got is not None and (found is None or got[0] > found[0]):
                     found = got
