@@ -201,3 +201,12 @@ def test_allegro_sweeps_smoke(tmp_path, capsys) -> None:  # noqa: ANN001
         assert row["model_loss_rad"] is None or 0 < row["model_loss_rad"] <= row["mujoco_drop_rad"]
     assert res["rows"][1]["model_loss_rad"] is not None  # the Allegro tripod's index joint 2: lost before
     assert "| Allegro tripod" in out and "mean |error|" in out
+
+
+def test_bench_synthesis_smoke(capsys) -> None:
+    """One quick hand, this package beside HEAD's (studies/old_code.py): the same grasp, both timed."""
+    code, out = run_study("bench_synthesis.py", ["--hands", "gen-wrist", "--old", "HEAD", "--json"], capsys)
+    assert code == 0
+    row = json.loads(out)["hands"]["gen-wrist"]
+    assert row["new"]["cpu_s"] > 0 and row["old"]["cpu_s"] > 0 and row["same_grasp"]
+    assert row["new"]["fingers"] == ["A", "B"] and row["new"]["room_mm"] == 5.0
