@@ -140,6 +140,23 @@ def test_the_compiled_batch_is_the_numpy_reference_bit_for_bit(
     assert 0 < batch.holds.sum() < len(Q)
 
 
+def _through(python: bool, fn):  # noqa: ANN001, ANN202
+    """``fn()`` with small batches in CPython (as before the kernel is loaded) or all compiled."""
+    from graspopt.contact import lines
+
+    kernel, small = lines._KERNEL, lines.SMALL_BATCH
+    if python:
+        lines._KERNEL = None
+    else:
+        lines.SMALL_BATCH = 0
+    try:
+        return fn()
+    finally:
+        if python:
+            lines._KERNEL = kernel
+        lines.SMALL_BATCH = small
+
+
 @pytest.mark.parametrize(("mu", "r"), [(0.6834, 0.0042), (0.3, 0.0), ("per grasp", 0.001)])
 def test_a_small_batch_in_python_is_the_compiled_kernel_bit_for_bit(
     hand: go.Hand, start: go.Grasp, mu: object, r: float
@@ -151,22 +168,30 @@ def test_a_small_batch_in_python_is_the_compiled_kernel_bit_for_bit(
     rng = np.random.default_rng(12)
     cases = [np.arange(k) for k in range(1, lines.SMALL_BATCH + 1)] + [rng.choice(len(Q), 8) for _ in range(20)]
     fields = ("point", "normal", "tangent1", "tangent2")
+    calls = []
+    real = lines._batch_in_python
+
+    def counted(*args):  # noqa: ANN002, ANN202
+        calls.append(1)
+        return real(*args)
+
     for rows in cases:
         fa = ContactFrame._trusted(*(getattr(frames["A"], a)[rows] for a in fields))
         fb = ContactFrame._trusted(*(getattr(frames["B"], a)[rows] for a in fields))
         m = np.random.default_rng(13).uniform(0.05, 2.0, len(rows)) if mu == "per grasp" else mu
-        small = cones.pair_equilibrium(fa, fb, m, r)
-        saved, lines.SMALL_BATCH = lines.SMALL_BATCH, 0  # every batch through the compiled kernel
+        lines._batch_in_python = counted
         try:
-            compiled = cones.pair_equilibrium(fa, fb, m, r)
+            small = _through(True, lambda fa=fa, fb=fb, m=m: cones.pair_equilibrium(fa, fb, m, r))
         finally:
-            lines.SMALL_BATCH = saved
+            lines._batch_in_python = real
+        compiled = _through(False, lambda fa=fa, fb=fb, m=m: cones.pair_equilibrium(fa, fb, m, r))
         _assert_same(small, compiled)
+    assert len(calls) == len(cases)  # every small batch took the CPython path
+    compiled_once = _through(False, lambda: lines._compiled())
+    assert lines._KERNEL is compiled_once  # once loaded, small batches run compiled (nogil: threads)
 
 
 def test_a_short_line_in_a_small_batch_is_named_as_the_kernel_names_it(hand: go.Hand, start: go.Grasp) -> None:
-    from graspopt.contact import lines
-
     Q = _configurations(hand, start, 6, seed=14)[:6]
     frames = contact_frames(hand, Q)
     point = frames["A"].point.copy()
@@ -175,14 +200,14 @@ def test_a_short_line_in_a_small_batch_is_named_as_the_kernel_names_it(hand: go.
     a = ContactFrame._trusted(point, frames["A"].normal, frames["A"].tangent1, frames["A"].tangent2)
     r = np.where(np.arange(6) == 4, 0.0, 0.002)
     messages = []
-    for small in (lines.SMALL_BATCH, 0):
-        saved, lines.SMALL_BATCH = lines.SMALL_BATCH, small
-        try:
+    for python in (True, False):
+
+        def call() -> None:
             with pytest.raises(InvalidInput) as info:
                 cones.pair_equilibrium(a, frames["B"], 0.5, r)
-        finally:
-            lines.SMALL_BATCH = saved
-        messages.append(str(info.value))
+            messages.append(str(info.value))
+
+        _through(python, call)
     assert messages[0] == messages[1]
     assert messages[0].endswith("at batch index (2,), line 0")
 

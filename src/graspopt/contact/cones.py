@@ -229,7 +229,7 @@ def _evaluate(
 
     One grasp (batch shape ``()``) runs it in CPython floats; a batch runs it compiled by numba
     over the grasps, components first (``(3, M)`` views of the frames), no loop in Python (a
-    batch of at most :data:`graspopt.contact.lines.SMALL_BATCH` grasps in CPython, bit for bit).
+    small batch in CPython until the kernel is loaded, bit for bit: :data:`graspopt.contact.lines.SMALL_BATCH`).
     """
     if shape == ():
         va = [v.tolist() for v in (frame_a.point, frame_a.tangent1, frame_a.tangent2, frame_a.normal)]

@@ -28,10 +28,12 @@ __all__ = ["evaluate", "evaluate_one", "grasp_lines"]
 #: the first block that has one (the order in which the numpy kernel, in blocks of 2048, named it).
 _BLOCK = 2048
 
-#: Batches of at most this many grasps run :func:`grasp_lines` in CPython (about 40 µs a grasp)
-#: instead of the compiled kernel: the first compiled call of a process costs numba's import and
-#: cache load (0.6-0.7 s of CPU, 1.6-1.9 s wall on this machine), which a grasp synthesis paid to
-#: confirm one three-finger grasp (its 3 pairs). Chosen: 8, the pairs of four fingers (6) with room.
+#: Until the compiled kernel is loaded, batches of at most this many grasps run
+#: :func:`grasp_lines` in CPython (about 40 µs a grasp): the first compiled call of a process
+#: costs numba's import and cache load (0.6-0.7 s of CPU, 1.6-1.9 s wall on this machine), which a
+#: grasp synthesis paid to confirm one three-finger grasp (its 3 pairs). Once the kernel is loaded
+#: every batch runs compiled (faster, and without the GIL for other threads). Chosen: 8, the pairs
+#: of four fingers (6) with room.
 SMALL_BATCH = 8
 
 _KERNEL = None
@@ -212,7 +214,7 @@ def evaluate(
     shortest: float,
     neg_tiny: float,
 ) -> tuple[np.ndarray, ...] | tuple[int, int]:
-    """The compiled kernel on a batch of ``m`` grasps (at most :data:`SMALL_BATCH`: the same in CPython).
+    """The compiled kernel on a batch of ``m`` grasps (at most :data:`SMALL_BATCH` before it is loaded: CPython).
 
     Args:
         frame_a: A's ``(c, t1, t2, n)``, each ``(3, m)`` [m, unit], world frame, components first.
@@ -235,7 +237,7 @@ def evaluate(
     mg = np.empty(m)
     hd = np.empty(m, dtype=bool)
     bl = np.empty(m, dtype=np.intp)
-    run = _batch_in_python if m <= SMALL_BATCH else _compiled()
+    run = _batch_in_python if m <= SMALL_BATCH and _KERNEL is None else _compiled()
     line, col = run(*frame_a, *frame_b, lam, radius, shortest, neg_tiny, pa, pb, *flags, mg, hd, bl)
     if col >= 0:
         return line, col
