@@ -214,11 +214,14 @@ def test_a_short_line_in_a_small_batch_is_named_as_the_kernel_names_it(hand: go.
 
 def test_three_finger_equilibrium_does_not_import_numba() -> None:
     # a synthesis confirms a three-finger grasp with equilibrium(): its 3 pairs run in CPython
-    code = (
+    _in_a_fresh_interpreter(
         "import sys, graspopt as go\nhand = go.load_hand(go.HandParameters(name='t', n_fingers=3))\n"
         "go.equilibrium(hand, hand.neutral(), 'ecoflex-00-30', fingers=('A', 'B', 'C'))\n"
         "assert 'numba' not in sys.modules\n"
     )
+
+
+def _in_a_fresh_interpreter(code: str) -> None:
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
     assert done.returncode == 0, done.stderr
 
@@ -259,13 +262,11 @@ def test_the_kernel_compiles_without_a_writable_cache(monkeypatch: pytest.Monkey
 
 def test_the_batch_kernel_leaves_the_warning_filters_alone() -> None:
     # a fresh interpreter, numpy imported (it adds filters of its own): numba's first import adds none
-    code = (
+    _in_a_fresh_interpreter(
         "import warnings\nfrom graspopt.contact import lines\nbefore = list(warnings.filters)\n"
         "lines._compiled()\nimport sys\nassert 'numba' in sys.modules\n"
         "assert list(warnings.filters) == before, [f for f in warnings.filters if f not in before]\n"
     )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
-    assert done.returncode == 0, done.stderr
 
 
 def test_the_planners_pair_after_fk_is_equilibrium(hand: go.Hand, start: go.Grasp) -> None:
