@@ -212,12 +212,13 @@ def test_a_short_line_in_a_small_batch_is_named_as_the_kernel_names_it(hand: go.
     assert messages[0].endswith("at batch index (2,), line 0")
 
 
-def test_three_finger_equilibrium_does_not_import_numba() -> None:
+def test_three_finger_equilibrium_does_not_load_the_16_line_kernel() -> None:
     # a synthesis confirms a three-finger grasp with equilibrium(): its 3 pairs run in CPython
     _in_a_fresh_interpreter(
-        "import sys, graspopt as go\nhand = go.load_hand(go.HandParameters(name='t', n_fingers=3))\n"
+        "import graspopt as go\nfrom graspopt.contact import lines\n"
+        "hand = go.load_hand(go.HandParameters(name='t', n_fingers=3))\n"
         "go.equilibrium(hand, hand.neutral(), 'ecoflex-00-30', fingers=('A', 'B', 'C'))\n"
-        "assert 'numba' not in sys.modules\n"
+        "assert lines._KERNEL is None\n"
     )
 
 

@@ -31,7 +31,8 @@ _BLOCK = 2048
 #: Until the compiled kernel is loaded, batches of at most this many grasps run
 #: :func:`grasp_lines` in CPython (about 40 µs a grasp): the first compiled call of a process
 #: costs numba's import and cache load (0.6-0.7 s of CPU, 1.6-1.9 s wall on this machine), which a
-#: grasp synthesis paid to confirm one three-finger grasp (its 3 pairs). Once the kernel is loaded
+#: grasp synthesis paid to confirm one three-finger grasp (its 3 pairs; the compiled n >= 3 engine
+#: now imports numba there too, the kernel's own cache load remains spared). Once the kernel is loaded
 #: every batch runs compiled (faster, and without the GIL for other threads). Chosen: 8, the pairs
 #: of four fingers (6) with room.
 SMALL_BATCH = 8
