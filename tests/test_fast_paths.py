@@ -243,10 +243,12 @@ def test_a_short_or_non_finite_line_is_named_at_its_grasp(hand: go.Hand, start: 
             cones.pair_equilibrium(a, frames["B"], 0.5, r)
 
 
-def test_the_kernel_compiles_without_a_writable_cache(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_kernels_compile_without_a_writable_cache(monkeypatch: pytest.MonkeyPatch) -> None:
     import numba
 
     from graspopt.contact import lines
+    from graspopt.model import kinematics
+    from graspopt.model.jit import Kernel
 
     calls = []
 
@@ -257,15 +259,17 @@ def test_the_kernel_compiles_without_a_writable_cache(monkeypatch: pytest.Monkey
         return lambda fn: ("compiled for this process", fn)
 
     monkeypatch.setattr(numba, "njit", njit)
-    assert lines._compile() == ("compiled for this process", lines._batch)
-    assert calls == [True, False]
+    for kernel in (lines._BATCH, lines._ONE_FK, lines._BATCH_FK, kinematics._POSES, kinematics._FRAMES):
+        fresh = Kernel(kernel.function, kernel.signature, kernel.helpers)  # not the module's: no state changed
+        assert fresh.get() == ("compiled for this process", kernel.function)
+    assert calls == [True, False] * 5
 
 
-def test_the_batch_kernel_leaves_the_warning_filters_alone() -> None:
+def test_the_kernels_leave_the_warning_filters_alone() -> None:
     # a fresh interpreter, numpy imported (it adds filters of its own): numba's first import adds none
     _in_a_fresh_interpreter(
         "import warnings\nfrom graspopt.contact import lines\nbefore = list(warnings.filters)\n"
-        "lines._compiled()\nimport sys\nassert 'numba' in sys.modules\n"
+        "lines._BATCH.get()\nlines._ONE_FK.get()\nimport sys\nassert 'numba' in sys.modules\n"
         "assert list(warnings.filters) == before, [f for f in warnings.filters if f not in before]\n"
     )
 

@@ -1,12 +1,15 @@
 """graspopt.model.chain and graspopt.model.kinematics against Pinocchio and finite differences.
 
-Run ``python tests/test_kinematics.py`` for a timing print (batched numpy FK against a Python
-loop over ``pinocchio.framesForwardKinematics``); it is not a test.
+The compiled walk (:mod:`graspopt.model.kinematics`) against Pinocchio on the chains of the
+test models below and on every kind of hand graspopt loads (built-in, vendored third-party
+with mimic joints, generated: mimic, locked, three joints, thumb, rounded frames, mirrored
+axes, a tip offset), at 1e-12 m and for rotations and Jacobians. Timing: studies/bench_equilibrium.py.
 """
 
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -130,21 +133,85 @@ def test_jacobian_matches_central_differences(case):
         np.testing.assert_allclose(jac, fd, rtol=0, atol=1e-7, err_msg=f"{name}: {chain.frame_name}")
 
 
-def test_blocks_of_a_large_batch_are_stitched_correctly(monkeypatch):
-    """Blocks of 7 configurations (1000 = 142·7 + 6): same answer as Pinocchio."""
-    import graspopt.model.kinematics as kin
-
+def test_any_memory_layout_of_q_gives_the_same_rows():
+    """The compiled walk reads q in any layout: Fortran order, a strided view, a read-only array."""
     model = MODELS["allegro_right"]
-    qs = random_configurations(model, N_SAMPLES, seed=20240604)
-    rot_ref, pos_ref, jac_ref = pinocchio_reference(model, qs)
-    monkeypatch.setattr(kin, "_BLOCK", 7)
-    for tip in ["link_3.0_tip", "link_15.0_tip"]:
-        f = model.getFrameId(tip)
-        chain = frame_chain(model, f)
-        rot, pos = forward(chain, qs)
-        np.testing.assert_allclose(pos, pos_ref[f], rtol=0, atol=TOL)
-        np.testing.assert_allclose(rot, rot_ref[f], rtol=0, atol=TOL)
-        np.testing.assert_allclose(frame_jacobian(chain, qs), jac_ref[f], rtol=0, atol=TOL)
+    qs = random_configurations(model, 50, seed=20240604)
+    chain = frame_chain(model, "link_15.0_tip")
+    ref = forward(chain, qs)
+    wide = np.zeros((100, 2 * model.nq))
+    wide[::2, ::2] = qs
+    frozen = qs.copy()
+    frozen.setflags(write=False)
+    for q in (np.asfortranarray(qs), wide[::2, ::2], frozen):
+        got = forward(chain, q)
+        np.testing.assert_array_equal(got.rotation, ref.rotation)
+        np.testing.assert_array_equal(got.position, ref.position)
+        np.testing.assert_array_equal(frame_jacobian(chain, q), frame_jacobian(chain, qs))
+
+
+def _hands():
+    """Every kind of hand graspopt loads: built in, vendored third-party (mimic joints, named tips),
+    generated (mimic, locked wrist, three joints, a thumb, rounded frames, mirrored axes, a tip offset)."""
+    from graspopt.model.generator import PROTOTYPE, HandParameters, hand_urdf
+    from graspopt.model.hand import load_hand
+
+    data = Path(__file__).resolve().parents[1] / "data"
+    tips = {f"f{k}": f"finger_tip_link_{k}" for k in (0, 120, 240)}
+    return {
+        "prototype": load_hand("prototype"),
+        "allegro-right": load_hand("allegro-right"),
+        "allegro-left": load_hand("allegro-left"),
+        "dexmate-f5d6": load_hand(data / "dexmate_f5d6" / "f5d6_right.urdf"),
+        "trifinger-pro": load_hand(data / "trifinger_pro" / "trifingerpro.urdf", tips=tips),
+        "mimic-distal": load_hand(HandParameters(mimic_distal=-0.8)),
+        "wrist-locked": load_hand(hand_urdf(HandParameters(wrist=True)), lock={"wrist": 0.3}),
+        "three-joints-thumb": load_hand(HandParameters(n_fingers=4, thumb=True, finger_joints=3)),
+        "rounded-mirrored": load_hand(HandParameters(angle_decimals=4, mirrored=True, n_fingers=3)),
+        "tip-offset": load_hand(
+            HandParameters(tip_on_joint=True), tips={f: (f"{f}_link4", (0.0, 0.0, PROTOTYPE.l4)) for f in "AB"}
+        ),
+    }
+
+
+@pytest.fixture(scope="module")
+def hands():
+    return _hands()
+
+
+def test_forward_and_jacobian_match_pinocchio_on_every_kind_of_hand(hands):
+    """Each finger's contact frame and joint frames, 100 seeded q inside the limits (and 10 % beyond), 1e-12."""
+    for name, hand in hands.items():
+        model = hand.model
+        rng = np.random.default_rng(11)
+        span = hand.upper - hand.lower
+        qs = rng.uniform(hand.lower - 0.1 * span, hand.upper + 0.1 * span, (100, hand.nq))
+        qs[0] = hand.lower  # every joint at its limit
+        qs[1] = hand.upper
+        joints = {j for f in hand.fingers for j in (*f.joint_ids, f.distal_joint)}
+        frames = sorted(
+            {f.contact_frame_id for f in hand.fingers}
+            | {i for i, fr in enumerate(model.frames) if fr.parentJoint in joints}
+        )
+        data = model.createData()
+        rot_ref, pos_ref, jac_ref = (
+            np.empty((len(frames), 100, 3, 3)),
+            np.empty((len(frames), 100, 3)),
+            np.empty((len(frames), 10, 3, model.nv)),
+        )
+        for k, q in enumerate(qs):
+            pin.framesForwardKinematics(model, data, q)
+            for i, fid in enumerate(frames):
+                rot_ref[i, k], pos_ref[i, k] = data.oMf[fid].rotation, data.oMf[fid].translation
+                if k < 10:
+                    jac_ref[i, k] = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+        for i, fid in enumerate(frames):
+            chain = frame_chain(model, fid)
+            rot, pos = forward(chain, qs)
+            where = f"{name}: {model.frames[fid].name}"
+            np.testing.assert_allclose(pos, pos_ref[i], rtol=0, atol=TOL, err_msg=where)
+            np.testing.assert_allclose(rot, rot_ref[i], rtol=0, atol=TOL, err_msg=where)
+            np.testing.assert_allclose(frame_jacobian(chain, qs[:10]), jac_ref[i], rtol=0, atol=TOL, err_msg=where)
 
 
 def test_single_configuration_equals_its_row_of_the_batch():
@@ -402,7 +469,7 @@ def _timing_report(n_batch: int = 100_000, n_loop: int = 20_000) -> None:
     print(f"prototype A_contact, N = {n_batch}:")
     timings = [("forward", fk_best, fk_med), ("frame_jacobian", jac_best, jac_med)]
     for label, t_best, t_med in timings:
-        print(f"  numpy {label:<15}{t_best / n_batch * us:.3f} us/config (median {t_med / n_batch * us:.3f})")
+        print(f"  compiled {label:<12}{t_best / n_batch * us:.3f} us/config (median {t_med / n_batch * us:.3f})")
     print(
         f"  Python loop over pin.framesForwardKinematics ({n_loop} configs) "
         f"{loop_best / n_loop * us:.3f} us/config (median {loop_med / n_loop * us:.3f})"

@@ -22,12 +22,15 @@ from ..errors import InvalidInput
 from ..model.grasp import check_hand
 from ..model.hand import Hand
 from ..model.objects import GraspedObject
+from . import pair_fk
 from .cones import PairEquilibrium, PairwiseEquilibrium, pair_equilibrium, pairwise_equilibrium, prepared_pair
-from .fingertips import columns_after_fk, columns_at, contact_frames
+from .fingertips import columns_after_fk, contact_frames
 from .materials import DEFAULT_OBJECT_MASS, Material, SoftContact, resolve_contact
 from .wrench import DEFAULT_GRAVITY_DIRECTION, WrenchEquilibrium, gravity_wrench, object_mass, wrench_equilibrium
 
 __all__ = ["GraspEquilibrium", "PairAfterFK", "equilibrium"]
+
+_FLOAT = np.dtype(float)
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,6 +65,17 @@ class GraspEquilibrium:
     pair: PairEquilibrium
     pairwise: PairwiseEquilibrium | None
     wrench: WrenchEquilibrium | None = None
+
+    @classmethod
+    def _trusted(
+        cls, fingers: tuple[str, ...], contact: SoftContact, holds: bool, margin: float, pair: PairEquilibrium
+    ) -> GraspEquilibrium:
+        """Two fingers' result from checked values (no ``__init__`` pass over the fields)."""
+        obj = object.__new__(cls)
+        obj.__dict__.update(
+            fingers=fingers, contact=contact, holds=holds, margin=margin, pair=pair, pairwise=None, wrench=None
+        )  # noqa: E501
+        return obj
 
     def as_json(self) -> dict:
         """A JSON-ready summary (SI units)."""
@@ -120,20 +134,20 @@ def equilibrium(
         FrameNotFound: an unknown finger name.
         UnknownMaterial: an unknown material name (the message lists the known ones).
     """
-    check_hand(hand)
-    contact = resolve_contact(material)
-    given = [f.name for f in hand.fingers] if fingers is None else checks.names("fingers", fingers)
-    names = tuple(hand.finger(f).name for f in given)
-    if len(names) < 2:
-        raise InvalidInput(f"fingers: expected at least two grasping fingers, got {list(names)}")
-    if len(set(names)) != len(names):
-        raise InvalidInput(f"fingers: expected two distinct fingers, got {list(names)}")
+    if wrench is None and type(q) is np.ndarray and q.ndim == 1:  # one configuration: checks done once
+        fast = _one_configuration(hand, q, material, fingers)
+        if fast is not None:
+            return fast
+    contact, names = _arguments(hand, material, fingers)
     mu, r = contact.friction_coefficient, contact.clearance_radius
-    if wrench is None and len(names) == 2:
+    if wrench is None and len(names) == 2:  # FK and the 16 lines compiled together: contact.pair_fk
         qq = hand.check_q(q, batch=True)
-        if qq.ndim == 1:  # one configuration: the columns of one FK pass, no ContactFrame objects
-            pair = prepared_pair(mu, r)(*columns_at(hand, qq, names))
-            return GraspEquilibrium(names, contact, bool(pair.holds), float(pair.margin), pair, None)
+        p = _pair(hand, material, fingers) or pair_fk.build(hand, names, contact)  # type: ignore[arg-type]
+        if qq.ndim == 1:
+            h, x, pair = p.one(qq)  # type: ignore[misc] - qq is finite
+            return GraspEquilibrium._trusted(names, contact, h, x, pair)
+        pair = p.batch(qq)
+        return GraspEquilibrium(names, contact, *_scalars(pair.holds, pair.margin), pair, None)
     frames = contact_frames(hand, q, names)
     w = _external_wrench(wrench, frames, names, obj, mass, gravity_direction)
     if w is not None or len(names) > 2:
@@ -151,6 +165,69 @@ def equilibrium(
     if pair.batch_shape:
         pair = pair.select(0)
     return GraspEquilibrium(names, contact, *_scalars(res.holds, res.margin), pair, every, res)
+
+
+def _arguments(
+    hand: Hand, material: str | Material | SoftContact, fingers: Sequence[str] | None
+) -> tuple[SoftContact, tuple[str, ...]]:
+    """The checked contact and finger names of an ``equilibrium`` call."""
+    check_hand(hand)
+    contact = resolve_contact(material)
+    given = [f.name for f in hand.fingers] if fingers is None else checks.names("fingers", fingers)
+    names = tuple(hand.finger(f).name for f in given)
+    if len(names) < 2:
+        raise InvalidInput(f"fingers: expected at least two grasping fingers, got {list(names)}")
+    if len(set(names)) != len(names):
+        raise InvalidInput(f"fingers: expected two distinct fingers, got {list(names)}")
+    return contact, names
+
+
+def _pair(hand: Hand, material: str | Material | SoftContact, fingers: Sequence[str] | None) -> pair_fk.Prepared | None:
+    """The call's checked two-finger part, built once per hand, fingers and material (None: not two fingers).
+
+    Keyed by the material's name, or by the identity of a (frozen) Material or SoftContact,
+    which the entry keeps alive; also None when ``fingers`` is neither None, a list nor a
+    tuple (the call is then checked in full each time).
+    """
+    if fingers is None or type(fingers) is tuple:
+        names = fingers
+    elif type(fingers) is list:
+        names = tuple(fingers)
+    else:
+        return None
+    key = (material if type(material) is str else id(material), names)
+
+    def build() -> tuple[object, pair_fk.Prepared | bool]:
+        contact, checked = _arguments(hand, material, fingers)
+        return material, pair_fk.build(hand, checked, contact) if len(checked) == 2 else False  # type: ignore[arg-type]
+
+    try:
+        kept, p = pair_fk.prepared(hand, key, build)
+    except TypeError:  # a finger name that is not hashable: the full checks name it
+        return None
+    if kept is not material:  # an id reused by another object: not kept, checked in full
+        return None
+    return p or None
+
+
+def _one_configuration(
+    hand: Hand, q: np.ndarray, material: str | Material | SoftContact, fingers: Sequence[str] | None
+) -> GraspEquilibrium | None:
+    """``equilibrium(hand, q, material, fingers=fingers)`` for a float array ``q`` of one configuration.
+
+    None where the lean path does not apply (not two fingers, ``fingers`` not a list or tuple,
+    another shape or dtype, a non-finite ``q``): the full checks then run and name what is wrong.
+    """
+    if q.dtype is not _FLOAT or not isinstance(hand, Hand) or q.shape[0] != hand.nq:
+        return None
+    p = _pair(hand, material, fingers)
+    if p is None:
+        return None
+    got = p.one(q)
+    if got is None:
+        return None
+    contact = material if type(material) is SoftContact else p.contact  # the caller's own, as resolve_contact
+    return GraspEquilibrium._trusted(p.names, contact, *got)
 
 
 class PairAfterFK:

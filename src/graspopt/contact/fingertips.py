@@ -13,17 +13,18 @@ One chain walk per finger: the contact frame is rigidly attached to the finger's
 (it is the joint's child frame, ``frames[contact].parentJoint`` is that joint), so with the
 joint's placement ``(R, p)`` in W and the contact frame's constant placement ``t`` in the
 joint's frame, ``c = p + R t``, and ``d, n, t2`` are ``R`` times constant unit vectors
-``t/|t|``, ``unit(a × t)``, ``n × d`` of the joint's frame, computed once per hand. The walk
-is the batched numpy forward kinematics of :mod:`graspopt.model.kinematics` (checked against
-Pinocchio there; these frames against Pinocchio's placements in
-``tests/test_grasp_equilibrium.py``) — no Python loop over configurations. The frames are
-built without re-validation (their vectors are unit and orthogonal by construction) and laid
-out components-first, the layout the 16-line kernel of :mod:`graspopt.contact.cones` reads.
+``t/|t|``, ``unit(a × t)``, ``n × d`` of the joint's frame, computed once per hand. A batch
+runs the compiled forward kinematics of :mod:`graspopt.model.kinematics` on the fingers'
+tapes (each finger's chain ended by its ``(3, 4)`` constants; checked against Pinocchio
+there, these frames against Pinocchio's placements in ``tests/contact/test_equilibrium.py``):
+no Python loop over configurations. The frames are built without re-validation (their
+vectors are unit and orthogonal by construction) and laid out components-first, the layout
+the 16-line kernel of :mod:`graspopt.contact.lines` reads.
 
-A single configuration ``(nq,)`` takes one Pinocchio forward-kinematics pass instead (the
-batch walker's per-call set-up costs far more than Pinocchio for one q), with the same
-constants; the two paths agree to round-off (~1e-16), checked in
-``tests/test_grasp_equilibrium.py``.
+A single configuration ``(nq,)`` takes one Pinocchio forward-kinematics pass instead (no
+numba import for one configuration), with the same constants; the two paths agree to
+round-off (~1e-16), checked in ``tests/contact/test_equilibrium.py``. :func:`hand_tape` gives
+the tape of a set of fingers, for the compiled equilibrium of :mod:`graspopt.contact.lines`.
 """
 
 from __future__ import annotations
@@ -37,9 +38,9 @@ import pinocchio as pin
 
 from .. import checks
 from ..errors import UnsupportedFingerStructure
+from ..model import kinematics
 from ..model.chain import FrameChain, frame_chain
 from ..model.hand import Hand
-from ..model.kinematics import walk
 from ..model.structure import joint_axis
 from .frames import ContactFrame
 
@@ -47,10 +48,6 @@ __all__ = ["contact_frames"]
 
 #: Shortest distal link that still has a direction [m] (1 nm; links are centimetres).
 _MIN_DISTAL_LENGTH = 1e-9
-
-#: Configurations per block of the chain walk (the walk's temporaries stay in the CPU cache);
-#: as :data:`graspopt.model.kinematics._BLOCK`, for the same reason.
-_BLOCK = 8192
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,7 +57,7 @@ class _FingerTip:
     joint_id: int  # the last joint
     chain: FrameChain  # W -> the last joint's frame (after its motion)
     local: np.ndarray  # (3, 4): columns t [m], d, n, t2 in the last joint's frame
-    terms: tuple[tuple[tuple[int, float], ...], ...]  # per column, its non-zero entries (j, value)
+    tape: np.ndarray  # the chain ended by ``local``: kinematics.tape(chain, local)
 
 
 #: Per hand, per finger: the constants of its contact frame. Read without a lock; an entry is
@@ -111,25 +108,20 @@ def _build_tip(hand: Hand, name: str) -> _FingerTip:
     n = n / sin
     local = np.stack([t, d, n, np.cross(n, d)], axis=1)
     local.setflags(write=False)
-    terms = tuple(tuple((j, float(local[j, k])) for j in range(3) if local[j, k] != 0.0) for k in range(4))
-    return _FingerTip(j, frame_chain(model, joint_frame), local, terms)
+    chain = frame_chain(model, joint_frame)
+    return _FingerTip(j, chain, local, kinematics.tape(chain, local))
 
 
-def _frames_columns(tip: _FingerTip, q: np.ndarray) -> np.ndarray:
-    """``(4, 3, N)``: c [m], d, n, t2 in W for a batch ``q`` (N, nq), components first."""
-    n_q = q.shape[0]
-    out = np.empty((4, 3, n_q))
-    for s in range(0, n_q, _BLOCK):
-        rot, pos, _ = walk(tip.chain, q[s : s + _BLOCK], False)
-        blk = out[:, :, s : s + _BLOCK]
-        for k, column in enumerate(tip.terms):  # the structural zeros of the frame cost nothing
-            for i in range(3):
-                row = rot[i]
-                acc: float | np.ndarray | None = pos[i] if k == 0 else None
-                for j, m in column:
-                    x = row[j] if m == 1.0 else (-row[j] if m == -1.0 else row[j] * m)
-                    acc = x if acc is None else acc + x
-                blk[k, i] = 0.0 if acc is None else acc
+def hand_tape(hand: Hand, fingers: tuple[str, ...]) -> np.ndarray:
+    """The fingers' contact frames as one kinematics tape (read-only), in the order given.
+
+    :func:`graspopt.model.kinematics.frames` of it at ``q`` gives per finger the columns c [m],
+    d (= t1), n, t2 in W: what :func:`contact_frames` gives. ``fingers`` are names of the
+    hand's fingers (not checked again).
+    """
+    tapes = [_tip(hand, name).tape for name in fingers]
+    out = np.concatenate(tapes) if len(tapes) > 1 else tapes[0]
+    out.setflags(write=False)
     return out
 
 
@@ -163,13 +155,6 @@ def columns_after_fk(hand: Hand, fingers: tuple[str, ...]) -> list[np.ndarray]:
     return [_columns_of(data, _tip(hand, name)) for name in fingers]
 
 
-def columns_at(hand: Hand, q: np.ndarray, fingers: tuple[str, ...]) -> list[np.ndarray]:
-    """:func:`columns_after_fk` after one forward-kinematics pass at ``q`` (``(nq,)``, checked) [rad]."""
-    data = hand.data()  # this thread's: joint placements only, read right below
-    pin.forwardKinematics(hand.model, data, q)
-    return [_columns_of(data, _tip(hand, name)) for name in fingers]
-
-
 def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None) -> dict[str, ContactFrame]:
     """The contact frames of the fingers at ``q``.
 
@@ -197,9 +182,9 @@ def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None
         data = hand.data()  # this thread's: joint placements only, read right below
         pin.forwardKinematics(hand.model, data, qq)
         return _from_placements(data, names, tips)
-    for name, tip in zip(names, tips, strict=True):
-        cols = _frames_columns(tip, qq)
-        cols.setflags(write=False)  # read-only already: _trusted keeps the views, copies nothing
+    every = kinematics.frames(hand_tape(hand, tuple(names)), qq)
+    every.setflags(write=False)  # read-only: _trusted keeps the views, copies nothing
+    for name, cols in zip(names, every, strict=True):
         # (3, N) blocks seen as (N, 3): no copy here nor in the kernel's components-first read
         c, d, n, t2 = (cols[k].T for k in range(4))
         out[name] = ContactFrame._trusted(c, n, d, t2)

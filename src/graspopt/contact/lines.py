@@ -7,22 +7,31 @@ replaced, operation for operation (sums left to right, squares as products, libm
 answers are those numbers bit for bit; ``tests/test_fast_paths.py`` checks that against a
 numpy reference written in the test.
 
-Compilation: numba compiles the kernel on first use in a process and caches the machine code
-(``cache=True``): next to this file in ``__pycache__``, or, where the install is read-only,
-in numba's user-wide cache directory (``NUMBA_CACHE_DIR`` if the user set it). Nothing here
-sets an environment variable or any other process-wide state. The first call of a process
-with a warm cache costs the numba import and the cache load (``studies/bench_equilibrium.py``
-prints it as ``first_call_s``), a cold cache the compilation.
+Two more kernels run it straight from configurations: the fingers' forward kinematics of
+:mod:`graspopt.model.kinematics` (a tape of the two fingers' contact frames,
+:func:`graspopt.contact.fingertips.hand_tape`) and the 16 lines in one compiled pass, for one
+configuration (:func:`evaluate_one_fk`) or a batch (:func:`evaluate_fk`):
+:mod:`graspopt.contact.pair_fk`.
+
+Compilation (:class:`graspopt.model.jit.Kernel`): on first use in a process, the machine code
+cached (``cache=True``) next to this file in ``__pycache__``, or, where the install is
+read-only, in numba's user-wide cache directory (``NUMBA_CACHE_DIR`` if the user set it).
+Nothing here sets an environment variable or any other process-wide state. The first call of
+a process with a warm cache costs the numba import and the cache load
+(``studies/bench_equilibrium.py`` prints it as ``first_call_s``), a cold cache the compilation.
 """
 
 from __future__ import annotations
 
 import math
-import threading
 
 import numpy as np
 
-__all__ = ["evaluate", "evaluate_one", "grasp_lines"]
+from ..model import kinematics
+from ..model.jit import Kernel, source_stamp
+from ..model.kinematics import columns_rows, frame_columns_at
+
+__all__ = ["evaluate", "evaluate_fk", "evaluate_one", "evaluate_one_fk", "grasp_lines"]
 
 #: Grasps per block: the first short line is looked for block by block, the lowest line of
 #: the first block that has one (the order in which the numpy kernel, in blocks of 2048, named it).
@@ -37,8 +46,8 @@ _BLOCK = 2048
 #: of four fingers (6) with room.
 SMALL_BATCH = 8
 
+#: The batch kernel once :func:`_compiled` loaded it (None before: small batches run in CPython).
 _KERNEL = None
-_LOCK = threading.Lock()
 
 
 def grasp_lines(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, r, shortest, neg_tiny, pa, pb, ina, inb, hold):  # noqa: ANN001, ANN201
@@ -119,7 +128,7 @@ def grasp_lines(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, r, shortest, neg_tiny, 
     return -1, x, h, bi
 
 
-def _batch(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, radius, shortest, neg_tiny, pa, pb, ina, inb, hold, mg, hd, bl):  # noqa: ANN001, ANN202, D103 - compiled by _compiled
+def _batch(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, radius, shortest, neg_tiny, pa, pb, ina, inb, hold, mg, hd, bl):  # noqa: ANN001, ANN202, D103 - compiled by _BATCH
     wide_l = lam.shape[0] > 1
     wide_r = radius.shape[0] > 1
     bad_line, bad_col = 16, -1
@@ -182,28 +191,99 @@ def _signature():  # noqa: ANN202
     return t.UniTuple(t.int64, 2)(*((vec_in,) * 8 + scalars_in + out))
 
 
+def _fk_kernels(stamp: int):  # noqa: ANN202
+    """The kernels that run the fingers' forward kinematics (graspopt.model.kinematics) and the 16 lines.
+
+    ``stamp`` (:func:`graspopt.model.jit.source_stamp` of kinematics) is a closure value: numba
+    hashes it into the cache key, so an edit of the kinematics helpers recompiles these.
+    """
+
+    def one_fk(tape, q, lam, r, shortest, neg_tiny, out):  # noqa: ANN001, ANN202, PLR0913
+        if stamp < 0:  # never: the stamp is >= 0 (it only keys numba's cache)
+            return -3, 0.0, False, 0
+        q2 = np.empty((1, q.shape[0]))  # one row of a batch, whatever the layout of q
+        for i in range(q.shape[0]):
+            if not math.isfinite(q[i]):
+                return -2, 0.0, False, 0
+            q2[0, i] = q[i]
+        stops = columns_rows(tape)
+        frames = out[:24].reshape((2, 12))
+        frame_columns_at(tape, 0, stops[0], q2, 0, frames, 0)
+        frame_columns_at(tape, stops[0] + 1, stops[1], q2, 0, frames, 1)
+        a, b = frames[0], frames[1]  # columns c, t1, n, t2
+        return grasp_lines(
+            (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),
+            (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
+            lam, r, shortest, neg_tiny, out[24:36], out[36:48], out[48:64], out[64:80], out[80:96],
+        )  # fmt: skip
+
+    def batch_fk(tape, q, lam, r, shortest, neg_tiny, full, normals, pa, pb, ina, inb, hold, mg, hd, bl):  # noqa: ANN001, ANN202, PLR0913
+        if stamp < 0:  # never, as above
+            return -3, -1
+        stops = columns_rows(tape)
+        frames = np.empty((2, 12))
+        bad_line, bad_col = 16, -1
+        m = q.shape[0]
+        for s in range(0, m, _BLOCK):
+            for g in range(s, min(m, s + _BLOCK)):
+                frame_columns_at(tape, 0, stops[0], q, g, frames, 0)
+                frame_columns_at(tape, stops[0] + 1, stops[1], q, g, frames, 1)
+                a, b = frames[0], frames[1]
+                w = g if full else 0  # not full: the per-line outputs go to one scratch row
+                for i in range(3):
+                    normals[0, w, i] = a[6 + i]
+                    normals[1, w, i] = b[6 + i]
+                bad, x, h, bi = grasp_lines(
+                    (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),
+                    (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
+                    lam, r, shortest, neg_tiny, pa[w], pb[w], ina[w], inb[w], hold[w],
+                )  # fmt: skip
+                if bad >= 0:
+                    if bad < bad_line:
+                        bad_line, bad_col = bad, g
+                    continue
+                mg[g] = x
+                hd[g] = h
+                bl[g] = bi
+            if bad_col >= 0:
+                return bad_line, bad_col
+        return -1, -1
+
+    return one_fk, batch_fk
+
+
+def _one_fk_signature():  # noqa: ANN202
+    from numba import types as t
+
+    tape = t.Array(t.float64, 2, "C", readonly=True)
+    q = t.Array(t.float64, 1, "A", readonly=True)
+    result = t.Tuple((t.int64, t.float64, t.boolean, t.int64))
+    return result(tape, q, t.float64, t.float64, t.float64, t.float64, t.float64[::1])
+
+
+def _batch_fk_signature():  # noqa: ANN202
+    from numba import types as t
+
+    tape = t.Array(t.float64, 2, "C", readonly=True)
+    q = t.Array(t.float64, 2, "A", readonly=True)
+    out = (t.float64[:, :, ::1],) + (t.float64[:, ::1],) * 2 + (t.boolean[:, ::1],) * 3
+    out += (t.float64[::1], t.boolean[::1], t.intp[::1])
+    return t.UniTuple(t.int64, 2)(tape, q, *(t.float64,) * 4, t.boolean, *out)
+
+
 def _compiled():  # noqa: ANN202
-    """The batch kernel, compiled (numba imported, the cache read or written) on first use, under a lock."""
+    """The batch kernel, compiled or loaded from the cache on first use (:class:`~graspopt.model.jit.Kernel`), kept in _KERNEL."""
     global _KERNEL
-    if _KERNEL is None:
-        with _LOCK:
-            if _KERNEL is None:
-                _KERNEL = _compile()
+    _KERNEL = _BATCH.get()
     return _KERNEL
 
 
-def _compile():  # noqa: ANN202
-    # numba's import changes no warning filter once numpy is imported (numpy's own import adds
-    # its "size changed" and RankWarning filters): tests/test_fast_paths.py checks it.
-    import numba  # lazily: `import graspopt` and single calls never load it
-    import numba.extending
-
-    numba.extending.register_jitable(grasp_lines)  # compiled inline where _batch calls it
-    options = {"nogil": True, "error_model": "numpy"}  # no division is by zero: |d|² >= shortest > 0
-    try:
-        return numba.njit(_signature(), cache=True, **options)(_batch)
-    except RuntimeError:  # no cache location is writable (read-only install and home): this process only
-        return numba.njit(_signature(), cache=False, **options)(_batch)
+_HELPERS = (grasp_lines, *kinematics.HELPERS)
+_BATCH = Kernel(_batch, _signature, (grasp_lines,))
+_ONE_FK, _BATCH_FK = (
+    Kernel(fn, sig, _HELPERS)
+    for fn, sig in zip(_fk_kernels(source_stamp([kinematics])), (_one_fk_signature, _batch_fk_signature), strict=True)
+)
 
 
 def evaluate(
@@ -277,3 +357,62 @@ def evaluate_one(
         h,
         bi,
     )
+
+
+def evaluate_one_fk(
+    tape: np.ndarray, q: np.ndarray, lam: float, r: float, shortest: float, neg_tiny: float, out: np.ndarray
+) -> tuple[int, float, bool, int]:
+    """Forward kinematics of two fingers and the 16 lines of their grasp at one configuration, compiled.
+
+    Args:
+        tape: The two fingers' contact frames (:func:`graspopt.contact.fingertips.hand_tape`).
+        q: The configuration ``(nq,)``, float [rad, m] (of the tape's model; not checked but
+            for finiteness).
+        lam: λ = atan μ [rad].
+        r: The clearance radius [m].
+        shortest: The least squared line length [m²].
+        neg_tiny: See :func:`evaluate`.
+        out: Written, 96 numbers: A's columns c [m], t1, n, t2 (12), B's (12), A's interval
+            points (4 x 3) [m], B's, then per line in A's cone, in B's, in both (16 each, 1.0
+            or 0.0).
+
+    Returns:
+        ``(bad, margin, holds, best)`` as :func:`grasp_lines`; ``bad`` -2: ``q`` is not finite.
+    """
+    return _ONE_FK(tape, q, lam, r, shortest, neg_tiny, out)
+
+
+def one_fk_kernel():  # noqa: ANN201
+    """The compiled :func:`evaluate_one_fk` itself (compiled or loaded now), for a caller that calls it often."""
+    return _ONE_FK.get()
+
+
+def evaluate_fk(
+    tape: np.ndarray, q: np.ndarray, lam: float, r: float, shortest: float, neg_tiny: float, full: bool
+) -> tuple[np.ndarray, ...] | tuple[int, int]:
+    """:func:`evaluate_one_fk` on a batch ``q`` ``(m, nq)`` (checked), one μ and one r.
+
+    ``full``: also the per-grasp points, normals and per-line flags (else only margin, holds
+    and best line: the rest is 290 of 305 bytes a grasp, and writing fresh memory costs about
+    110 ns a grasp on the development machine, more than a third of the kernel).
+
+    Returns:
+        ``(margin (m,), holds (m,), best_line (m,))`` and, if ``full``, ``normals (2, m, 3),
+        points_a (m, 4, 3), points_b, in_cone_a (m, 16), in_cone_b, holding``; or ``(line,
+        grasp)`` of the first short or non-finite line, as :func:`evaluate`.
+    """
+    m = q.shape[0]
+    rows = m if full else 1
+    normals = np.empty((2, rows, 3))
+    pa = np.empty((rows, 12))
+    pb = np.empty((rows, 12))
+    flags = np.empty((3, rows, 16), dtype=bool)
+    mg = np.empty(m)
+    hd = np.empty(m, dtype=bool)
+    bl = np.empty(m, dtype=np.intp)
+    line, col = _BATCH_FK(tape, q, lam, r, shortest, neg_tiny, full, normals, pa, pb, *flags, mg, hd, bl)
+    if col >= 0:
+        return line, col
+    if not full:
+        return mg, hd, bl
+    return mg, hd, bl, normals, pa.reshape(m, 4, 3), pb.reshape(m, 4, 3), flags[0], flags[1], flags[2]

@@ -3,7 +3,7 @@
 One walk of a :class:`pinocchio.Model` turns a frame into a :class:`FrameChain`: an
 alternating sequence of constant placements (:class:`FixedStep`) and one-degree-of-freedom
 joint motions (:class:`JointStep`). The chain knows nothing of Pinocchio afterwards; it is the
-single source that :mod:`graspopt.model.kinematics` (numpy, batched) and :mod:`graspopt.model.symbolic`
+single source that :mod:`graspopt.model.kinematics` (compiled, batched) and :mod:`graspopt.model.symbolic`
 (CasADi SX) both evaluate, so the two cannot drift apart.
 
 Convention (Pinocchio's): the placement of the frame in the world frame W is ::

@@ -44,7 +44,7 @@ from ..errors import InvalidInput, OutsideJointLimits, UnreachableTarget
 from ..model.chain import frame_chain
 from ..model.grasp import check_hand
 from ..model.hand import Finger, Hand
-from ..model.kinematics import walk
+from ..model.kinematics import forward
 from .polish import check, fk_residual, polish
 
 __all__ = [
@@ -724,8 +724,8 @@ def _batch_residual(
         b = min(n, a + _CHUNK)
         qb = block[: b - a]
         qb[:, s.q_idx] = chosen[:, a:b].T
-        _, pos, _ = walk(s.chain, qb, False)
-        err = [np.asarray(pos[i], dtype=float) - point[a:b, i] for i in range(3)]
+        pos = forward(s.chain, qb).position
+        err = [pos[:, i] - point[a:b, i] for i in range(3)]
         residual[a:b] = np.sqrt(err[0] * err[0] + err[1] * err[1] + err[2] * err[2])
     residual[~reachable] = 0.0
     if not s.exact:

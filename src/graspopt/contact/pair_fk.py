@@ -1,0 +1,211 @@
+"""Two fingers' equilibrium straight from configurations: one compiled pass of FK and the 16 lines.
+
+``graspopt.equilibrium(hand, q, material)`` for two fingers and no wrench comes here. What
+does not change from call to call is checked and built once per hand, finger pair and material
+(:func:`prepared`): the names, μ, r, λ = atan μ and the two fingers' kinematics tape
+(:func:`graspopt.contact.fingertips.hand_tape`). A call then costs the configuration's check
+(shape and dtype in Python, finiteness in the kernel), one compiled call
+(:func:`graspopt.contact.lines.evaluate_one_fk` / :func:`~graspopt.contact.lines.evaluate_fk`)
+and the result.
+
+One configuration's :class:`~graspopt.contact.cones.PairEquilibrium` holds the kernel's one
+output array; its fields are read-only views of it made on first access (a result is often
+read for ``holds`` and ``margin`` only). A batch's fields are made at once, as before.
+
+The forward kinematics is the compiled one of :mod:`graspopt.model.kinematics` (the same tape
+as the batch :func:`~graspopt.contact.fingertips.contact_frames`), so one configuration equals
+its row of a batch bit for bit; against Pinocchio's placements with
+:func:`~graspopt.contact.cones.pair_equilibrium` it agrees to round-off
+(``tests/contact/test_pair_fk.py``).
+"""
+
+from __future__ import annotations
+
+import threading
+import weakref
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model.hand import Hand
+from . import lines
+from .cones import _NEG_TINY, MIN_LINE_LENGTH, PairEquilibrium, _short_line, friction_angle
+from .fingertips import hand_tape
+from .frames import ContactFrame
+from .materials import SoftContact
+
+__all__ = ["Prepared", "prepared"]
+
+_SHORTEST = MIN_LINE_LENGTH**2
+
+
+def _view(start: int, stop: int, shape: tuple[int, ...] | None = None, flags: bool = False):  # noqa: ANN202
+    def make(d: dict) -> np.ndarray:
+        a = d["_out"][start:stop]
+        if flags:
+            a = a != 0.0
+        elif shape is not None:
+            a = a.reshape(shape)
+        a.setflags(write=False)
+        return a
+
+    return make
+
+
+#: The fields of one grasp's result, as views of the kernel's output (lines.evaluate_one_fk's layout).
+_VIEWS = {
+    "points_a": _view(24, 36, (4, 3)),
+    "points_b": _view(36, 48, (4, 3)),
+    "normal_a": _view(6, 9),
+    "normal_b": _view(18, 21),
+    "in_cone_a": _view(48, 64, flags=True),
+    "in_cone_b": _view(64, 80, flags=True),
+    "holding": _view(80, 96, flags=True),
+}
+
+
+class _OnePair(PairEquilibrium):
+    """A :class:`PairEquilibrium` of one grasp whose arrays are made from the kernel's output when first read."""
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        d = self.__dict__
+        if name in _VIEWS:
+            value = _VIEWS[name](d)
+        elif name == "margin":
+            value = np.array(d["_margin"])
+        elif name == "holds":
+            value = np.array(d["_holds"])
+        elif name == "best_line":
+            value = np.array(d["_best"], dtype=np.intp)
+        else:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        value.setflags(write=False)
+        d[name] = value  # two threads may both make it: equal read-only arrays, either is kept
+        return value
+
+
+@dataclass(frozen=True, eq=False)
+class Prepared:
+    """The checked, constant part of ``equilibrium(hand, ·, contact, fingers=names)`` for two fingers.
+
+    Attributes:
+        hand: The hand.
+        names: The two fingers (A, B).
+        contact: The resolved contact.
+        tape: The two fingers' kinematics tape (read-only).
+        lam: λ = atan μ [rad] (a numpy scalar, as :func:`~graspopt.contact.cones.friction_angle` gives).
+        lam_f: λ as a float [rad].
+        r: The clearance radius [m].
+        kernel: The compiled :func:`graspopt.contact.lines.evaluate_one_fk`.
+    """
+
+    hand: Hand
+    names: tuple[str, str]
+    contact: SoftContact
+    tape: np.ndarray
+    lam: np.ndarray
+    lam_f: float
+    r: float
+    kernel: Callable = field(repr=False)  # lines.evaluate_one_fk compiled
+
+    def one(self, q: np.ndarray) -> tuple[bool, float, PairEquilibrium] | None:
+        """``(holds, margin [rad], pair)`` at one configuration, a float array ``(nq,)``; None if it is not finite."""
+        out = np.empty(96)
+        bad, x, h, bi = self.kernel(self.tape, q, self.lam_f, self.r, _SHORTEST, _NEG_TINY, out)
+        if bad == -2:
+            return None
+        if bad >= 0:
+            raise self._short(out, bad)
+        pair = object.__new__(_OnePair)
+        pair.__dict__.update(_out=out, _margin=x, _holds=h, _best=bi, friction_angle=self.lam)
+        return h, x, pair
+
+    def _short(self, out: np.ndarray, line: int) -> Exception:
+        a, b = out[:12].reshape(4, 3), out[12:24].reshape(4, 3)  # rows c, t1, n, t2
+        fa, fb = (ContactFrame._trusted(f[0], f[2], f[1], f[3]) for f in (a, b))
+        return _short_line(fa, fb, np.array([self.r]), (), line, 0)
+
+    def batch(self, q: np.ndarray) -> PairEquilibrium:
+        """The pair result for a checked batch ``q`` ``(N, nq)`` [rad].
+
+        Margin, holds and best line are computed now; the other fields on first access, by
+        the same kernel on a private copy of ``q`` (the same numbers).
+        """
+        q = np.array(q, dtype=float)  # private: the lazy fields read it later
+        q.setflags(write=False)
+        out = self._kernel(q, False)
+        pair = object.__new__(_BatchPair)
+        margin, holds, best = out
+        friction = np.full(q.shape[0], self.lam_f)
+        for a in (margin, holds, best, friction):
+            a.setflags(write=False)
+        pair.__dict__.update(margin=margin, holds=holds, best_line=best, friction_angle=friction, _redo=(self, q))
+        return pair
+
+    def _kernel(self, q: np.ndarray, full: bool) -> tuple[np.ndarray, ...]:
+        out = lines.evaluate_fk(self.tape, q, self.lam_f, self.r, _SHORTEST, _NEG_TINY, full)
+        if len(out) == 2:
+            raise _short_line(*contact_frames_of(self, q), np.array([self.r]), (q.shape[0],), *out)
+        return out
+
+
+class _BatchPair(PairEquilibrium):
+    """A batch :class:`PairEquilibrium` whose points, normals and line flags are computed when first read."""
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        if name not in _LAZY_BATCH:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        d = self.__dict__
+        p, q = d["_redo"]
+        out = p._kernel(q, True)[3:]
+        normals, pa, pb, in_a, in_b, holding = out
+        for a in out:
+            a.setflags(write=False)
+        # two threads may both compute them: equal read-only arrays, either set is kept
+        d.update(normal_a=normals[0], normal_b=normals[1], points_a=pa, points_b=pb)
+        d.update(in_cone_a=in_a, in_cone_b=in_b, holding=holding)
+        return d[name]
+
+
+_LAZY_BATCH = frozenset({"normal_a", "normal_b", "points_a", "points_b", "in_cone_a", "in_cone_b", "holding"})
+
+
+def contact_frames_of(p: Prepared, q: np.ndarray) -> tuple[ContactFrame, ContactFrame]:
+    """The two contact frames at a checked batch ``q`` (for an error message)."""
+    from ..model.kinematics import frames
+
+    cols = frames(p.tape, q)
+    return tuple(ContactFrame._trusted(*(c[k].T for k in (0, 2, 1, 3))) for c in cols)  # type: ignore[return-value]
+
+
+#: Per hand: (fingers, material) -> what the caller built. Read without a lock, written under
+#: it; at most _KEEP entries a hand (cleared when full: a caller that makes a new material
+#: object for every call must not grow it without bound).
+_KEEP = 64
+_CACHE: weakref.WeakKeyDictionary[Hand, dict] = weakref.WeakKeyDictionary()
+_LOCK = threading.Lock()
+
+
+def prepared(hand: Hand, key: tuple, build: Callable[[], tuple]) -> tuple:
+    """What ``build()`` gives for ``hand`` under ``key`` (the call's fingers and material), built once.
+
+    ``build`` raises for arguments that are wrong (nothing is kept then).
+    """
+    found = _CACHE.get(hand)
+    p = None if found is None else found.get(key)
+    if p is not None:
+        return p
+    p = build()
+    with _LOCK:
+        kept = _CACHE.setdefault(hand, {})
+        if len(kept) >= _KEEP:
+            kept.clear()
+        return kept.setdefault(key, p)
+
+
+def build(hand: Hand, names: tuple[str, str], contact: SoftContact) -> Prepared:
+    """A :class:`Prepared` from checked arguments (the kernel compiled or loaded from the cache now)."""
+    lam = friction_angle(contact.friction_coefficient)
+    r = float(contact.clearance_radius)
+    return Prepared(hand, names, contact, hand_tape(hand, names), lam, float(lam), r, lines.one_fk_kernel())
