@@ -169,7 +169,13 @@ def test_the_cache_of_prepared_arguments_is_bounded(hands) -> None:
     q = go.initial_grasp(hand, go.Sphere()).q
     for _ in range(3 * pair_fk._KEEP):  # a new contact object each call
         go.equilibrium(hand, q, go.resolve_contact("dragon-skin-30"))
-    assert len(pair_fk._CACHE[hand]) <= pair_fk._KEEP
+    assert len(pair_fk._CACHE[id(hand)][1]) <= pair_fk._KEEP
+    gone = go.load_hand("prototype")
+    go.equilibrium(gone, q, "dragon-skin-30")
+    hid = id(gone)
+    assert pair_fk._CACHE[hid][0]() is gone
+    del gone
+    assert hid not in pair_fk._CACHE  # an entry goes with its hand
 
 
 def test_a_short_line_is_named_as_by_the_array_level_test(monkeypatch: pytest.MonkeyPatch, hands) -> None:

@@ -72,9 +72,9 @@ class GraspEquilibrium:
     ) -> GraspEquilibrium:
         """Two fingers' result from checked values (no ``__init__`` pass over the fields)."""
         obj = object.__new__(cls)
-        obj.__dict__.update(
-            fingers=fingers, contact=contact, holds=holds, margin=margin, pair=pair, pairwise=None, wrench=None
-        )  # noqa: E501
+        fields = {"fingers": fingers, "contact": contact, "holds": holds, "margin": margin, "pair": pair}
+        fields["pairwise"] = fields["wrench"] = None
+        object.__setattr__(obj, "__dict__", fields)
         return obj
 
     def as_json(self) -> dict:
@@ -196,18 +196,17 @@ def _pair(hand: Hand, material: str | Material | SoftContact, fingers: Sequence[
     else:
         return None
     key = (material if type(material) is str else id(material), names)
-
-    def build() -> tuple[object, pair_fk.Prepared | bool]:
-        contact, checked = _arguments(hand, material, fingers)
-        return material, pair_fk.build(hand, checked, contact) if len(checked) == 2 else False  # type: ignore[arg-type]
-
     try:
-        kept, p = pair_fk.prepared(hand, key, build)
+        found = pair_fk.kept(hand, key)
+        if found is None:
+            contact, checked = _arguments(hand, material, fingers)
+            p = pair_fk.build(hand, checked, contact) if len(checked) == 2 else False  # type: ignore[arg-type]
+            found = pair_fk.keep(hand, key, (material, p))
     except TypeError:  # a finger name that is not hashable: the full checks name it
         return None
-    if kept is not material:  # an id reused by another object: not kept, checked in full
+    if found[0] is not material:  # an id reused by another object: not kept, checked in full
         return None
-    return p or None
+    return found[1] or None
 
 
 def _one_configuration(
@@ -218,10 +217,10 @@ def _one_configuration(
     None where the lean path does not apply (not two fingers, ``fingers`` not a list or tuple,
     another shape or dtype, a non-finite ``q``): the full checks then run and name what is wrong.
     """
-    if q.dtype is not _FLOAT or not isinstance(hand, Hand) or q.shape[0] != hand.nq:
+    if q.dtype is not _FLOAT or not isinstance(hand, Hand):
         return None
     p = _pair(hand, material, fingers)
-    if p is None:
+    if p is None or q.shape[0] != p.nq:
         return None
     got = p.one(q)
     if got is None:

@@ -29,7 +29,7 @@ import numpy as np
 
 from ..model import kinematics
 from ..model.jit import Kernel, source_stamp
-from ..model.kinematics import columns_rows, frame_columns_at
+from ..model.kinematics import COLUMNS, columns_rows, frame_columns_at
 
 __all__ = ["evaluate", "evaluate_fk", "evaluate_one", "evaluate_one_fk", "grasp_lines"]
 
@@ -206,10 +206,15 @@ def _fk_kernels(stamp: int):  # noqa: ANN202
             if not math.isfinite(q[i]):
                 return -2, 0.0, False, 0
             q2[0, i] = q[i]
-        stops = columns_rows(tape)
+        s0 = 0  # the two columns rows (no allocation: 1 grasp)
+        while tape[s0, 0] != COLUMNS:
+            s0 += 1
+        s1 = s0 + 1
+        while tape[s1, 0] != COLUMNS:
+            s1 += 1
         frames = out[:24].reshape((2, 12))
-        frame_columns_at(tape, 0, stops[0], q2, 0, frames, 0)
-        frame_columns_at(tape, stops[0] + 1, stops[1], q2, 0, frames, 1)
+        frame_columns_at(tape, 0, s0, q2, 0, frames, 0)
+        frame_columns_at(tape, s0 + 1, s1, q2, 0, frames, 1)
         a, b = frames[0], frames[1]  # columns c, t1, n, t2
         return grasp_lines(
             (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),

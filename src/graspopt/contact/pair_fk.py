@@ -35,7 +35,7 @@ from .fingertips import hand_tape
 from .frames import ContactFrame
 from .materials import SoftContact
 
-__all__ = ["Prepared", "prepared"]
+__all__ = ["Prepared", "build", "keep", "kept"]
 
 _SHORTEST = MIN_LINE_LENGTH**2
 
@@ -89,24 +89,26 @@ class _OnePair(PairEquilibrium):
 class Prepared:
     """The checked, constant part of ``equilibrium(hand, ·, contact, fingers=names)`` for two fingers.
 
+    It holds no reference to the hand (the cache of a hand's entries goes with the hand).
+
     Attributes:
-        hand: The hand.
         names: The two fingers (A, B).
         contact: The resolved contact.
         tape: The two fingers' kinematics tape (read-only).
         lam: λ = atan μ [rad] (a numpy scalar, as :func:`~graspopt.contact.cones.friction_angle` gives).
         lam_f: λ as a float [rad].
         r: The clearance radius [m].
+        nq: The hand's number of coordinates.
         kernel: The compiled :func:`graspopt.contact.lines.evaluate_one_fk`.
     """
 
-    hand: Hand
     names: tuple[str, str]
     contact: SoftContact
     tape: np.ndarray
     lam: np.ndarray
     lam_f: float
     r: float
+    nq: int
     kernel: Callable = field(repr=False)  # lines.evaluate_one_fk compiled
 
     def one(self, q: np.ndarray) -> tuple[bool, float, PairEquilibrium] | None:
@@ -118,7 +120,8 @@ class Prepared:
         if bad >= 0:
             raise self._short(out, bad)
         pair = object.__new__(_OnePair)
-        pair.__dict__.update(_out=out, _margin=x, _holds=h, _best=bi, friction_angle=self.lam)
+        fields = {"_out": out, "_margin": x, "_holds": h, "_best": bi, "friction_angle": self.lam}
+        object.__setattr__(pair, "__dict__", fields)
         return h, x, pair
 
     def _short(self, out: np.ndarray, line: int) -> Exception:
@@ -179,33 +182,53 @@ def contact_frames_of(p: Prepared, q: np.ndarray) -> tuple[ContactFrame, Contact
     return tuple(ContactFrame._trusted(*(c[k].T for k in (0, 2, 1, 3))) for c in cols)  # type: ignore[return-value]
 
 
-#: Per hand: (fingers, material) -> what the caller built. Read without a lock, written under
-#: it; at most _KEEP entries a hand (cleared when full: a caller that makes a new material
-#: object for every call must not grow it without bound).
+#: Per hand, by ``id(hand)``: (a weak reference to the hand, {(fingers, material): what the
+#: caller built}); an entry goes with its hand. Read without a lock (a plain dict: 0.1 µs,
+#: against 0.3 µs through a WeakKeyDictionary), written under it; at most _KEEP entries a hand
+#: (cleared when full: a caller that makes a new material object for every call must not
+#: grow it without bound).
 _KEEP = 64
-_CACHE: weakref.WeakKeyDictionary[Hand, dict] = weakref.WeakKeyDictionary()
+_CACHE: dict[int, tuple[weakref.ref, dict]] = {}
 _LOCK = threading.Lock()
 
 
-def prepared(hand: Hand, key: tuple, build: Callable[[], tuple]) -> tuple:
-    """What ``build()`` gives for ``hand`` under ``key`` (the call's fingers and material), built once.
+def kept(hand: Hand, key: tuple) -> tuple | None:
+    """What :func:`keep` kept for ``hand`` under ``key`` (the call's fingers and material), or None."""
+    entry = _CACHE.get(id(hand))
+    if entry is not None and entry[0]() is hand:
+        return entry[1].get(key)
+    return None
 
-    ``build`` raises for arguments that are wrong (nothing is kept then).
-    """
-    found = _CACHE.get(hand)
-    p = None if found is None else found.get(key)
-    if p is not None:
-        return p
-    p = build()
+
+def keep(hand: Hand, key: tuple, p: tuple) -> tuple:
+    """Keep ``p`` for ``hand`` under ``key``; returns what is kept (another thread's, if it was first)."""
+    hid = id(hand)
     with _LOCK:
-        kept = _CACHE.setdefault(hand, {})
+        entry = _CACHE.get(hid)
+        if entry is None or entry[0]() is not hand:
+            entry = _CACHE[hid] = (weakref.ref(hand, _forget(hid)), {})
+        kept = entry[1]
         if len(kept) >= _KEEP:
             kept.clear()
         return kept.setdefault(key, p)
+
+
+def _forget(hid: int) -> Callable[[weakref.ref], None]:
+    """The callback that drops a dead hand's entry (only its own: the id may be another hand's later)."""
+    cache, lock = _CACHE, _LOCK  # its own references: a hand may outlive the module's globals at exit
+
+    def forget(ref: weakref.ref) -> None:
+        with lock:
+            entry = cache.get(hid)
+            if entry is not None and entry[0] is ref:
+                del cache[hid]
+
+    return forget
 
 
 def build(hand: Hand, names: tuple[str, str], contact: SoftContact) -> Prepared:
     """A :class:`Prepared` from checked arguments (the kernel compiled or loaded from the cache now)."""
     lam = friction_angle(contact.friction_coefficient)
     r = float(contact.clearance_radius)
-    return Prepared(hand, names, contact, hand_tape(hand, names), lam, float(lam), r, lines.one_fk_kernel())
+    tape = hand_tape(hand, names)
+    return Prepared(names, contact, tape, lam, float(lam), r, hand.nq, lines.one_fk_kernel())
