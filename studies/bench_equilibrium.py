@@ -20,9 +20,15 @@ size. The baseline's results are checked against the batch's on the same configu
 The goal of the issue is ``with_fk <= 2 µs`` per grasp for a batch of 10^5 (issue 12: 0.3 µs;
 one configuration <= 5 µs).
 
+- ``single_call_us``: one ``graspopt.equilibrium(hand, q, material)`` (the loop of single
+  calls above, per call), and ``single_call_kernel_us``: the compiled call it makes (forward
+  kinematics of both fingers and the 16 lines, :func:`graspopt.contact.lines.evaluate_one_fk`)
+  alone, with ``single_call_empty_us``, a Python call of a function that does nothing, for the
+  floor of the interpreter;
 - ``first_call_s``: a fresh interpreter's first batch call, less its second: numba's import
-  and the kernel's compilation (``first_call_cold_s``, the cache emptied first into a
-  temporary ``NUMBA_CACHE_DIR`` of the child only) or its cache load (``first_call_s``);
+  and the kernels' compilation (``first_call_cold_s``, the cache emptied first into a
+  temporary ``NUMBA_CACHE_DIR`` of the child only) or their cache load (``first_call_s``);
+  ``first_single_call_s``: the same for a fresh interpreter's first single call (warm cache);
 - ``--old REV``: the same figures of the package at git revision REV (``studies/old_code.py``),
   interleaved with the current one's in this process, CPU time of the thread, medians:
   ``old_*`` / ``new_*`` keys and their ratio.
@@ -99,7 +105,9 @@ def pinocchio_frames(hand: Hand, data: pin.Data, axes: dict[str, np.ndarray], q:
 _FIRST_CALL = """
 import time, numpy as np, graspopt
 hand = graspopt.load_hand("prototype")
-Q = np.tile(graspopt.initial_grasp(hand, graspopt.Sphere()).q, (10, 1))
+Q = np.tile(graspopt.initial_grasp(hand, graspopt.Sphere()).q, (ROWS, 1))
+if ROWS == 1:
+    Q = Q[0]
 times = []
 for _ in range(2):
     t0 = time.perf_counter()
@@ -109,14 +117,42 @@ print(times[0] - times[1])
 """
 
 
-def first_call_s(cold: bool) -> float:
-    """A fresh interpreter's first batch equilibrium less its second [s] (numba import, compile or cache load)."""
+def first_call_s(cold: bool, single: bool = False) -> float:
+    """A fresh interpreter's first equilibrium less its second [s] (numba import, compile or cache load).
+
+    A batch of 10 configurations, or one configuration with ``single``.
+    """
     env = dict(os.environ)
+    code = _FIRST_CALL.replace("ROWS", "1" if single else "10")
     with tempfile.TemporaryDirectory() as cache:
         if cold:  # the child's cache only: an empty directory of its own
             env["NUMBA_CACHE_DIR"] = cache
-        done = subprocess.run([sys.executable, "-c", _FIRST_CALL], capture_output=True, text=True, env=env, check=True)
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
     return float(done.stdout.strip().splitlines()[-1])
+
+
+def single_call_parts(hand: Hand, q: np.ndarray, contact: object, n: int = 2000) -> dict[str, float]:
+    """The compiled call of one ``equilibrium(hand, q, contact)`` alone, and an empty Python call [µs, best of 5]."""
+    from graspopt.contact.equilibrium import _pair
+
+    p = _pair(hand, contact, None)
+    out = np.empty(96)
+    args = (p.tape, q, p.lam_f, p.r, 1e-18, -5e-324, out)
+
+    def nothing(*_: object) -> None:
+        return None
+
+    def per_call(fn: Callable[..., object]) -> float:
+        best = math.inf
+        for _ in range(5):
+            t0 = time.perf_counter()
+            for _ in range(n):
+                fn(*args)
+            best = min(best, time.perf_counter() - t0)
+        return best / n * 1e6
+
+    per_call(p.kernel)  # warm
+    return {"single_call_kernel_us": per_call(p.kernel), "single_call_empty_us": per_call(nothing)}
 
 
 def old_and_new(rev: str, n: int, repeat: int, spread: float, seed: int, material: str) -> dict:
@@ -199,6 +235,7 @@ def run(n: int, repeat: int, baseline_n: int, spread: float, seed: int, material
         "us_per_grasp_baseline_pinocchio_loop": t_loop / m * us if m else math.nan,
         "us_per_grasp_baseline_single_calls": t_single / m * us if m else math.nan,
         "single_call_us": t_single / m * us if m else math.nan,  # equilibrium(hand, q, material), one q
+        **single_call_parts(hand, start.q, contact),
         "speedup_vs_pinocchio_loop": (t_loop / m) / (t_with / n) if m else math.nan,
         "speedup_vs_single_calls": (t_single / m) / (t_with / n) if m else math.nan,
         "baseline_agrees": agree,
@@ -257,6 +294,10 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(f"  single configuration, equilibrium(hand, q, material): {res['single_call_us']:8.3f} µs/call (goal <= 5)")
     print(
+        f"    of which the compiled FK + 16 lines:       {res['single_call_kernel_us']:8.3f} µs/call"
+        f" (an empty Python call: {res['single_call_empty_us']:.3f} µs)"
+    )
+    print(
         f"  baseline agrees with the batch: {res['baseline_agrees']} "
         f"(max margin difference {res['baseline_max_margin_difference_rad']:.2e} rad)"
     )
@@ -269,6 +310,8 @@ def main(argv: list[str] | None = None) -> int:
             )
         res["first_call_s"] = first_call_s(cold=False)
         print(f"  first batch call of a process, warm cache (numba import + cache load): {res['first_call_s']:.2f} s")
+        res["first_single_call_s"] = first_call_s(cold=False, single=True)
+        print(f"  first single call of a process, warm cache: {res['first_single_call_s']:.2f} s")
     if args.old:
         res["old_and_new"] = ab = old_and_new(args.old, args.n, args.repeat, args.spread, args.seed, args.material)
         print(f"  old ({args.old}) against new, same process, thread CPU time, medians of {args.repeat}:")
