@@ -155,6 +155,13 @@ def columns_after_fk(hand: Hand, fingers: tuple[str, ...]) -> list[np.ndarray]:
     return [_columns_of(data, _tip(hand, name)) for name in fingers]
 
 
+def columns_at(hand: Hand, q: np.ndarray, fingers: tuple[str, ...]) -> list[np.ndarray]:
+    """:func:`columns_after_fk` after one forward-kinematics pass at ``q`` (``(nq,)``, checked) [rad]."""
+    data = hand.data()  # this thread's: joint placements only, read right below
+    pin.forwardKinematics(hand.model, data, q)
+    return [_columns_of(data, _tip(hand, name)) for name in fingers]
+
+
 def contact_frames(hand: Hand, q: object, fingers: tuple[str, ...] | None = None) -> dict[str, ContactFrame]:
     """The contact frames of the fingers at ``q``.
 
