@@ -212,10 +212,11 @@ def _fk_kernels(stamp: int):  # noqa: ANN202
         s1 = s0 + 1
         while tape[s1, 0] != COLUMNS:
             s1 += 1
-        frames = out[:24].reshape((2, 12))
-        frame_columns_at(tape, 0, s0, q2, 0, frames, 0)
-        frame_columns_at(tape, s0 + 1, s1, q2, 0, frames, 1)
-        a, b = frames[0], frames[1]  # columns c, t1, n, t2
+        a = frame_columns_at(tape, 0, s0, q2, 0)  # columns c, t1, n, t2
+        b = frame_columns_at(tape, s0 + 1, s1, q2, 0)
+        for i in range(12):
+            out[i] = a[i]
+            out[12 + i] = b[i]
         return grasp_lines(
             (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),
             (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
@@ -226,22 +227,22 @@ def _fk_kernels(stamp: int):  # noqa: ANN202
         if stamp < 0:  # never, as above
             return -3, -1
         stops = columns_rows(tape)
-        frames = np.empty((2, 12))
         bad_line, bad_col = 16, -1
         m = q.shape[0]
+        scratch = pa[0], pb[0], ina[0], inb[0], hold[0]  # not full: the per-line outputs of every grasp
         for s in range(0, m, _BLOCK):
             for g in range(s, min(m, s + _BLOCK)):
-                frame_columns_at(tape, 0, stops[0], q, g, frames, 0)
-                frame_columns_at(tape, stops[0] + 1, stops[1], q, g, frames, 1)
-                a, b = frames[0], frames[1]
-                w = g if full else 0  # not full: the per-line outputs go to one scratch row
-                for i in range(3):
-                    normals[0, w, i] = a[6 + i]
-                    normals[1, w, i] = b[6 + i]
+                a = frame_columns_at(tape, 0, stops[0], q, g)
+                b = frame_columns_at(tape, stops[0] + 1, stops[1], q, g)
+                rows = (pa[g], pb[g], ina[g], inb[g], hold[g]) if full else scratch
+                if full:
+                    for i in range(3):
+                        normals[0, g, i] = a[6 + i]
+                        normals[1, g, i] = b[6 + i]
                 bad, x, h, bi = grasp_lines(
                     (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),
                     (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
-                    lam, r, shortest, neg_tiny, pa[w], pb[w], ina[w], inb[w], hold[w],
+                    lam, r, shortest, neg_tiny, rows[0], rows[1], rows[2], rows[3], rows[4],
                 )  # fmt: skip
                 if bad >= 0:
                     if bad < bad_line:

@@ -145,12 +145,13 @@ def tape(chain: FrameChain, columns: np.ndarray | None = None) -> np.ndarray:
 # graspopt.contact.lines); ``q`` is one configuration (nq,), already checked.
 
 
-def chain_at(tape, start, stop, q, g, joints, record):  # noqa: ANN001, ANN201, PLR0913
+def chain_at(tape, start, stop, q, g, joints):  # noqa: ANN001, ANN201
     """Run rows ``start`` to ``stop`` (excluded) of ``tape`` at configuration ``q[g]``.
 
-    The rotation ``r`` and position ``p`` [m] start at the identity (W). With ``record``, each
-    joint row's unit axis and origin in W before its motion are written into ``joints``, one
-    row ``(w (3), origin (3), tape row)`` a joint.
+    The rotation ``r`` and position ``p`` [m] start at the identity (W). Unless ``joints`` is
+    None (numba then compiles the recording away), each joint row's unit axis and origin in W
+    before its motion are written into ``joints``, one row ``(w (3), origin (3), tape row)`` a
+    joint.
 
     Returns:
         ``r00, ..., r22, p0, p1, p2`` (row-major).
@@ -189,9 +190,9 @@ def chain_at(tape, start, stop, q, g, joints, record):  # noqa: ANN001, ANN201, 
         x = q[g, int(tape[i, 1])]
         if tape[i, 2] != 0.0:  # a mimic joint follows its leader
             x = tape[i, 3] * x + tape[i, 4]
-        if record or kind == PRISMATIC:
+        if joints is not None or kind == PRISMATIC:
             w0, w1, w2 = joint_axis_at(tape, i, r00, r01, r02, r10, r11, r12, r20, r21, r22)
-            if record:
+            if joints is not None:
                 joints[nj, 0], joints[nj, 1], joints[nj, 2] = w0, w1, w2
                 joints[nj, 3], joints[nj, 4], joints[nj, 5] = p0, p1, p2
                 joints[nj, 6] = float(i)
@@ -251,24 +252,25 @@ def joint_axis_at(tape, i, r00, r01, r02, r10, r11, r12, r20, r21, r22):  # noqa
     return r00 * a0 + r01 * a1 + r02 * a2, r10 * a0 + r11 * a1 + r12 * a2, r20 * a0 + r21 * a1 + r22 * a2
 
 
-def frame_columns_at(tape, start, stop, q, g, out, f):  # noqa: ANN001, ANN201, PLR0913
-    """Run rows ``start`` to ``stop`` of ``tape`` at ``q[g]`` (row ``stop``: the columns); write the 12 numbers.
+def frame_columns_at(tape, start, stop, q, g):  # noqa: ANN001, ANN201
+    """Run rows ``start`` to ``stop`` of ``tape`` at ``q[g]`` (row ``stop``: the columns); the frame's 12 numbers.
 
-    ``out[f]`` (``out`` 2-D) receives column by column (point ``p + R t`` [m], then ``R v`` for
-    each vector), each 3 components in W.
+    Returns column by column (the point ``p + R t`` [m], then ``R v`` for each vector), each 3
+    components in W, as a tuple (no array: 40 ns a grasp less than writing into one).
     """
-    r00, r01, r02, r10, r11, r12, r20, r21, r22, p0, p1, p2 = chain_at(tape, start, stop, q, g, out, False)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22, p0, p1, p2 = chain_at(tape, start, stop, q, g, None)
     i = stop
-    out = out[f]
     t0, t1, t2 = tape[i, 1], tape[i, 2], tape[i, 3]
-    out[0] = p0 + r00 * t0 + r01 * t1 + r02 * t2  # the point: p + R t, left to right
-    out[1] = p1 + r10 * t0 + r11 * t1 + r12 * t2
-    out[2] = p2 + r20 * t0 + r21 * t1 + r22 * t2
-    for k in range(1, 4):
-        t0, t1, t2 = tape[i, 1 + 3 * k], tape[i, 2 + 3 * k], tape[i, 3 + 3 * k]
-        out[3 * k] = r00 * t0 + r01 * t1 + r02 * t2
-        out[3 * k + 1] = r10 * t0 + r11 * t1 + r12 * t2
-        out[3 * k + 2] = r20 * t0 + r21 * t1 + r22 * t2
+    c0 = p0 + r00 * t0 + r01 * t1 + r02 * t2  # the point: p + R t, left to right
+    c1 = p1 + r10 * t0 + r11 * t1 + r12 * t2
+    c2 = p2 + r20 * t0 + r21 * t1 + r22 * t2
+    t0, t1, t2 = tape[i, 4], tape[i, 5], tape[i, 6]
+    u0, u1, u2 = r00 * t0 + r01 * t1 + r02 * t2, r10 * t0 + r11 * t1 + r12 * t2, r20 * t0 + r21 * t1 + r22 * t2
+    t0, t1, t2 = tape[i, 7], tape[i, 8], tape[i, 9]
+    v0, v1, v2 = r00 * t0 + r01 * t1 + r02 * t2, r10 * t0 + r11 * t1 + r12 * t2, r20 * t0 + r21 * t1 + r22 * t2
+    t0, t1, t2 = tape[i, 10], tape[i, 11], tape[i, 12]
+    w0, w1, w2 = r00 * t0 + r01 * t1 + r02 * t2, r10 * t0 + r11 * t1 + r12 * t2, r20 * t0 + r21 * t1 + r22 * t2
+    return c0, c1, c2, u0, u1, u2, v0, v1, v2, w0, w1, w2
 
 
 def columns_rows(tape):  # noqa: ANN001, ANN201
@@ -289,9 +291,10 @@ def columns_rows(tape):  # noqa: ANN001, ANN201
 def _poses(tape, q, rot, pos, jac, joints):  # noqa: ANN001, ANN202, D103 - compiled by _POSES
     jac_wanted = jac.shape[0] > 0
     for g in range(q.shape[0]):
-        r00, r01, r02, r10, r11, r12, r20, r21, r22, p0, p1, p2 = chain_at(
-            tape, 0, tape.shape[0], q, g, joints, jac_wanted
-        )
+        if jac_wanted:
+            r00, r01, r02, r10, r11, r12, r20, r21, r22, p0, p1, p2 = chain_at(tape, 0, tape.shape[0], q, g, joints)
+        else:
+            r00, r01, r02, r10, r11, r12, r20, r21, r22, p0, p1, p2 = chain_at(tape, 0, tape.shape[0], q, g, None)
         rot[g, 0, 0], rot[g, 0, 1], rot[g, 0, 2] = r00, r01, r02
         rot[g, 1, 0], rot[g, 1, 1], rot[g, 1, 2] = r10, r11, r12
         rot[g, 2, 0], rot[g, 2, 1], rot[g, 2, 2] = r20, r21, r22
@@ -314,15 +317,14 @@ def _poses(tape, q, rot, pos, jac, joints):  # noqa: ANN001, ANN202, D103 - comp
 
 def _frames(tape, q, out):  # noqa: ANN001, ANN202, D103 - compiled by _FRAMES
     stops = columns_rows(tape)
-    buf = np.empty((stops.shape[0], 12))
     for g in range(q.shape[0]):
         start = 0
         for f in range(stops.shape[0]):
-            frame_columns_at(tape, start, stops[f], q, g, buf, f)
+            v = frame_columns_at(tape, start, stops[f], q, g)
             start = stops[f] + 1
             for k in range(4):
                 for c in range(3):
-                    out[f, k, c, g] = buf[f, 3 * k + c]
+                    out[f, k, c, g] = v[3 * k + c]
 
 
 def _poses_signature():  # noqa: ANN202
