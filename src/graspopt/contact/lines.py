@@ -128,6 +128,18 @@ def grasp_lines(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, r, shortest, neg_tiny, 
     return -1, x, h, bi
 
 
+def kept_at(g, bad, x, h, bi, mg, hd, bl, bad_line, bad_col):  # noqa: ANN001, ANN201, PLR0913
+    """Grasp ``g``'s result into ``mg, hd, bl``, or its short line into the first one (``(bad_line, bad_col)``)."""
+    if bad >= 0:
+        if bad < bad_line:
+            return bad, g
+        return bad_line, bad_col
+    mg[g] = x
+    hd[g] = h
+    bl[g] = bi
+    return bad_line, bad_col
+
+
 def _batch(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, radius, shortest, neg_tiny, pa, pb, ina, inb, hold, mg, hd, bl):  # noqa: ANN001, ANN202, D103 - compiled by _BATCH
     wide_l = lam.shape[0] > 1
     wide_r = radius.shape[0] > 1
@@ -143,13 +155,7 @@ def _batch(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, radius, shortest, neg_tiny, 
                 lam[g] if wide_l else lam[0], radius[g] if wide_r else radius[0], shortest, neg_tiny,
                 pa[g], pb[g], ina[g], inb[g], hold[g],
             )  # fmt: skip
-            if bad >= 0:
-                if bad < bad_line:
-                    bad_line, bad_col = bad, g
-                continue
-            mg[g] = x
-            hd[g] = h
-            bl[g] = bi
+            bad_line, bad_col = kept_at(g, bad, x, h, bi, mg, hd, bl, bad_line, bad_col)
         if bad_col >= 0:
             return bad_line, bad_col
     return -1, -1
@@ -244,13 +250,7 @@ def _fk_kernels(stamp: int):  # noqa: ANN202
                     (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
                     lam, r, shortest, neg_tiny, rows[0], rows[1], rows[2], rows[3], rows[4],
                 )  # fmt: skip
-                if bad >= 0:
-                    if bad < bad_line:
-                        bad_line, bad_col = bad, g
-                    continue
-                mg[g] = x
-                hd[g] = h
-                bl[g] = bi
+                bad_line, bad_col = kept_at(g, bad, x, h, bi, mg, hd, bl, bad_line, bad_col)
             if bad_col >= 0:
                 return bad_line, bad_col
         return -1, -1
@@ -278,18 +278,31 @@ def _batch_fk_signature():  # noqa: ANN202
 
 
 def _compiled():  # noqa: ANN202
-    """The batch kernel, compiled or loaded from the cache on first use (:class:`~graspopt.model.jit.Kernel`), kept in _KERNEL."""
+    """The batch kernel, compiled or loaded from the cache on first use (``_BATCH``), kept in _KERNEL."""
     global _KERNEL
     _KERNEL = _BATCH.get()
     return _KERNEL
 
 
-_HELPERS = (grasp_lines, *kinematics.HELPERS)
-_BATCH = Kernel(_batch, _signature, (grasp_lines,))
+_HELPERS = (grasp_lines, kept_at, *kinematics.HELPERS)
+_BATCH = Kernel(_batch, _signature, (grasp_lines, kept_at))
 _ONE_FK, _BATCH_FK = (
     Kernel(fn, sig, _HELPERS)
     for fn, sig in zip(_fk_kernels(source_stamp([kinematics])), (_one_fk_signature, _batch_fk_signature), strict=True)
 )
+
+
+def _outputs(rows: int, m: int) -> tuple[np.ndarray, ...]:
+    """The kernels' outputs: interval points and line flags of ``rows`` grasps, margin, holds, best line of ``m``."""
+    flags = np.empty((3, rows, 16), dtype=bool)
+    return (
+        np.empty((rows, 12)),
+        np.empty((rows, 12)),
+        flags,
+        np.empty(m),
+        np.empty(m, dtype=bool),
+        np.empty(m, dtype=np.intp),
+    )
 
 
 def evaluate(
@@ -318,12 +331,7 @@ def evaluate(
         ``sqrt(shortest)`` or not finite: the lowest such line of the first block of
         :data:`_BLOCK` grasps that has one, its first grasp.
     """
-    pa = np.empty((m, 12))
-    pb = np.empty((m, 12))
-    flags = np.empty((3, m, 16), dtype=bool)
-    mg = np.empty(m)
-    hd = np.empty(m, dtype=bool)
-    bl = np.empty(m, dtype=np.intp)
+    pa, pb, flags, mg, hd, bl = _outputs(m, m)
     run = _batch_in_python if m <= SMALL_BATCH and _KERNEL is None else _compiled()
     line, col = run(*frame_a, *frame_b, lam, radius, shortest, neg_tiny, pa, pb, *flags, mg, hd, bl)
     if col >= 0:
@@ -410,12 +418,7 @@ def evaluate_fk(
     m = q.shape[0]
     rows = m if full else 1
     normals = np.empty((2, rows, 3))
-    pa = np.empty((rows, 12))
-    pb = np.empty((rows, 12))
-    flags = np.empty((3, rows, 16), dtype=bool)
-    mg = np.empty(m)
-    hd = np.empty(m, dtype=bool)
-    bl = np.empty(m, dtype=np.intp)
+    pa, pb, flags, mg, hd, bl = _outputs(rows, m)
     line, col = _BATCH_FK(tape, q, lam, r, shortest, neg_tiny, full, normals, pa, pb, *flags, mg, hd, bl)
     if col >= 0:
         return line, col

@@ -167,25 +167,11 @@ def chain_at(tape, start, stop, q, g, joints):  # noqa: ANN001, ANN201
             p1 = p1 + (r10 * t0 + r11 * t1 + r12 * t2)
             p2 = p2 + (r20 * t0 + r21 * t1 + r22 * t2)
             if tape[i, 1] == 0.0:  # not the identity
-                m00, m01, m02, m10, m11, m12, m20, m21, m22 = (
+                r00, r01, r02, r10, r11, r12, r20, r21, r22 = times_at(
+                    r00, r01, r02, r10, r11, r12, r20, r21, r22,
                     tape[i, 2], tape[i, 3], tape[i, 4], tape[i, 5], tape[i, 6],
                     tape[i, 7], tape[i, 8], tape[i, 9], tape[i, 10],
                 )  # fmt: skip
-                r00, r01, r02 = (
-                    r00 * m00 + r01 * m10 + r02 * m20,
-                    r00 * m01 + r01 * m11 + r02 * m21,
-                    r00 * m02 + r01 * m12 + r02 * m22,
-                )  # noqa: E501
-                r10, r11, r12 = (
-                    r10 * m00 + r11 * m10 + r12 * m20,
-                    r10 * m01 + r11 * m11 + r12 * m21,
-                    r10 * m02 + r11 * m12 + r12 * m22,
-                )  # noqa: E501
-                r20, r21, r22 = (
-                    r20 * m00 + r21 * m10 + r22 * m20,
-                    r20 * m01 + r21 * m11 + r22 * m21,
-                    r20 * m02 + r21 * m12 + r22 * m22,
-                )  # noqa: E501
             continue
         x = q[g, int(tape[i, 1])]
         if tape[i, 2] != 0.0:  # a mimic joint follows its leader
@@ -233,6 +219,11 @@ def rodrigues_at(tape, i, c, s, r00, r01, r02, r10, r11, r12, r20, r21, r22):  #
     m00, m01, m02 = c + one_c * (a0 * a0), s * -a2 + one_c * (a0 * a1), s * a1 + one_c * (a0 * a2)
     m10, m11, m12 = s * a2 + one_c * (a1 * a0), c + one_c * (a1 * a1), s * -a0 + one_c * (a1 * a2)
     m20, m21, m22 = s * -a1 + one_c * (a2 * a0), s * a0 + one_c * (a2 * a1), c + one_c * (a2 * a2)
+    return times_at(r00, r01, r02, r10, r11, r12, r20, r21, r22, m00, m01, m02, m10, m11, m12, m20, m21, m22)
+
+
+def times_at(r00, r01, r02, r10, r11, r12, r20, r21, r22, m00, m01, m02, m10, m11, m12, m20, m21, m22):  # noqa: ANN001, ANN201, PLR0913
+    """The product ``R M`` of two rotations (row-major), each entry summed left to right."""
     return (
         r00 * m00 + r01 * m10 + r02 * m20, r00 * m01 + r01 * m11 + r02 * m21, r00 * m02 + r01 * m12 + r02 * m22,
         r10 * m00 + r11 * m10 + r12 * m20, r10 * m01 + r11 * m11 + r12 * m21, r10 * m02 + r11 * m12 + r12 * m22,
@@ -346,7 +337,7 @@ def _frames_signature():  # noqa: ANN202
 #: The helpers the kernels call (compiled inline where LLVM sees fit). One loop runs a chain: a
 #: function a step cost 282 ns a prototype chain (8 rows), 170 inlined, 123 as this loop (of
 #: which 64 ns are the four joints' cos and sin).
-HELPERS = (chain_at, joint_axis_at, rodrigues_at, frame_columns_at, columns_rows)
+HELPERS = (chain_at, joint_axis_at, rodrigues_at, times_at, frame_columns_at, columns_rows)
 _POSES = Kernel(_poses, _poses_signature, HELPERS)
 _FRAMES = Kernel(_frames, _frames_signature, HELPERS)
 
