@@ -1,6 +1,7 @@
 """Compiled kernels (numba): built lazily, once per process, cached on disk where it can be.
 
-The one place that imports numba. A kernel is declared as a :class:`Kernel` (its Python
+Where the forward-kinematics and 16-line kernels import numba (the n-finger corner search of
+:mod:`graspopt.contact.wrench_many` loads its own). A kernel is declared as a :class:`Kernel` (its Python
 function, a factory of its one explicit signature, the plain-Python helpers it calls) and
 compiled on its first call, under a lock, so that ``import graspopt`` and everything that does
 not call a kernel never load numba (``tests/test_package.py``).
