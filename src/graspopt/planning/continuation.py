@@ -51,7 +51,7 @@ class Boundary:
         angle: θ1 change at the boundary [rad] (the last angle where the predicate held).
         reason: ``"equilibrium"`` (the lines left the cones), ``"solver"`` (the finger could
             not follow the object: the message is in ``detail``) or ``"limit"`` (the sweep
-            reached ``max_angle`` or θ1's joint limit).
+            reached ``max_angle`` or θ1's joint limit; ``detail`` says which).
         detail: The solver's message, or "".
         solves: Optimiser calls spent on this boundary.
     """
@@ -103,6 +103,8 @@ class _Tracker:
         self.fallback = FingerProblem(hand, grasp, finger, solver="ipopt") if solver == "auto" else None
         self.index = hand.finger(finger).q_indices[0]
         self.theta0 = float(grasp.q[self.index])
+        # How far θ1 may turn each way before its joint limit [rad] (>= 0: the grasp is checked).
+        self.room = {-1: self.theta0 - float(hand.lower[self.index]), 1: float(hand.upper[self.index]) - self.theta0}
         frames = contact_frames(hand, grasp.q, (finger, other))
         self.frame_other = frames[other]
         start = pair_equilibrium(frames[finger], frames[other], contact.friction_coefficient, contact.clearance_radius)
@@ -146,6 +148,9 @@ def continuation_boundary(
 ) -> Boundary:
     """Walk θ1 in ``direction`` (±1) until ``predicate(holding lines)`` fails; bisect the end."""
     step, tolerance, max_angle = _sweep_parameters(step, tolerance, max_angle)
+    room = max(tracker.room[direction], 0.0)
+    if room < max_angle:  # θ1's joint limit comes first: the sweep ends on it ("limit")
+        max_angle = room
     start_solves = tracker.solves
     good, q_good = 0.0, tracker.grasp.q.copy()
     bad, reason, detail = None, "limit", ""
@@ -159,7 +164,8 @@ def continuation_boundary(
         reason, detail = ("equilibrium", "") if ok else ("solver", msg)
         break
     if bad is None:
-        return Boundary(good, "limit", "", tracker.solves - start_solves)
+        detail = "theta1's joint limit" if max_angle == room else "max_angle"
+        return Boundary(good, "limit", detail, tracker.solves - start_solves)
     while abs(bad - good) > tolerance:
         mid = 0.5 * (good + bad)
         ok, q, holding, msg = tracker.evaluate(mid, q_good)
