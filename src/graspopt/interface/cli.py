@@ -261,17 +261,17 @@ def _grasp(args: argparse.Namespace, hand, obj):  # noqa: ANN001, ANN202
 
 def _cmd_grasp(args: argparse.Namespace) -> int:
     """Synthesise a grasp: q (with joint names), COM, contacts, margin and θ1 domains."""
-    from ..model.hand import load_hand
     from ..model.objects import parse_object
-    from ..planning.domain import analytic_domain
     from ..planning.synthesis import synthesize_grasp
     from ..units import table
+    from .domains import domain_lines, grasp_domains
 
-    hand = load_hand(args.hand)
+    hand = _load(args)
     g = synthesize_grasp(hand, parse_object(args.object), args.material, fingers=args.fingers, seed=args.seed)
     rep = g.synthesis
-    on = g.hand  # a cube grasp on tip spheres has its contacts placed (graspopt.model.placed)
-    domains = {f: analytic_domain(on, g, args.material, f) for f in g.fingers if on.is_paper_structured(f)}
+    # the continuation costs ~0.15-0.4 s per finger beside the synthesis' seconds (Allegro, 2 cores);
+    # g.hand: a cube grasp on tip spheres has its contacts placed (graspopt.model.placed)
+    domains = grasp_domains(g.hand, g, args.material)
     if args.json:
         out = {
             "urdf": str(hand.urdf) if hand.urdf else None,
@@ -285,10 +285,12 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
             "measure": rep.measure,
             "why": rep.why,
             "seconds": rep.seconds,
-            "theta1_domain": {
-                f: {"sub": None if d.sub is None else list(d.sub), "main": None if d.main is None else list(d.main)}
+            "theta1_domain": {  # the paper's formula, closed-form fingers; "applicable": its premises hold
+                f: {k: d["analytic"][k] for k in ("sub", "main", "applicable")}
                 for f, d in domains.items()
+                if d["analytic"] is not None
             },
+            "theta1_domains": domains,
         }
         print_json(out)
         return 0
@@ -297,12 +299,9 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     print(f"com [mm]: {', '.join(f'{mm(v):.4f}' for v in g.com)}   margin: {deg(rep.margin):.2f} deg")
     print(table(["joint", "q [deg]"], [[n, f"{deg(v):.6f}"] for n, v in zip(hand.joint_names, g.q, strict=True)]))
     print(table(["finger", "contact [mm]"], [[f, ", ".join(f"{mm(v):.4f}" for v in g.contacts[f])] for f in g.fingers]))
-
-    def span(b: tuple[float, float] | None) -> str:
-        return "empty" if b is None else f"[{deg(b[0]):.2f}, {deg(b[1]):.2f}] deg"
-
-    for f, d in domains.items():
-        print(f"theta1 domain of {f}: sub {span(d.sub)}, main {span(d.main)}")
+    print("theta1 domains (how far each finger's first joint may turn from this grasp):")
+    for line in domain_lines(domains, label):
+        print(line)
     return 0
 
 
@@ -391,38 +390,40 @@ def _cmd_equilibrium(args: argparse.Namespace) -> int:
 
 
 def _cmd_domain(args: argparse.Namespace) -> int:
+    """The θ1 domains at the paper's start, the user's ``--q`` or a synthesised grasp (any hand)."""
+    from ..model.grasp import grasping_finger
     from ..model.objects import parse_object
-    from ..planning.domain import analytic_domain
+    from .domains import domain_lines, grasp_domains
 
     start_q(args)  # --q / --com checked before the hand is loaded
     hand = _load(args)
     grasp = _grasp(args, hand, parse_object(args.object))
-    finger = args.finger or grasp.fingers[0]
-    a = analytic_domain(hand, grasp, args.material, finger)
-    cont = None
-    if args.method in ("continuation", "both"):
-        from ..planning.continuation import continuation_domain
-
-        cont = continuation_domain(
-            hand, grasp, args.material, finger, progress=progress_bar(4, "continuation", enabled=not args.json)
-        )
+    hand = grasp.hand  # a cube grasp on tip spheres has its contacts placed (graspopt.model.placed)
+    fingers = grasp.fingers if args.finger is None else (grasping_finger(hand, grasp, args.finger),)
+    cont = args.method in ("continuation", "both")
+    bar = progress_bar(4 * len(fingers) * cont, "continuation", enabled=cont and not args.json)
+    domains = grasp_domains(hand, grasp, args.material, fingers, continuation=cont, progress=bar)
+    label = material_label(args.material)
     if args.json:
+        # the top-level keys: the first closed-form finger (the paper's finger A on the prototype)
+        name = next((f for f in fingers if domains[f]["analytic"] is not None), fingers[0])
+        a, c = domains[name]["analytic"], domains[name]["continuation"]
         print_json(
             {
-                "finger": finger,
-                "material": material_label(args.material),
-                "analytic": {"sub": list(a.sub) if a.sub else None, "main": list(a.main) if a.main else None},
-                "continuation": (list(cont.main) if cont and cont.main else None),
-                "continuation_sub": (list(cont.sub) if cont and cont.sub else None),
+                "finger": name,
+                "material": label,
+                "fingers": list(grasp.fingers),
+                "q": grasp.q.tolist(),
+                "com": grasp.com.tolist(),
+                "analytic": None if a is None else {"sub": a["sub"], "main": a["main"]},
+                "continuation": None if c is None else c["main"],
+                "continuation_sub": None if c is None else c["sub"],
+                "domains": domains,
             }
         )
         return 0
-    fmt = lambda r: f"[{deg(r[0]):+.2f}, {deg(r[1]):+.2f}] deg" if r else "empty"  # noqa: E731
-    label = material_label(args.material)
-    print(f"finger {finger}, {label}: analytic sub {fmt(a.sub)}, main {fmt(a.main)}")
-    if cont is not None:
-        print(f"finger {finger}, {label}: continuation sub {fmt(cont.sub)}, main {fmt(cont.main)}")
-        print("(sub keeps the initial grasp equilibrium, main keeps some equilibrium; see graspopt.planning.domain)")
+    for line in domain_lines(domains, label):
+        print(line)
     return 0
 
 
@@ -564,9 +565,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mass", type=float, default=None, help="object mass with --gravity [kg] (default: solid PLA)")
     p.set_defaults(func=_cmd_equilibrium)
 
-    p = sub.add_parser("domain", help="the θ1 domain at the paper's start (analytic and continuation)")
+    p = sub.add_parser(
+        "domain",
+        help="the θ1 domains of a grasp, any hand (analytic and continuation; default: the start or synthesis)",
+    )
     grasp_args(p)
-    p.add_argument("--finger", default=None, help="finger whose θ1 turns (default: the first)")
+    p.add_argument("--finger", default=None, help="finger whose θ1 turns (default: every grasping finger)")
     p.add_argument(
         "--method",
         default="both",
