@@ -210,3 +210,22 @@ def test_bench_synthesis_smoke(capsys) -> None:
     row = json.loads(out)["hands"]["gen-wrist"]
     assert row["new"]["cpu_s"] > 0 and row["old"]["cpu_s"] > 0 and row["same_grasp"]
     assert row["new"]["fingers"] == ["A", "B"] and row["new"]["room_mm"] == 5.0
+
+
+def test_domains_any_hand_smoke(capsys) -> None:  # noqa: ANN001
+    """The paper's start and a synthesised prototype grasp: both methods per finger, premises met,
+    the continuation inside the formula's domain (see tests/planning/test_domain_premise.py)."""
+    code, out = run_study("domains_any_hand.py", ["--quick", "--json"], capsys)
+    res = json.loads(out)
+    assert code == 0 and [(r["hand"], r["finger"]) for r in res["rows"]] == [
+        ("prototype", "A"),
+        ("prototype", "B"),
+        ("prototype-synth", "A"),
+        ("prototype-synth", "B"),
+    ]
+    start = res["rows"][0]
+    assert start["analytic"]["main"] == pytest.approx([-math.radians(42.0), math.radians(42.0)], abs=5e-5)
+    for r in res["rows"]:
+        a, c = r["analytic"], r["continuation"]
+        assert a["applicable"] and a["main"][0] <= c["main"][0] < 0.0 < c["main"][1] <= a["main"][1]
+        assert [e["reason"] for e in c["ends"]] == ["equilibrium", "equilibrium"]
