@@ -50,7 +50,7 @@ def run(names: list[str]) -> dict:
         else:
             grasp = go.synthesize_grasp(hand, obj, MATERIAL, seed=0)
         t1 = time.perf_counter()
-        domains = grasp_domains(hand, grasp, MATERIAL)
+        domains = grasp_domains(grasp.hand, grasp, MATERIAL)  # a placed hand for cube grasps on tip spheres
         t2 = time.perf_counter()
         for f, d in domains.items():
             a, c = d["analytic"], d["continuation"]
