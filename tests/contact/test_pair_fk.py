@@ -10,6 +10,8 @@ the array-level test on the kernel's frames, errors are those of the full checks
 
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -176,6 +178,26 @@ def test_the_cache_of_prepared_arguments_is_bounded(hands) -> None:
     assert pair_fk._CACHE[hid][0]() is gone
     del gone
     assert hid not in pair_fk._CACHE  # an entry goes with its hand
+
+
+def test_a_hand_freed_while_the_cache_is_locked_does_not_deadlock(hands) -> None:
+    """The weak reference's callback takes the cache's lock; a hand can die inside keep()
+    (the cyclic collector runs at any allocation), so the lock must be re-entrant."""
+    hand, _ = hands["prototype"]
+    q = go.initial_grasp(hand, go.Sphere()).q
+    box = [go.load_hand("prototype")]
+    go.equilibrium(box[0], q, "dragon-skin-30")
+    hid = id(box[0])
+
+    def free_under_the_lock() -> None:
+        with pair_fk._LOCK:
+            box.clear()  # the last reference: the callback runs here, in this thread
+
+    worker = threading.Thread(target=free_under_the_lock, daemon=True)
+    worker.start()
+    worker.join(timeout=10.0)
+    assert not worker.is_alive(), "the cache's weak-reference callback deadlocked on its own lock"
+    assert hid not in pair_fk._CACHE
 
 
 def test_a_short_line_is_named_as_by_the_array_level_test(monkeypatch: pytest.MonkeyPatch, hands) -> None:

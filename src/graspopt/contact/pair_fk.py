@@ -186,10 +186,11 @@ def contact_frames_of(p: Prepared, q: np.ndarray) -> tuple[ContactFrame, Contact
 #: caller built}); an entry goes with its hand. Read without a lock (a plain dict: 0.1 µs,
 #: against 0.3 µs through a WeakKeyDictionary), written under it; at most _KEEP entries a hand
 #: (cleared when full: a caller that makes a new material object for every call must not
-#: grow it without bound).
+#: grow it without bound). The lock is re-entrant: a hand's weak-reference callback takes it,
+#: and a hand can die inside :func:`keep` itself (the cyclic collector runs at any allocation).
 _KEEP = 64
 _CACHE: dict[int, tuple[weakref.ref, dict]] = {}
-_LOCK = threading.Lock()
+_LOCK = threading.RLock()
 
 
 def kept(hand: Hand, key: tuple) -> tuple | None:
