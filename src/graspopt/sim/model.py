@@ -250,17 +250,7 @@ def build_model(
         half = (s.pad_below + s.pad_above) / 2.0
         centre = [-r, 0.0, (s.pad_above - s.pad_below) / 2.0]
         holder, pos, capsule = pad_holder(body, f, s.pad, contact, r, centre, half)
-        pad = holder.add_geom()
-        pad.name = f"{f}_pad"
-        pad.type = mujoco.mjtGeom.mjGEOM_CAPSULE if capsule else mujoco.mjtGeom.mjGEOM_SPHERE
-        pad.size = [r, half, 0.0]
-        pad.pos = pos
-        pad.contype = 0
-        pad.conaffinity = 0
-        pad.rgba = [0.2, 0.6, 0.9, 1.0]
-        site = body.add_site()
-        site.name = f"{f}_contact_site"
-        site.size = [0.002, 0.0, 0.0]
+        add_pad(holder, body, f, r, half, pos, capsule=capsule)
     joint_names = _pinocchio_joint_order(params)
     for jn in joint_names:
         joint = spec.joint(jn)
@@ -297,6 +287,39 @@ def configure_spec(spec: Any, s: SimSettings) -> None:
     for g in spec.geoms:
         g.contype = 0
         g.conaffinity = 0
+
+
+def add_pad(
+    holder: Any,
+    body: Any,
+    finger: str,
+    radius: float,
+    half: float,
+    pos: list[float],
+    *,
+    capsule: bool = True,
+    quat: list[float] | None = None,
+) -> None:
+    """Finger ``finger``'s pad geom on ``holder`` and its contact site on ``body``.
+
+    The pad is a capsule of ``radius`` and half-length ``half`` [m] (a sphere when ``capsule`` is
+    False) at ``pos`` (and ``quat``) in the holder's frame. It collides with nothing by itself:
+    :func:`add_pairs` names it in explicit contact pairs.
+    """
+    mujoco = require_mujoco()
+    pad = holder.add_geom()
+    pad.name = f"{finger}_pad"
+    pad.type = mujoco.mjtGeom.mjGEOM_CAPSULE if capsule else mujoco.mjtGeom.mjGEOM_SPHERE
+    pad.size = [radius, half, 0.0]
+    pad.pos = pos
+    if quat is not None:
+        pad.quat = quat
+    pad.contype = 0
+    pad.conaffinity = 0
+    pad.rgba = [0.2, 0.6, 0.9, 1.0]
+    site = body.add_site()
+    site.name = f"{finger}_contact_site"
+    site.size = [0.002, 0.0, 0.0]
 
 
 def add_servo(spec: Any, joint: Any, s: SimSettings, effort: float) -> None:

@@ -55,7 +55,7 @@ from ..errors import InvalidInput, UnreachableTarget
 from ..model.hand import Hand
 from ..model.objects import Cube, GraspedObject, Sphere
 from ._mujoco import require_mujoco
-from .model import SimModel, SimSettings, add_object, add_pairs, add_servo, configure_spec, finish_model
+from .model import SimModel, SimSettings, add_object, add_pad, add_pairs, add_servo, configure_spec, finish_model
 
 __all__ = ["build_hand_model", "squeezed_contacts"]
 
@@ -168,18 +168,8 @@ def build_hand_model(
         r = f.tip_radius
         half = (s.pad_below + s.pad_above) / 2.0
         body = spec.body(f.contact_frame)
-        pad = body.add_geom()
-        pad.name = f"{f.name}_pad"
-        pad.type = mujoco.mjtGeom.mjGEOM_CAPSULE
-        pad.size = [r, half, 0.0]
-        pad.pos = (-r * n_loc + 0.5 * (s.pad_above - s.pad_below) * d_loc).tolist()
-        pad.quat = _quat_z_to(d_loc)
-        pad.contype = 0
-        pad.conaffinity = 0
-        pad.rgba = [0.2, 0.6, 0.9, 1.0]
-        site = body.add_site()
-        site.name = f"{f.name}_contact_site"
-        site.size = [0.002, 0.0, 0.0]
+        pos = (-r * n_loc + 0.5 * (s.pad_above - s.pad_below) * d_loc).tolist()
+        add_pad(body, body, f.name, r, half, pos, quat=_quat_z_to(d_loc))
     limits = {j.name: j for j in spec.joints}
     pm = hand.model
     effort = {jn: float(pm.effortLimit[pm.joints[pm.getJointId(jn)].idx_v]) for jn in hand.joint_names}
