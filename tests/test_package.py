@@ -55,8 +55,11 @@ def test_planning_loads_no_urdf_generator_plots_or_casadi() -> None:
     )
     loaded = _modules_after(code)
     assert "pinocchio" in loaded
-    # numba compiles the batch kernels only: a plan's single configurations run without it
-    assert loaded & {"yourdfpy", "trimesh", "scipy", "matplotlib", "casadi", "numba"} == set()
+    # A plan may load numba (the closed form's compiled core, issue 12's numba policy): that the
+    # compiled and the interpreted core agree is tests/solvers/test_closed_form_core.py. numba's
+    # import loads scipy when it is installed (numba/__init__.py checks its version), so scipy
+    # comes with numba; the URDF generator's yourdfpy and trimesh still stay out.
+    assert loaded & {"yourdfpy", "trimesh", "matplotlib", "casadi"} == set()
 
 
 def test_lazy_exports_are_the_defining_modules_objects() -> None:

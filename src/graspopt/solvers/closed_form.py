@@ -35,7 +35,6 @@ import threading
 import weakref
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from types import SimpleNamespace
 
 import numpy as np
 
@@ -44,8 +43,10 @@ from ..errors import InvalidInput, OutsideJointLimits, UnreachableTarget
 from ..model.chain import frame_chain
 from ..model.grasp import check_hand
 from ..model.hand import Finger, Hand
-from ..model.kinematics import forward
-from .polish import check, fk_residual, polish
+from ..model.kinematics import tape as kinematic_tape
+from . import closed_form_core as core
+from .closed_form_core import ACOS_TOLERANCE, MAX_COORDINATE
+from .polish import check, polish
 
 __all__ = [
     "ACOS_TOLERANCE",
@@ -57,22 +58,13 @@ __all__ = [
     "closed_form_batch",
 ]
 
-#: How far the acos argument of eq. (4) may leave [−1, 1] and still count as reachable.
-ACOS_TOLERANCE = 1e-12
-#: Slack on joint limits when deciding whether a branch is within them [rad].
-LIMIT_TOLERANCE = 1e-12
 #: (reach, elbow) of the four branches, in the order of every branch axis.
 BRANCHES: tuple[tuple[int, int], ...] = ((1, 1), (1, -1), (-1, 1), (-1, -1))
-_REACH = np.array([1.0, 1.0, -1.0, -1.0])
-_ELBOW = np.array([1.0, -1.0, 1.0, -1.0])
-_TWO_PI = 2.0 * math.pi
-#: Largest |coordinate| of a target [m]: far beyond any hand (a target there is garbage or a
-#: unit slip), and small enough that the squared distances of the formulas stay finite (a
-#: coordinate of 1.3e154 m would make the distance outside the workspace inf).
-MAX_COORDINATE = 1e6
-_INV_TWO_PI = 1.0 / _TWO_PI
-#: Added to the cost of a branch outside the pool (> 4π², the largest cost of a wrapped branch).
-_OUT_OF_POOL = 100.0
+# ACOS_TOLERANCE (how far eq. (4)'s acos argument may leave [−1, 1] and still count as
+# reachable), LIMIT_TOLERANCE (the slack on joint limits [rad]), AXIS_TOLERANCE (the radial
+# reach [m] below which θ1 keeps the centre's value) and MAX_COORDINATE (the largest
+# |coordinate| of a target [m]: far beyond any hand, and small enough that the squared
+# distances of the formulas stay finite) are the core's (graspopt.solvers.closed_form_core).
 
 
 @dataclass(frozen=True)
@@ -202,56 +194,14 @@ class ClosedFormBatch:
 _NEAREST = "q_near clipped to the joint limits"
 
 
-def _wrap_scalar(a: float, centre: float) -> float:
-    """The 2π-representative of ``a`` nearest ``centre`` [rad]."""
-    return centre + math.remainder(a - centre, _TWO_PI)
-
-
-def _wrap_into(a: np.ndarray, centre: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> None:
-    """``out[:] =`` the 2π-representative of ``a`` nearest ``centre`` (arrays, in place) [rad]."""
-    np.subtract(a, centre, out=scratch)
-    scratch *= _INV_TWO_PI
-    np.rint(scratch, out=scratch)
-    scratch *= _TWO_PI
-    np.subtract(a, scratch, out=out)
-
-
-def _where_array(condition: np.ndarray, a: object, b: np.ndarray) -> np.ndarray:
-    """``np.where(condition, a, b)``, without the copy when the condition holds nowhere."""
-    return np.where(condition, a, b) if condition.any() else b
-
-
-def _sincos_array(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``(sin a, cos a)`` from the half-angle tangent t: ``2t / (1 + t²)``, ``(1 − t²) / (1 + t²)``.
-
-    numpy's float64 ``sin`` and ``cos`` are scalar libm loops (about 10 ns a value here), its
-    ``tan`` is vectorised (about 1.5 ns); the result is within 2.3e-16 of ``math.sin`` /
-    ``math.cos`` (``tan`` within 1 ulp of ``math.tan``), also at a = ±π where t is 1.6e16.
-    """
-    t = np.tan(0.5 * a)
-    t2 = t * t
-    u = 1.0 / (1.0 + t2)
-    return 2.0 * t * u, (1.0 - t2) * u
-
-
-#: The two arithmetic back-ends the one kernel below runs on: plain floats and numpy arrays.
-_SCALAR = SimpleNamespace(
-    atan2=math.atan2,
-    sincos=lambda a: (math.sin(a), math.cos(a)),
-    sqrt=math.sqrt,
-    clip=lambda v: min(1.0, max(-1.0, v)),
-    where=lambda c, a, b: a if c else b,
-)
-_ARRAY = SimpleNamespace(
-    atan2=np.arctan2, sincos=_sincos_array, sqrt=np.sqrt, clip=lambda v: np.clip(v, -1.0, 1.0), where=_where_array
-)
-#: Radial reach [m] below which the contact lies on the yaw axis: θ1 is then free and keeps
-#: its reference value (``q_near``'s, or the middle of its range) instead of atan2's noise.
-AXIS_TOLERANCE = 1e-12
-
-
 class _Solver:
-    """Constants of one finger's closed form, read once from the model."""
+    """Constants of one finger's closed form, read once from the model.
+
+    ``k`` is the finger's constants array of the compiled core (:func:`core.constants`) and
+    ``tape`` its contact frame's kinematics tape on the finger's four joints
+    (:func:`core.local_tape`): the arguments of :data:`core.SOLVE`, :data:`core.ONE` and
+    :data:`core.MANY`.
+    """
 
     def __init__(self, hand: Hand, finger: Finger) -> None:
         pf = hand.paper_finger(finger)
@@ -259,134 +209,32 @@ class _Solver:
         self.exact = pf.exact
         self.finger = finger
         self.chain = frame_chain(hand.model, finger.contact_frame_id)
-        self.p_base = pf.base_translation
-        # Rows: the finger axes e_x, e_y, e_z in the world frame at θ1 = 0 (the base is fixed).
-        self.axes_world = np.stack([pf.base_rotation @ pf.e_x, pf.base_rotation @ pf.e_y, pf.base_rotation @ pf.e_z])
-        self.u2, self.v2 = pf.p2
-        self.L2, self.L3, self.L4 = pf.lengths
-        self.psi2, self.psi3, self.psi4 = pf.zero_angles
-        self.s2, self.s3, self.s4 = pf.signs
-        # Eq. (4)'s acos argument κ = (r² − (L2² + L3²)) / (2 L2 L3).
-        self.k_sum = self.L2 * self.L2 + self.L3 * self.L3
-        self.k_den = 2.0 * self.L2 * self.L3
         idx = list(finger.q_indices)
         self.lower = hand.lower[idx]
         self.upper = hand.upper[idx]
-        self.middle = 0.5 * (self.lower + self.upper)
-        # Plain-float copies for the single-target path (no numpy call per scalar).
-        self.limits_f = [
-            (float(lo) - LIMIT_TOLERANCE, float(hi) + LIMIT_TOLERANCE)
-            for lo, hi in zip(self.lower, self.upper, strict=True)
-        ]
-        self.middle_f = [float(v) for v in self.middle]
-        self.lower_x = [float(v) for v in self.lower]  # exact limits (no slack) as floats: clipping q_near
-        self.upper_x = [float(v) for v in self.upper]
-        self.base_f = [float(v) for v in self.p_base]
-        self.axes_f = [[float(v) for v in row] for row in self.axes_world]
-        self.local_terms = [[(i, a) for i, a in enumerate(row) if a != 0.0] for row in self.axes_f]
-        self.q_idx = list(finger.q_indices)
+        self.k = core.constants(pf, self.lower, self.upper, idx, pf.exact)
+        self.tape = core.local_tape(kinematic_tape(self.chain), idx)
+        self.middle = self.k[core.MIDDLE : core.MIDDLE + 4]
+        # Plain-float copies for the callers' float paths (the planner's step reads them).
+        self.limits_f = [(float(self.k[core.LOWER_SLACK + j]), float(self.k[core.UPPER_SLACK + j])) for j in range(4)]
+        self.middle_f = self.middle.tolist()
+        self.lower_x = self.lower.tolist()  # exact limits (no slack) as floats: clipping q_near
+        self.upper_x = self.upper.tolist()
+        self.base_f = self.k[core.BASE : core.BASE + 3].tolist()
+        self.axes_f = self.k[core.AXES : core.AXES + 9].reshape(3, 3).tolist()
+        self.q_idx = idx
         self.nq = hand.nq
         # The finger's columns of q: a slice when they are consecutive (a view, not a copy).
         i0 = self.q_idx[0]
         self.q_cols = slice(i0, i0 + 4) if self.q_idx == list(range(i0, i0 + 4)) else self.q_idx
-        # For the batch path: limits with their slack, the middle as a (4, 1) centre.
         self.lower_f = [lo for lo, _ in self.limits_f]
         self.upper_f = [hi for _, hi in self.limits_f]
-        self.middle_col = self.middle[:, None]
+        self.no_rows = np.empty((0, self.nq))  # a batch's q_near when none is given
+        self.no_rows.setflags(write=False)
 
     def centre(self, q: list[float]) -> list[float]:
         """The finger's joint values ``q`` (4 floats [rad]) clipped to its limits: the centre of the branch costs."""
-        # Plain floats: clipping against numpy scalars made the whole kernel run on np.float64.
-        (a, b, c, d), (l0, l1, l2, l3), (h0, h1, h2, h3) = q, self.lower_x, self.upper_x
-        return [
-            a if l0 <= a <= h0 else (l0 if a < l0 else h0),
-            b if l1 <= b <= h1 else (l1 if b < l1 else h1),
-            c if l2 <= c <= h2 else (l2 if c < l2 else h2),
-            d if l3 <= d <= h3 else (l3 if d < l3 else h3),
-        ]
-
-    def local(self, p):  # noqa: ANN001, ANN201
-        """A target ``p = (p_x, p_y, p_z)`` (floats or arrays) in the finger's base frame [m].
-
-        Returns x, y, z along e_x, e_y, e_z: ``Σ_i A[k, i] (p_i − base_i)``, summed over the
-        nonzero ``A[k, i]`` only, with no product for ±1 and no difference for a zero base
-        coordinate (a palm-aligned finger has mostly those): the same numbers as the full
-        sums, in fewer operations. Both paths call it, so they feed the kernel the same numbers.
-        """
-        d = [p[i] - b if b else p[i] for i, b in enumerate(self.base_f)]
-        out = []
-        for terms in self.local_terms:
-            acc = None
-            for i, a in terms:
-                t = d[i] if a == 1.0 else (-d[i] if a == -1.0 else a * d[i])
-                acc = t if acc is None else acc + t
-            out.append(acc)
-        return out
-
-    def kernel(self, xp: SimpleNamespace, x, y, z, omega, theta1_ref):  # noqa: ANN001, ANN201
-        """Eqs. (2)–(10), corrected (module docstring), for all four branches.
-
-        Runs on floats (``xp = _SCALAR``) or on arrays of targets (``xp = _ARRAY``), so the
-        single call and the batch share one formula.
-
-        Args:
-            xp: :data:`_SCALAR` or :data:`_ARRAY`.
-            x: Target along the base frame's e_x [m].
-            y: Target along e_y [m].
-            z: Target along e_z [m].
-            omega: Distal angle [rad].
-            theta1_ref: θ1 to keep when the target lies on the yaw axis [rad].
-
-        Returns:
-            ``(joints, kappa, r2)``: ``joints[b]`` = (θ1, θ2, θ3, θ4) of branch ``BRANCHES[b]``
-            [rad], each some 2π-representative (the caller wraps them); the two elbows of a
-            reach share their θ1 object. ``kappa[i]`` is the acos argument of eq. (4) and
-            ``r2[i]`` the squared wrist distance from joint 2 [m²], for reach ``+1`` (i = 0)
-            and ``−1`` (i = 1).
-        """
-        L2, L3, L4 = self.L2, self.L3, self.L4
-        s2, s3, s4 = self.s2, self.s3, self.s4
-        atan2, sqrt, clip = xp.atan2, xp.sqrt, xp.clip
-        psi2, psi32, k_sum, k_den = self.psi2, self.psi3 - self.psi2, self.k_sum, self.k_den
-        rho = sqrt(x * x + y * y)
-        psi = xp.where(rho < AXIS_TOLERANCE, theta1_ref, atan2(y, x))  # eq. (10) as atan2
-        sin_w, cos_w = xp.sincos(omega)
-        wv = z - L4 * sin_w - self.v2  # eq. (3): wrist height over joint 2
-        wv2 = wv * wv
-        l4c = L4 * cos_w + self.u2
-        psi43 = (self.psi4 - self.psi3) - omega
-        joints, kappas, r2s = [], [], []
-        for reach in (1.0, -1.0):
-            # Eq. (2) with sign(c2x) as the reach branch; θ1 + π for reach −1.
-            t1 = psi if reach > 0 else psi + math.pi
-            wu = rho - l4c if reach > 0 else -rho - l4c
-            r2 = wu * wu + wv2
-            kappa = (r2 - k_sum) / k_den
-            k = clip(kappa)
-            sq = sqrt(1.0 - k * k)
-            acos_k = atan2(sq, k)  # eqs. (4)-(5): |δ| = acos κ, δ = φ3 − φ2
-            gamma = atan2(L3 * sq, L2 + L3 * k)  # eqs. (6)-(7)
-            base = atan2(wv, wu)
-            for elbow in (1.0, -1.0):
-                # Flexion lowers in-plane angles: branch a (elbow +1) has δ = −acos κ < 0.
-                phi2, delta = (base + gamma, -acos_k) if elbow > 0 else (base - gamma, acos_k)
-                # s_k (...) for an axis sign of ±1: a negation, not a product (inlined: 12 a target)
-                t2 = psi2 - phi2 if s2 > 0 else -(psi2 - phi2)
-                t3 = psi32 - delta if s3 > 0 else -(psi32 - delta)
-                t4 = psi43 + (phi2 + delta) if s4 > 0 else -(psi43 + (phi2 + delta))  # eq. (8), corrected
-                joints.append((t1, t2, t3, t4))
-            kappas.append(kappa)
-            r2s.append(r2)
-        return joints, kappas, r2s
-
-    def distance(self, kappa, r2):  # noqa: ANN001, ANN201
-        """Distance outside the L2–L3 annulus of a wrist at ``r2`` = r² [m²] from joint 2 [m] (0 inside)."""
-        outer, inner = self.L2 + self.L3, abs(self.L2 - self.L3)
-        if isinstance(r2, float):
-            r = math.sqrt(r2)
-            return r - outer if kappa > 1.0 else (inner - r if kappa < -1.0 else 0.0)
-        r = np.sqrt(r2)
-        return np.where(kappa > 1.0, r - outer, np.where(kappa < -1.0, inner - r, 0.0))
+        return list(core.centre_at(self.k, *q))
 
 
 _SOLVERS: weakref.WeakKeyDictionary[Hand, dict[str, _Solver]] = weakref.WeakKeyDictionary()
@@ -435,12 +283,18 @@ def _far(point: object) -> InvalidInput:
 
 
 def _reduced(omega: np.ndarray) -> np.ndarray:
-    """``omega`` with every angle outside [−π, π] reduced modulo 2π exactly (a copy if any is)."""
+    """``omega`` with every finite angle outside [−π, π] reduced modulo 2π exactly (a copy if any is).
+
+    Returned unchanged when one of them is not finite (the kernel refuses it).
+    """
     big = np.abs(omega) > math.pi
     if not big.any():
         return omega
+    values = omega[big].tolist()
+    if not _finite(values):
+        return omega
     out = omega.copy()
-    out[big] = [checks.reduce_angle(float(v)) for v in omega[big]]
+    out[big] = [checks.reduce_angle(v) for v in values]
     return out
 
 
@@ -493,136 +347,31 @@ def _thread_pool() -> ThreadPoolExecutor:
         return _POOL
 
 
-class _BatchBuffers:
-    """Output arrays of a batch, target-last: (joint, branch, target) and (branch, target)."""
-
-    def __init__(self, n: int, branches: bool) -> None:
-        self.bq = np.empty((4, 4, n)) if branches else None
-        self.reach = np.empty((4, n), dtype=bool)
-        self.valid = np.empty((4, n), dtype=bool)
-        self.chosen = np.empty((4, n))
-        self.branch = np.empty(n, dtype=np.intp)
-        self.within = np.empty(n, dtype=bool)
-        self.distance = np.zeros(n)  # written only where a target is unreachable
-        #: The one centre ``(4, 1)`` of every target, when there is one (else per chunk).
-        self.centre: np.ndarray | None = None
-        #: What unreachable rows hold (the unclipped q_near, or the middle), when shared.
-        self.fill: np.ndarray | None = None
-
-
-def _solve_chunk(
+def _chunk(
     s: _Solver,
     sl: slice,
     point: np.ndarray,
     omega: np.ndarray,
-    q_near: np.ndarray | None,
+    q_near: np.ndarray,
     respect_limits: bool,
-    out: _BatchBuffers,
-) -> bool:
-    """Solve the targets ``sl`` of a batch and write them into ``out``; False if an input is not finite.
+    out: ClosedFormBatch,
+) -> int:
+    """Solve the targets ``sl`` of a batch into ``out`` (:data:`core.MANY`); the row of the largest residual, or -1.
 
-    ``q_near`` is the validated ``(N, nq)`` configuration of every target, or ``None`` when
-    one centre (a shared ``q_near`` or the middle of the ranges) serves all targets: it is
-    then ``out.centre``. Masked copies (``np.copyto(..., where=)``) are slow in numpy: the
-    branch choice is a gather instead.
+    -1: an input of the chunk is not finite or a coordinate exceeds :data:`MAX_COORDINATE`
+    (raised by the caller).
     """
-    m = sl.stop - sl.start
-    pt, w = point[sl], omega[sl]
-    if not (np.isfinite(pt).all() and np.isfinite(w).all() and (q_near is None or np.isfinite(q_near[sl]).all())):
-        return False
-    if float(np.abs(pt).max()) > MAX_COORDINATE:
-        return False  # raised by the caller's _check_targets
-    w = _reduced(w)
-    if q_near is None:
-        c = out.centre  # (4, 1), broadcast over the targets
-        fill = out.fill
-    else:
-        fill = np.ascontiguousarray(q_near[sl, s.q_cols].T)  # (4, m): what unreachable rows hold
-        c = np.clip(fill, s.lower[:, None], s.upper[:, None])  # see _NEAREST
-    x, y, z = s.local((pt[:, 0], pt[:, 1], pt[:, 2]))
-    joints, kappas, r2s = s.kernel(_ARRAY, x, y, z, w, c[0])
+    w = _reduced(omega[sl])
+    rows = q_near[sl] if q_near.shape[0] > 1 else q_near
+    bq = _NO_BRANCHES if out.branch_q is None else out.branch_q[sl]
+    bad, worst = core.MANY.get()(
+        s.k, s.tape, point[sl], w, rows, respect_limits, out.q[sl], out.branch[sl], out.reachable[sl],
+        out.within_limits[sl], out.distance[sl], bq, out.branch_reachable[sl], out.branch_valid[sl], out.residual[sl],
+    )  # fmt: skip
+    return -1 if bad else sl.start + worst
 
-    # Every branch's joints, wrapped nearest the centre, straight into their (joint, branch) rows:
-    # the result's branch_q when asked for, else a scratch block.
-    if out.bq is not None:
-        q, flat, first = out.bq[:, :, sl], out.bq.reshape(4, -1), sl.start
-    else:
-        q = np.empty((4, 4, m))
-        flat, first = q.reshape(4, -1), 0
-    stride = flat.shape[1] // 4  # of the branch axis in `flat`
-    scratch = np.empty(m)
-    for b in range(4):
-        if b % 2:  # the second elbow shares the reach's θ1
-            q[0, b] = q[0, b - 1]
-        for j in range(b % 2, 4):
-            _wrap_into(joints[b][j], c[j], q[j, b], scratch)
 
-    reach = out.reach[:, sl]
-    for i in range(2):
-        np.less_equal(np.abs(kappas[i]), 1.0 + ACOS_TOLERANCE, out=reach[2 * i])
-        reach[2 * i + 1] = reach[2 * i]
-    ok = reach[0] | reach[2]
-    inside = np.empty((4, m), dtype=bool)  # (branch, target)
-    for i in range(2):  # θ1's test is shared by the two elbows of a reach
-        theta1_inside = (q[0, 2 * i] >= s.lower_f[0]) & (q[0, 2 * i] <= s.upper_f[0])
-        for b in (2 * i, 2 * i + 1):
-            row = inside[b]
-            np.copyto(row, theta1_inside)
-            for j in range(1, 4):
-                row &= q[j, b] >= s.lower_f[j]
-                row &= q[j, b] <= s.upper_f[j]
-    valid = np.logical_and(reach, inside, out=out.valid[:, sl])
-    usable = valid if respect_limits else reach
-    anyusable = usable[0] | usable[1] | usable[2] | usable[3]
-    pool = usable if anyusable.all() else usable | (reach & ~anyusable)
-
-    # The branch of the pool nearest the centre (squared joint distance); ties go to the
-    # first branch, as with np.argmin. Every wrapped joint lies within π of the centre, so a
-    # cost is at most 4π² and a penalty of _OUT_OF_POOL > 4π² keeps branches outside the pool
-    # behind every branch in it.
-    cost = np.empty((4, m))
-    d = np.empty((3, m))
-    for i in range(2):  # θ1's term is shared by the two elbows of a reach
-        theta1_cost = np.square(q[0, 2 * i] - c[0])
-        for b in (2 * i, 2 * i + 1):
-            np.subtract(q[1:, b], c[1:], out=d)
-            np.square(d, out=d)
-            np.add(theta1_cost, d[0], out=cost[b])
-            cost[b] += d[1]
-            cost[b] += d[2]
-    if not pool.all():
-        cost += np.logical_not(pool) * _OUT_OF_POOL
-    best = out.branch[sl]
-    np.less(cost[1], cost[0], out=best, casting="unsafe")
-    low = np.minimum(cost[0], cost[1])
-    for b in (2, 3):
-        better = cost[b] < low
-        np.copyto(best, np.where(better, b, best))
-        np.minimum(low, cost[b], out=low)
-    # Gather the chosen branch's joints and limit flag.
-    pick = best * stride + np.arange(first, first + m)
-    chosen = out.chosen[:, sl]
-    np.take(flat, pick, axis=1, out=chosen, mode="clip")
-    within = out.within[sl]
-    if respect_limits:  # the pool is the valid branches whenever there is one
-        np.copyto(within, anyusable)
-    else:
-        np.take(inside.reshape(-1), best * m + np.arange(m), out=within, mode="clip")
-    if not ok.all():  # unreachable targets: the centre, no branch, their distance outside
-        lost = np.flatnonzero(~ok)
-        best[lost] = 0
-        chosen[:, lost] = fill if fill.shape[1] == 1 else fill[:, lost]
-        within[lost] = False
-        out.distance[sl][lost] = np.minimum(
-            s.distance(kappas[0][lost], r2s[0][lost]), s.distance(kappas[1][lost], r2s[1][lost])
-        )
-    if out.bq is not None:  # no stale values in unreachable branches
-        for i in range(2):
-            if not reach[2 * i].all():
-                miss = np.flatnonzero(~reach[2 * i])
-                for b in (2 * i, 2 * i + 1):
-                    q[:, b, miss] = fill if fill.shape[1] == 1 else fill[:, miss]
-    return True
+_NO_BRANCHES = np.empty((0, 4, 4))
 
 
 def closed_form_batch(
@@ -635,7 +384,11 @@ def closed_form_batch(
     respect_limits: bool = True,
     branches: bool = False,
 ) -> ClosedFormBatch:
-    """Solve N targets of one finger in one vectorised call.
+    """Solve N targets of one finger in one compiled call (chunks on the module's threads).
+
+    Each target is :func:`closed_form`'s scalar core (:mod:`graspopt.solvers.closed_form_core`):
+    row i equals ``closed_form(hand, finger, point[i], omega[i], q_near[i])`` bit for bit, the
+    residual included.
 
     Args:
         hand: The hand.
@@ -656,89 +409,65 @@ def closed_form_batch(
             :data:`MAX_COORDINATE`.
     """
     s = _solver(hand, finger)
-    # Shapes now; NaN and inf chunk by chunk in the workers (a serial pass over 10^6 targets
-    # would cost as much as a tenth of the solve), raised below before any result is returned.
+    # Shapes now; NaN and inf chunk by chunk in the kernel (a serial pass over 10^6 targets
+    # would cost a tenth of the solve), raised below before any result is returned.
     p, w = _check_targets(point, omega, finite=False)
     n = len(w)
-    # Stored target-last so that every chunk writes contiguous slices; the result exposes
-    # target-first views.
-    out = _BatchBuffers(n, branches)
     rows = None
     if q_near is None:
-        out.centre = out.fill = s.middle_col
+        qn = s.no_rows
     else:
         qn = _check_q_near(hand, s, q_near, n, finite=False)
         if qn.ndim == 2:
             rows = qn
         else:
-            out.fill = qn[s.q_idx][:, None]
-            out.centre = np.clip(out.fill, s.lower[:, None], s.upper[:, None])  # see _NEAREST
+            qn = qn[None, :]
+    out = ClosedFormBatch(
+        finger=s.finger.name,
+        joint_names=s.finger.joint_names,
+        q=np.empty((n, 4)),
+        branch=np.empty(n, dtype=np.intp),
+        reachable=np.empty(n, dtype=bool),
+        within_limits=np.empty(n, dtype=bool),
+        distance=np.empty(n),
+        branch_q=np.empty((n, 4, 4)) if branches else None,
+        branch_reachable=np.empty((n, 4), dtype=bool),
+        branch_valid=np.empty((n, 4), dtype=bool),
+        residual=np.empty(n),
+    )
     chunks = [slice(a, min(n, a + _CHUNK)) for a in range(0, n, _CHUNK)]
 
-    def work(sl: slice) -> bool:
-        return _solve_chunk(s, sl, p, w, rows, respect_limits, out)
+    def work(sl: slice) -> int:
+        return _chunk(s, sl, p, w, qn, respect_limits, out)
 
     if len(chunks) > 1 and _WORKERS > 1:
-        # numpy releases the GIL inside ufuncs: chunks run in parallel on the cores.
-        finite = all(list(_thread_pool().map(work, chunks)))
+        # The kernel releases the GIL (nogil): chunks run in parallel on the cores.
+        worst = list(_thread_pool().map(work, chunks))
     else:
-        finite = all([work(sl) for sl in chunks])
-    if not finite:
+        worst = [work(sl) for sl in chunks]
+    if -1 in worst:
         _check_targets(p, w)
         if rows is not None:
             _check_q_near(hand, s, rows, n)
-    reachable = out.reach[0] | out.reach[2]
-    residual = _batch_residual(hand, s, out.chosen, p, reachable, w, out.within)
-    return ClosedFormBatch(
-        finger=s.finger.name,
-        joint_names=s.finger.joint_names,
-        q=out.chosen.T,
-        branch=out.branch,
-        reachable=out.reach[0] | out.reach[2],
-        within_limits=out.within,
-        distance=out.distance,
-        branch_q=None if out.bq is None else out.bq.transpose(2, 1, 0),
-        branch_reachable=out.reach.T,
-        branch_valid=out.valid.T,
-        residual=residual,
-    )
+        raise InvalidInput("point, omega: expected finite values and angles, got others")  # pragma: no cover
+    _finish(hand, s, out, p, w, worst)
+    return out
 
 
-def _batch_residual(
-    hand: Hand,
-    s: _Solver,
-    chosen: np.ndarray,
-    point: np.ndarray,
-    reachable: np.ndarray,
-    omega: np.ndarray,
-    within: np.ndarray,
-) -> np.ndarray:
-    """FK distance of every reachable row's contact from its target [m]; polishes a non-exact finger's rows.
-
-    ``chosen`` is (4, N) and is updated in place where a row is polished (``within`` too).
-    """
-    n = chosen.shape[1]
-    residual = np.zeros(n)
-    block = np.zeros((min(n, _CHUNK), s.nq))
-    for a in range(0, n, _CHUNK):
-        b = min(n, a + _CHUNK)
-        qb = block[: b - a]
-        qb[:, s.q_idx] = chosen[:, a:b].T
-        pos = forward(s.chain, qb).position
-        err = [pos[:, i] - point[a:b, i] for i in range(3)]
-        residual[a:b] = np.sqrt(err[0] * err[0] + err[1] * err[1] + err[2] * err[2])
-    residual[~reachable] = 0.0
+def _finish(hand: Hand, s: _Solver, out: ClosedFormBatch, p: np.ndarray, w: np.ndarray, worst: list[int]) -> None:
+    """The batch's FK check: polishes a non-exact finger's reachable rows, raises SolverFailed beyond FK_TOLERANCE."""
+    residual = out.residual
     if not s.exact:
         full = np.zeros(s.nq)
-        for i in np.flatnonzero(reachable):
-            full[s.q_idx] = chosen[:, i]
-            q, residual[i], steps = polish(hand, s.finger, s.pf, full, point[i], float(omega[i]))
-            chosen[:, i] = q[s.q_idx]
-            within[i] = bool(np.all(chosen[:, i] >= s.lower_f) and np.all(chosen[:, i] <= s.upper_f))
-    worst = int(np.argmax(residual)) if n else 0
-    if n:
-        check(float(residual[worst]), s.finger, point[worst], 0)
-    return residual
+        for i in np.flatnonzero(out.reachable):
+            full[s.q_idx] = out.q[i]
+            q, residual[i], _ = polish(hand, s.finger, s.pf, full, p[i], checks.reduce_angle(float(w[i])))
+            out.q[i] = q[s.q_idx]
+            out.within_limits[i] = bool(np.all(out.q[i] >= s.lower_f) and np.all(out.q[i] <= s.upper_f))
+        worst = [int(np.argmax(residual))] if len(residual) else []
+    if worst:
+        i = max(worst, key=lambda j: (residual[j], -j))  # the first row of the largest, as np.argmax
+        check(float(residual[i]), s.finger, p[i], 0)
 
 
 def _outside(s: _Solver, sol: FingerSolution, why: str) -> OutsideJointLimits:
@@ -747,23 +476,6 @@ def _outside(s: _Solver, sol: FingerSolution, why: str) -> OutsideJointLimits:
     return OutsideJointLimits(
         s.finger.joint_names[j], sol.q[j], s.lower[j], s.upper[j], f"finger {s.finger.name!r}: {why}"
     )
-
-
-def _checked(
-    hand: Hand, s: _Solver, sol: FingerSolution, point: np.ndarray, omega: float
-) -> tuple[FingerSolution, float, int]:
-    """The solution checked by Pinocchio FK (polished first on a finger that is not exact)."""
-    full = np.zeros(s.nq)
-    full[s.q_cols] = sol.q
-    if s.exact:
-        residual, steps = fk_residual(hand, s.finger, full, point), 0
-    else:
-        full, residual, steps = polish(hand, s.finger, s.pf, full, point, omega)
-        q = full[s.q_idx]
-        inside = all(lo <= v <= hi for v, (lo, hi) in zip(q.tolist(), s.limits_f, strict=True))
-        sol = FingerSolution(sol.finger, sol.joint_names, q, sol.reach, sol.elbow, inside)
-    check(residual, s.finger, point, steps)
-    return sol, residual, steps
 
 
 def _inputs(
@@ -805,65 +517,33 @@ def _inputs(
     return p, target, om, s.centre(values[cols] if type(cols) is slice else [values[j] for j in cols])
 
 
-def _branches(
-    s: _Solver, target: list[float], om: float, centre: list[float]
-) -> tuple[list[tuple[list[float], int, int, bool]], list[float], float]:
-    """Every branch that reaches ``target`` (floats [m]) at ``om`` (in [−π, π] [rad]), checked inputs.
-
-    The scalar core of :func:`closed_form` (and of the planner's step, whose inputs are
-    checked once per plan): the kernel :meth:`_Solver.kernel` on floats, each angle wrapped
-    to its 2π-representative nearest ``centre``, the limits and the cost of each branch.
-
-    Returns:
-        ``(solutions, costs, distance)``: the reaching branches in :data:`BRANCHES` order as
-        ``(q, reach, elbow, within_limits)``, each one's squared joint distance from the
-        centre, and how far the target lies outside the workspace [m] when none reaches it.
-    """
-    x, y, z = s.local(target)
-    solutions: list[tuple[list[float], int, int, bool]] = []
-    costs: list[float] = []
-    distance = math.inf
-    joints, kappas, r2s = s.kernel(_SCALAR, x, y, z, om, centre[0])
-    c0, c1, c2, c3 = centre
-    (lo0, hi0), (lo1, hi1), (lo2, hi2), (lo3, hi3) = s.limits_f
-    remainder = math.remainder
-    for i, rs in ((0, 1), (1, -1)):  # the two elbows of a reach share κ and θ1
-        kappa = kappas[i]
-        if abs(kappa) > 1.0 + ACOS_TOLERANCE:
-            distance = min(distance, s.distance(kappa, r2s[i]))
-            continue
-        # Each angle's 2π-representative nearest the centre (as _wrap_scalar, inlined).
-        q0 = c0 + remainder(joints[2 * i][0] - c0, _TWO_PI)
-        inside0 = lo0 <= q0 <= hi0
-        cost0 = (q0 - c0) ** 2
-        for es, (_, t1, t2, t3) in ((1, joints[2 * i]), (-1, joints[2 * i + 1])):
-            qb = [q0, c1 + remainder(t1 - c1, _TWO_PI), c2 + remainder(t2 - c2, _TWO_PI)]
-            qb.append(c3 + remainder(t3 - c3, _TWO_PI))
-            inside = inside0 and lo1 <= qb[1] <= hi1 and lo2 <= qb[2] <= hi2 and lo3 <= qb[3] <= hi3
-            solutions.append((qb, rs, es, inside))
-            costs.append(cost0 + (qb[1] - c1) ** 2 + (qb[2] - c2) ** 2 + (qb[3] - c3) ** 2)
-    return solutions, costs, distance
-
-
 def _unreachable(s: _Solver, point: object, distance: float, om: float) -> UnreachableTarget:
     return UnreachableTarget(s.finger.name, point, distance, f"distal angle {om:.6f} rad = {math.degrees(om):.3f} deg")
 
 
-def _solutions(
-    hand: Hand, s: _Solver, point: object, omega: object, q_near: object
-) -> tuple[np.ndarray, float, list[tuple[list[float], int, int, bool]], list[float]]:
-    """:func:`closed_form`'s inputs checked, and every branch that reaches the target with its cost.
+def _branch(s: _Solver, out: np.ndarray, b: int) -> FingerSolution:
+    """Branch ``b`` of the core's output ``out`` as a :class:`FingerSolution` (its q a view of ``out``)."""
+    reach, elbow = BRANCHES[b]
+    at = core.BRANCH_Q + 4 * b
+    sol = object.__new__(FingerSolution)
+    sol.__dict__.update(
+        finger=s.finger.name,
+        joint_names=s.finger.joint_names,
+        q=out[at : at + 4],
+        reach=reach,
+        elbow=elbow,
+        within_limits=out.item(core.INSIDE + b) != 0.0,
+    )
+    return sol
 
-    Returns ``(point, omega reduced, solutions, costs)`` (:func:`_branches`).
 
-    Raises:
-        UnreachableTarget, InvalidInput: as :func:`closed_form`.
-    """
-    p, target, om, centre = _inputs(hand, s, point, omega, q_near)
-    solutions, costs, distance = _branches(s, target, om, centre)
-    if not solutions:
-        raise _unreachable(s, p, distance, om)
-    return p, om, solutions, costs
+def _failure(s: _Solver, status: int, out: np.ndarray, point: object, om: float) -> Exception:
+    """The error of a core status other than SOLVED (and INVALID)."""
+    if status == core.UNREACHABLE:
+        return _unreachable(s, point, float(out[core.DISTANCE]), om)
+    nearest = _branch(s, out, int(out[core.BRANCH]))
+    why = f"every branch leaves the limits; nearest is reach={nearest.reach:+d} elbow={nearest.elbow:+d}"
+    return _outside(s, nearest, why)
 
 
 def nearest_branch(
@@ -879,43 +559,26 @@ def nearest_branch(
     Raises:
         UnreachableTarget, OutsideJointLimits: as :func:`closed_form`.
     """
-    solutions, costs, distance = _branches(s, target, omega, centre)
-    if not solutions:
-        raise _unreachable(s, point, distance, omega)
-    return solutions[_nearest(s, solutions, costs, True)]
+    out = np.empty(core.OUT)
+    c0, c1, c2, c3 = centre
+    status = core.SOLVE.get()(s.k, target[0], target[1], target[2], omega, c0, c1, c2, c3, True, out, 0)
+    if status != core.SOLVED:
+        raise _failure(s, status, out, point, omega)
+    b = int(out[core.BRANCH])
+    reach, elbow = BRANCHES[b]
+    return out[core.Q : core.Q + 4].tolist(), reach, elbow, bool(out[core.WITHIN] != 0.0)
 
 
 def finger_solver(hand: Hand, finger: str | Finger) -> _Solver:
     """The closed form's constants of one finger (built once per hand and finger, then shared).
 
+    Its ``k`` and ``tape`` are the arguments of the compiled core (``/work/notes`` and
+    :mod:`graspopt.solvers.closed_form_core`).
+
     Raises:
         UnsupportedFingerStructure, FrameNotFound, InvalidInput: as :func:`closed_form`.
     """
     return _solver(hand, finger)
-
-
-def _solution(s: _Solver, branch: tuple[list[float], int, int, bool]) -> FingerSolution:
-    """A branch ``(q, reach, elbow, within_limits)`` of :func:`_solutions` as a :class:`FingerSolution`."""
-    qb, rs, es, inside = branch
-    return FingerSolution._trusted(s.finger.name, s.finger.joint_names, np.array(qb), rs, es, inside)
-
-
-def _nearest(s: _Solver, solutions: list[tuple], costs: list[float], respect_limits: bool) -> int:
-    """Index of the branch nearest the centre among those within the limits (all, unless ``respect_limits``).
-
-    Raises:
-        OutsideJointLimits: no branch is within them; names the nearest branch's worst joint.
-    """
-    best = -1  # the first of the smallest cost, as min() picks it
-    for i, sol in enumerate(solutions):
-        if (sol[3] or not respect_limits) and (best < 0 or costs[i] < costs[best]):
-            best = i
-    if best < 0:
-        nearest = _solution(s, solutions[min(range(len(solutions)), key=costs.__getitem__)])
-        raise _outside(
-            s, nearest, f"every branch leaves the limits; nearest is reach={nearest.reach:+d} elbow={nearest.elbow:+d}"
-        )
-    return best
 
 
 def unchecked_solution(
@@ -937,8 +600,48 @@ def unchecked_solution(
     s = _solver(hand, finger)
     if not s.exact:
         return None
-    _, _, solutions, costs = _solutions(hand, s, point, omega, q_near)
-    return _solution(s, solutions[_nearest(s, solutions, costs, True)])
+    p, target, om, centre = _inputs(hand, s, point, omega, q_near)
+    q, reach, elbow, within = nearest_branch(s, p, target, om, centre)
+    return FingerSolution._trusted(s.finger.name, s.finger.joint_names, np.array(q), reach, elbow, within)
+
+
+_LAZY = frozenset({"solution", "branches", "point"})
+
+
+class _Result(ClosedFormResult):
+    """A :class:`ClosedFormResult` whose point, solution and branches are made from the core's output on first read."""
+
+    def __getattr__(self, name: str) -> object:
+        d = self.__dict__
+        if name not in _LAZY or "_out" not in d:  # (copy and pickle look up their hooks before the state is set)
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        out = d["_out"]
+        if name == "solution":
+            b = int(out.item(core.BRANCH))
+            built = d.get("branches")
+            value = _branch(d["_solver"], out, b) if built is None else built[d["_chosen"]]
+        elif name == "branches":
+            chosen, s = d.get("solution"), d["_solver"]
+            b = int(out.item(core.BRANCH))
+            reaching = [i for i in range(4) if out.item(core.REACH + i) != 0.0]
+            value = tuple(chosen if i == b and chosen is not None else _branch(s, out, i) for i in reaching)
+            d["_chosen"] = reaching.index(b)
+        else:
+            value = out[core.TARGET : core.TARGET + 3]  # the point
+        d[name] = value  # two threads may both make it: equal values, either is kept
+        return value
+
+    def __repr__(self) -> str:
+        return ClosedFormResult.__repr__(self).replace(type(self).__qualname__, ClosedFormResult.__qualname__, 1)
+
+    def __reduce__(self) -> tuple:
+        """Pickled and copied as the plain :class:`ClosedFormResult` it reads as."""
+        fields = (self.point, self.omega, self.solution, self.branches, self.residual, self.newton_steps)
+        return ClosedFormResult._trusted, fields
+
+
+_NO_Q = np.empty(0)  # closed_form's q_near when none is given
+_NO_Q.setflags(write=False)
 
 
 def closed_form(
@@ -970,14 +673,49 @@ def closed_form(
             :data:`MAX_COORDINATE`.
     """
     s = _solver(hand, finger)
-    p, target, om, centre = _inputs(hand, s, point, omega, q_near)
-    raw, costs, distance = _branches(s, target, om, centre)
-    if not raw:
-        raise _unreachable(s, p, distance, om)
-    name, joints = s.finger.name, s.finger.joint_names
-    rows = np.array([branch[0] for branch in raw])  # one array for every branch, a row each
-    solutions = tuple(FingerSolution._trusted(name, joints, rows[i], r, e, ok) for i, (_, r, e, ok) in enumerate(raw))
-    chosen, residual, steps = _checked(hand, s, solutions[_nearest(s, raw, costs, respect_limits)], p, om)
+    if (
+        type(point) is np.ndarray
+        and point.dtype == np.float64
+        and point.shape == (3,)
+        and (type(omega) is float or type(omega) is np.float64)
+        and (q_near is None or (type(q_near) is np.ndarray and q_near.dtype == np.float64 and q_near.shape == (s.nq,)))
+    ):
+        p, om, qn = point, float(omega), _NO_Q if q_near is None else q_near
+        if not -math.pi <= om <= math.pi and math.isfinite(om):
+            om = checks.reduce_angle(om)
+    else:  # the checks of other types and shapes, which raise by name
+        p, _, om, _ = _inputs(hand, s, point, omega, q_near)
+        qn = _NO_Q if q_near is None else checks.array("q_near", q_near, "")
+    out = np.empty(core.OUT)
+    status = core.ONE.get()(s.k, s.tape, p, om, qn, respect_limits, out)
+    if status == core.SOLVED:
+        if s.exact:
+            residual = float(out[core.RESIDUAL])
+            check(residual, s.finger, p, 0)
+            result = object.__new__(_Result)
+            object.__setattr__(
+                result, "__dict__", {"omega": om, "residual": residual, "newton_steps": 0, "_out": out, "_solver": s}
+            )
+            return result
+        return _polished(hand, s, out, p, om, respect_limits)
+    if status == core.INVALID:
+        _inputs(hand, s, point, omega, q_near)  # raises the documented InvalidInput
+    raise _failure(s, status, out, p, om)
+
+
+def _polished(
+    hand: Hand, s: _Solver, out: np.ndarray, p: np.ndarray, om: float, respect_limits: bool
+) -> ClosedFormResult:
+    """The result of a finger that is not exact: the chosen branch polished by Newton steps on the true model."""
+    solutions = tuple(_branch(s, out, b) for b in range(4) if out[core.REACH + b] != 0.0)
+    full = np.zeros(s.nq)
+    full[s.q_cols] = out[core.Q : core.Q + 4]
+    full, residual, steps = polish(hand, s.finger, s.pf, full, p, om)
+    q = full[s.q_idx]
+    inside = all(lo <= v <= hi for v, (lo, hi) in zip(q.tolist(), s.limits_f, strict=True))
+    reach, elbow = BRANCHES[int(out[core.BRANCH])]
+    chosen = FingerSolution(s.finger.name, s.finger.joint_names, q, reach, elbow, inside)
+    check(residual, s.finger, p, steps)
     if respect_limits and not chosen.within_limits:  # polishing moved it past a limit
         raise _outside(s, chosen, "the answer polished on the true model leaves the limits")
     return ClosedFormResult._trusted(p.copy(), om, chosen, solutions, residual, steps)

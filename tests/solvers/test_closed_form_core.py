@@ -1,0 +1,256 @@
+"""graspopt.solvers.closed_form_core: the compiled kernels against the same Python run in CPython, bit for bit.
+
+The kernels are plain Python compiled by numba; run in CPython the same functions are the
+reference (``math.sin``, ``atan2``, ``sqrt`` are libm's in both). Inputs: seeded random
+configurations of the prototype and the Allegro index, their contact points (Pinocchio FK) and
+distal angles, and the edge cases: joints at a limit, straight fingers, targets on the workspace
+boundary (stretched) and outside it, on the yaw axis, q_near far outside the limits, ω beyond
+±π, non-finite values, respect_limits False. The public ``closed_form`` / ``closed_form_batch``
+are compared with the interpreted core too. Correctness against the model itself is
+``tests/solvers/test_closed_form.py`` (Pinocchio FK round trips, workspace annulus).
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from graspopt.checks import reduce_angle
+from graspopt.model.hand import Hand, load_hand
+from graspopt.solvers import closed_form_core as core
+from graspopt.solvers.closed_form import BRANCHES, ClosedFormResult, _solver, closed_form, closed_form_batch
+
+CASES = [("prototype", "A"), ("allegro-right", "index")]
+
+
+@cache
+def hand_of(source: str) -> Hand:
+    return load_hand(source)
+
+
+def bits(a: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.float64).view(np.int64)
+
+
+def test_remainder_2pi_is_math_remainder_bit_for_bit() -> None:
+    import numba
+
+    rng = np.random.default_rng(0)
+    two_pi = 2.0 * math.pi
+    x = np.concatenate(
+        [
+            rng.uniform(-30.0, 30.0, 20000),
+            rng.normal(size=500) * 1e9,
+            np.arange(-16, 17) * math.pi,  # the half-way points and the multiples of 2π
+            np.arange(-16, 17) * two_pi,
+            [0.0, -0.0, 5e-324, -5e-324, 4.0 * math.pi, 3.0 * math.pi, 1e300, -1e300],
+        ]
+    )
+    x = np.concatenate([x, np.nextafter(x, np.inf), np.nextafter(x, -np.inf)])
+    ref = np.array([math.remainder(v, two_pi) for v in x.tolist()])
+    interpreted = np.array([core.remainder_2pi(v) for v in x.tolist()])
+    compiled = numba.njit(core.remainder_2pi)
+    got = np.array([compiled(v) for v in x.tolist()])
+    assert np.array_equal(bits(interpreted), bits(ref))
+    assert np.array_equal(bits(got), bits(ref))
+
+
+def _fk(hand: Hand, frame: int, finger: object, q: np.ndarray) -> tuple[np.ndarray, float]:
+    data = hand.model.createData()
+    pin.framesForwardKinematics(hand.model, data, q)
+    return data.oMf[frame].translation.copy(), hand.distal_angle(finger, q)
+
+
+def targets(hand: Hand, name: str, n: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Configurations (n, nq), contact points (n, 3) and ω (n,): random ones and the edge cases, in turn."""
+    rng = np.random.default_rng(seed)
+    f = hand.finger(name)
+    idx = list(f.q_indices)
+    lo, hi = hand.lower, hand.upper
+    qs = rng.uniform(lo, hi, size=(n, hand.nq))
+    points, omegas = np.empty((n, 3)), np.empty(n)
+    for i in range(n):
+        kind = i % 9
+        if kind == 1:  # a joint at a limit
+            j = idx[i // 9 % 4]
+            qs[i, j] = lo[j] if i % 2 else hi[j]
+        elif kind == 2:  # straight: the workspace's outer boundary
+            qs[i, idx[2]] = float(np.clip(0.0, lo[idx[2]], hi[idx[2]]))
+        elif kind == 3:  # θ1 beyond its limit: every branch outside (respect_limits)
+            qs[i, idx[0]] = hi[idx[0]] + 0.4
+        points[i], omegas[i] = _fk(hand, f.contact_frame_id, f, qs[i])
+        if kind == 4:  # outside the workspace
+            points[i] += rng.normal(size=3) * 0.05
+        elif kind == 5:  # just inside / outside the straight finger's reach
+            points[i] *= 1.0 + (-1e-9, -1e-13, 0.0, 1e-13, 1e-9)[i // 9 % 5]
+        elif kind == 6:  # ω beyond ±π (closed_form reduces it)
+            omegas[i] += 2.0 * math.pi * (1 if i % 2 else -1)
+        elif kind == 7:  # q_near far outside the limits
+            qs[i, idx] += 7.0 if i % 2 else -7.0
+        elif kind == 8:  # on the yaw axis of the finger (θ1 is then the centre's)
+            s = _solver(hand, f)
+            e_z = np.array(s.axes_f[2])
+            points[i] = np.array(s.base_f) + e_z * rng.uniform(0.0, 0.2)
+    return qs, points, omegas
+
+
+def _centre(s: object, q: np.ndarray | None) -> tuple[float, ...]:
+    if q is None:
+        return tuple(s.middle_f)
+    return core.centre_at(s.k, *q[s.q_idx].tolist())
+
+
+@pytest.mark.parametrize(("source", "name"), CASES)
+def test_compiled_solve_is_the_interpreted_one(source: str, name: str) -> None:
+    hand = hand_of(source)
+    s = _solver(hand, name)
+    qs, points, omegas = targets(hand, name, 360, seed=1)
+    solve = core.SOLVE.get()
+    seen = set()
+    for i in range(len(qs)):
+        om = math.remainder(float(omegas[i]), 2.0 * math.pi)
+        for q_near in (qs[i], None):
+            c = _centre(s, q_near)
+            for respect in (True, False):
+                want, got = np.zeros(core.OUT), np.zeros(core.OUT)
+                args = (s.k, *points[i].tolist(), om, *c, respect)
+                status = core.solve_at(*args, want, 0)
+                assert solve(*args, got, 0) == status
+                seen.add(status)
+                assert np.array_equal(bits(got), bits(want)), (i, status)
+    assert seen == {core.SOLVED, core.UNREACHABLE, core.OUTSIDE_LIMITS}
+
+
+@pytest.mark.parametrize(("source", "name"), CASES)
+def test_compiled_single_is_the_interpreted_one(source: str, name: str) -> None:
+    hand = hand_of(source)
+    s = _solver(hand, name)
+    qs, points, omegas = targets(hand, name, 180, seed=2)
+    one = core.ONE.get()
+    bad_q = qs[0].copy()
+    bad_q[-1] = np.nan  # a non-finite value outside the finger's columns is refused too
+    cases = [(points[i], math.remainder(float(omegas[i]), 2.0 * math.pi), qs[i]) for i in range(len(qs))]
+    cases += [(points[i], float(omegas[i]), core.np.empty(0)) for i in range(0, len(qs), 5)]
+    cases += [
+        (np.array([np.nan, 0.0, 0.1]), 0.3, qs[0]),
+        (np.array([0.0, 2e6, 0.1]), 0.3, qs[0]),
+        (points[0], math.inf, qs[0]),
+        (points[0], 4.0, qs[0]),  # not reduced
+        (points[0], 0.3, bad_q),
+    ]
+    statuses = set()
+    for p, om, q_near in cases:
+        for respect in (True, False):
+            want, got = np.zeros(core.OUT), np.zeros(core.OUT)
+            status = core.one_at(s.k, s.tape, p, om, q_near, respect, want)
+            assert one(s.k, s.tape, p, om, q_near, respect, got) == status
+            statuses.add(status)
+            assert np.array_equal(bits(got), bits(want))
+    assert statuses == {core.SOLVED, core.UNREACHABLE, core.OUTSIDE_LIMITS, core.INVALID}
+
+
+def _many(fn: object, s: object, p: np.ndarray, w: np.ndarray, q_near: np.ndarray, respect: bool) -> tuple:
+    n = len(w)
+    outs = (
+        np.zeros((n, 4)),
+        np.zeros(n, dtype=np.intp),
+        np.zeros(n, dtype=bool),
+        np.zeros(n, dtype=bool),
+        np.zeros(n),
+        np.zeros((n, 4, 4)),
+        np.zeros((n, 4), dtype=bool),
+        np.zeros((n, 4), dtype=bool),
+        np.zeros(n),
+    )
+    ret = fn(s.k, s.tape, p, w, q_near, respect, *outs)
+    return tuple(ret), outs
+
+
+@pytest.mark.parametrize(("source", "name"), CASES)
+def test_compiled_batch_is_the_interpreted_one(source: str, name: str) -> None:
+    hand = hand_of(source)
+    s = _solver(hand, name)
+    qs, points, omegas = targets(hand, name, 90, seed=3)
+    w = np.array([math.remainder(v, 2.0 * math.pi) for v in omegas.tolist()])
+    many = core.MANY.get()
+    for q_near in (qs, qs[3:4], np.empty((0, hand.nq))):
+        for respect in (True, False):
+            (bad, worst), want = _many(core.many_at, s, points, w, q_near, respect)
+            got_ret, got = _many(many, s, points, w, q_near, respect)
+            assert got_ret == (bad, worst) and bad == 0
+            for a, b in zip(got, want, strict=True):
+                assert np.array_equal(
+                    a.view(np.int64) if a.dtype == np.float64 else a, b.view(np.int64) if b.dtype == np.float64 else b
+                )
+            assert worst == int(np.argmax(want[-1]))
+    for spoil in ("point", "omega", "q_near"):
+        p, ww, qn = points.copy(), w.copy(), qs.copy()
+        {"point": p, "omega": ww, "q_near": qn}[spoil].flat[40] = np.nan
+        assert _many(core.many_at, s, p, ww, qn, True)[0] == _many(many, s, p, ww, qn, True)[0] == (1, 0)
+
+
+@pytest.mark.parametrize(("source", "name"), CASES)
+def test_closed_form_and_its_batch_are_the_interpreted_core(source: str, name: str) -> None:
+    """The public calls return what the interpreted core computes, bit for bit (and raise where it fails)."""
+    hand = hand_of(source)
+    s = _solver(hand, name)
+    qs, points, omegas = targets(hand, name, 120, seed=4)
+    batch = closed_form_batch(hand, name, points, omegas, q_near=qs, branches=True)
+    for i in range(len(qs)):
+        om = reduce_angle(float(omegas[i]))  # as closed_form reduces it
+        want = np.zeros(core.OUT)
+        status = core.one_at(s.k, s.tape, points[i], om, qs[i], True, want)
+        assert batch.reachable[i] == (status != core.UNREACHABLE)
+        if status != core.UNREACHABLE:
+            assert batch.q[i].tolist() == want[core.Q : core.Q + 4].tolist()
+            assert batch.branch[i] == int(want[core.BRANCH])
+            assert batch.branch_valid[i].tolist() == [
+                bool(want[core.REACH + b] and want[core.INSIDE + b]) for b in range(4)
+            ]
+        try:
+            res = closed_form(hand, name, points[i], omegas[i], q_near=qs[i])
+        except Exception:  # noqa: BLE001 - compared with the core's status
+            assert status != core.SOLVED
+            continue
+        assert status == core.SOLVED
+        assert res.solution.q.tolist() == want[core.Q : core.Q + 4].tolist()
+        assert (res.solution.reach, res.solution.elbow) == BRANCHES[int(want[core.BRANCH])]
+        assert res.residual == want[core.RESIDUAL] == batch.residual[i]
+        assert res.point.tolist() == points[i].tolist() and res.omega == om
+        labels = [BRANCHES[b] for b in range(4) if want[core.REACH + b]]
+        assert [(b.reach, b.elbow) for b in res.branches] == labels
+        assert any(b is res.solution for b in res.branches)
+        assert all(type(b.within_limits) is bool for b in res.branches)
+
+
+def test_the_lazy_result_reads_pickles_and_copies_as_a_closed_form_result() -> None:
+    import copy
+    import dataclasses
+    import pickle
+
+    hand = hand_of("prototype")
+    qs, points, omegas = targets(hand, "B", 1, seed=6)
+    fresh = [closed_form(hand, "B", points[0], omegas[0], q_near=qs[0]) for _ in range(5)]
+    a, b, c, d, e = fresh
+    ref = (a.point.tolist(), a.omega, a.solution.q.tolist(), [x.q.tolist() for x in a.branches], a.residual)
+    _ = e.branches  # branches read first: the solution is then one of them
+    assert any(x is e.solution for x in e.branches) and any(x is a.solution for x in a.branches)
+    assert repr(b) == repr(a) and repr(b).startswith("ClosedFormResult(point=array(")
+    for other in (pickle.loads(pickle.dumps(b)), copy.deepcopy(c), copy.copy(d)):
+        assert type(other) is ClosedFormResult
+        got = (other.point.tolist(), other.omega, other.solution.q.tolist(), [x.q.tolist() for x in other.branches])
+        assert (*got, other.residual) == ref
+    assert dataclasses.asdict(a)["solution"]["reach"] == a.solution.reach
+    assert dataclasses.replace(a, residual=1.0).residual == 1.0
+    assert not hasattr(a, "nothing") and [f.name for f in dataclasses.fields(a)][:4] == [
+        "point",
+        "omega",
+        "solution",
+        "branches",
+    ]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        a.omega = 0.0  # type: ignore[misc]
