@@ -7,7 +7,8 @@ Prints, for one finger (default: the prototype's finger A):
   limits, and the branch nearest a per-target ``q_near`` chosen: the planner's use
   (``batch_ns_per_solution``); and the same with every branch's joints returned as well
   (``branches=True``, 128 more bytes of output a target: ``batch_ns_per_solution_with_branch_q``);
-- µs per single ``closed_form`` call with ``q_near``;
+- µs per single ``closed_form`` call with ``q_near`` (``single_call_us``), and the same call with
+  its ``solution.q`` read (``single_call_read_us``: the result's branches are made on first read);
 - µs per solution of a Pinocchio iterative IK baseline on ``--n-iterative`` of the same
   targets: damped least squares on the contact frame with the 4-D task (contact position,
   distal angle ω), ``pin.computeFrameJacobian`` (which runs the forward kinematics) per
@@ -18,10 +19,16 @@ Prints, for one finger (default: the prototype's finger A):
   needs (3 ``np.sqrt``, 7 ``np.arctan2``, 1 ``np.tan``), vectorised by numpy on arrays of the
   solver's chunk size, and ``ratio_to_floor`` = batch / floor (issue 12's goal: <= 3).
 
+- the first call of a fresh interpreter less its second, single and batch: numba's import and
+  the kernels' compilation (``first_call_cold_s``, ``first_batch_call_cold_s``: the child's
+  ``NUMBA_CACHE_DIR`` an empty temporary directory) or their cache load (``first_call_s``,
+  ``first_batch_call_s``); ``--first-call warm`` skips the cold ones, ``none`` all four.
+
 ``--old REV``: the single call of the package at git revision REV (``studies/old_code.py``)
 and of this one on the same targets, interleaved in this process, CPU time of the thread,
-medians: ``old_single_call_us`` / ``new_single_call_us``, and ``fk_check_us``: the FK check each
-call runs (``polish.fk_residual``, one Pinocchio pass), the share of a call that is forward kinematics.
+medians: ``old_single_call_us`` / ``new_single_call_us`` (and ``*_read_us``, reading
+``solution.q`` too), and ``kernel_call_us``: the compiled call each new call makes (the numeric
+checks, the core, the FK check of the answer), the share of a call that is not Python.
 
 Targets: ``--n-unique`` (default 20 000) configurations drawn uniformly within the joint limits
 (seed ``--seed``) give, through Pinocchio FK, contact points and distal angles; the batch tiles
@@ -40,7 +47,9 @@ import json
 import math
 import os
 import platform
+import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Sequence
 from importlib import import_module
@@ -187,6 +196,35 @@ def transcendental_floor_ns(n: int, repeat: int, seed: int) -> float:
     return best_time(passes, repeat) / (chunks * m) * 1e9
 
 
+_FIRST_CALL = """
+import time, numpy as np, graspopt
+from graspopt.solvers.closed_form import closed_form, closed_form_batch
+hand = graspopt.load_hand("prototype")
+q = hand.neutral()
+point, omega = hand.contact_points(q)["A"], hand.distal_angle("A", q)
+times = []
+for _ in range(2):
+    t0 = time.perf_counter()
+    if BATCH:
+        closed_form_batch(hand, "A", np.tile(point, (10, 1)), np.full(10, omega), q_near=q)
+    else:
+        closed_form(hand, "A", point, omega, q_near=q).solution.q
+    times.append(time.perf_counter() - t0)
+print(times[0] - times[1])
+"""
+
+
+def first_call_s(cold: bool, batch: bool) -> float:
+    """A fresh interpreter's first closed form less its second [s] (numba import, compile or cache load)."""
+    env = dict(os.environ)
+    with tempfile.TemporaryDirectory() as cache:
+        if cold:  # the child's cache only: an empty directory of its own
+            env["NUMBA_CACHE_DIR"] = cache
+        code = _FIRST_CALL.replace("BATCH", str(batch))
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+    return float(done.stdout.strip().splitlines()[-1])
+
+
 def old_and_new_single_us(rev: str, args: argparse.Namespace, n_calls: int) -> dict[str, object]:
     """µs of thread CPU time per single call with q_near, the package at ``rev`` and this one, interleaved."""
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -206,24 +244,35 @@ def old_and_new_single_us(rev: str, args: argparse.Namespace, n_calls: int) -> d
                 cf.closed_form(hand, finger, points[i], omegas[i], q_near=qs[i])
             return (time.thread_time() - t0) / len(qs) * 1e6
 
+        def reads(cf=cf, hand=hand, finger=finger, qs=qs, points=points, omegas=omegas) -> float:  # noqa: ANN001
+            t0 = time.thread_time()
+            for i in range(len(qs)):
+                cf.closed_form(hand, finger, points[i], omegas[i], q_near=qs[i]).solution.q  # noqa: B018
+            return (time.thread_time() - t0) / len(qs) * 1e6
+
         figures[f"{tag}_single_call_us"] = singles
-    # The FK check every single call runs (issue 14: one Pinocchio pass and the contact frame),
-    # on the same answers: the share of a call that is forward kinematics.
-    from graspopt.solvers.polish import fk_residual
+        figures[f"{tag}_single_call_read_us"] = reads
+    # The compiled call every single call makes (issue 12: the numeric checks, the core of all
+    # four branches and the FK check of the answer through the finger's tape), on the same
+    # targets: what of a call is not Python.
+    from graspopt.solvers import closed_form_core as core
+    from graspopt.solvers.closed_form import _solver
 
     hand = load_hand(args.hand)
     finger = hand.finger(args.finger or hand.fingers[0].name)
-    qs, points, _ = make_targets(hand, finger.name, n_calls, args.seed)
+    qs, points, omegas = make_targets(hand, finger.name, n_calls, args.seed)
+    s, one, buf = _solver(hand, finger), core.ONE.get(), np.empty(core.OUT)
 
-    def fk_checks() -> float:
+    def kernel_calls() -> float:
         t0 = time.thread_time()
         for i in range(len(qs)):
-            fk_residual(hand, finger, qs[i], points[i])
+            one(s.k, s.tape, points[i], float(omegas[i]), qs[i], True, buf)
         return (time.thread_time() - t0) / len(qs) * 1e6
 
-    figures["fk_check_us"] = fk_checks
+    figures["kernel_call_us"] = kernel_calls
     out = old_code.interleaved(figures, args.repeat)
     out["old_over_new"] = out["old_single_call_us"] / out["new_single_call_us"]
+    out["old_over_new_read"] = out["old_single_call_read_us"] / out["new_single_call_read_us"]
     out["old_rev"] = rev
     return out
 
@@ -262,6 +311,12 @@ def run(args: argparse.Namespace) -> dict[str, object]:
 
     t_single = best_time(singles, args.repeat)
 
+    def reads() -> None:
+        for i in range(n_single):
+            closed_form(hand, finger, points[i], omegas[i], q_near=qs[i]).solution.q  # noqa: B018
+
+    t_read = best_time(reads, args.repeat)
+
     ik = DampedLeastSquaresIK(hand, finger)
     n_it = min(args.n_iterative, n_unique)
     start = hand.neutral()
@@ -291,6 +346,7 @@ def run(args: argparse.Namespace) -> dict[str, object]:
         "batch_reachable_fraction": reachable,
         "batch_max_joint_error_rad": recovered,
         "single_call_us": single_us,
+        "single_call_read_us": t_read / n_single * 1e6,
         "n_single": n_single,
         "iterative_ik_us_per_solution": iter_us,
         "iterative_mean_iterations": iterations / n_it,
@@ -321,7 +377,11 @@ def table(fig: dict[str, object]) -> str:
             "  reachable / max joint error",
             f"{100 * fig['batch_reachable_fraction']:.1f} % / {fig['batch_max_joint_error_rad']:.1e} rad",
         ),
-        (f"single call with q_near ({fig['n_single']} calls)", f"{fig['single_call_us']:.2f} us / call"),
+        (
+            f"single call with q_near ({fig['n_single']} calls)",
+            f"{fig['single_call_us']:.2f} us / call (goal <= 4); reading solution.q too: "
+            f"{fig['single_call_read_us']:.2f} us",
+        ),
         (
             f"iterative DLS IK, Pinocchio ({fig['n_iterative']} targets)",
             f"{fig['iterative_ik_us_per_solution']:.1f} us / solution",
@@ -349,6 +409,12 @@ def main(argv: Sequence[str] | None = None) -> dict[str, object]:
     parser.add_argument("--repeat", type=int, default=5, help="best of this many runs (default 5)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--json", action="store_true", help="print the figures as JSON on the last line")
+    parser.add_argument(
+        "--first-call",
+        choices=("both", "warm", "none"),
+        default="both",
+        help="fresh-interpreter first single and batch calls: cold cache (compile) and warm, warm only, or none",
+    )
     parser.add_argument("--old", metavar="REV", default=None, help="also time single calls of the package at git REV")
     args = parser.parse_args(argv)
     for key in ("n", "n_unique", "n_single", "n_iterative", "repeat"):
@@ -356,12 +422,26 @@ def main(argv: Sequence[str] | None = None) -> dict[str, object]:
             parser.error(f"--{key.replace('_', '-')}: expected >= 1, got {getattr(args, key)}")
     fig = run(args)
     print(table(fig))
+    if args.first_call != "none":
+        kinds = (("cold", True), ("warm", False)) if args.first_call == "both" else (("warm", False),)
+        for kind, cold in kinds:
+            for batch in (False, True):
+                key = f"first_{'batch_' if batch else ''}call{'_cold' if cold else ''}_s"
+                fig[key] = first_call_s(cold, batch)
+                what = "batch" if batch else "single"
+                how = "numba import + compile" if cold else "numba import + cache load"
+                print(f"  first {what} call of a process, {kind} cache ({how}): {fig[key]:.2f} s")
     if args.old:
         fig["old_and_new"] = ab = old_and_new_single_us(args.old, args, min(args.n_single, 1000))
         print(
             f"  single call with q_near, old ({args.old}) against new, same process, thread CPU time: "
             f"old {ab['old_single_call_us']:.2f} us, new {ab['new_single_call_us']:.2f} us "
-            f"({ab['old_over_new']:.2f}x); of which the FK check {ab['fk_check_us']:.2f} us"
+            f"({ab['old_over_new']:.2f}x); of which the compiled call (checks, core, FK check) "
+            f"{ab['kernel_call_us']:.2f} us"
+        )
+        print(
+            f"  the same, reading solution.q: old {ab['old_single_call_read_us']:.2f} us, "
+            f"new {ab['new_single_call_read_us']:.2f} us ({ab['old_over_new_read']:.2f}x)"
         )
     if args.json:
         print(json.dumps(fig))

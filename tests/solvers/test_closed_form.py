@@ -621,7 +621,8 @@ def test_results_are_frozen() -> None:
 def test_benchmark_script_smoke(capsys: pytest.CaptureFixture[str]) -> None:
     """studies/bench_closed_form.py runs end to end on a tiny batch (it is not a timed test)."""
     bench = runpy.run_path(str(REPO / "studies" / "bench_closed_form.py"))
-    bench["main"](["--n", "2000", "--n-single", "50", "--n-iterative", "5", "--repeat", "1", "--json", "--old", "HEAD"])
+    args = ["--n", "2000", "--n-single", "50", "--n-iterative", "5", "--repeat", "1", "--json", "--old", "HEAD"]
+    bench["main"]([*args, "--first-call", "warm"])
     out = capsys.readouterr().out.strip().splitlines()
     figures = json.loads(out[-1])
     for key in (
@@ -631,6 +632,9 @@ def test_benchmark_script_smoke(capsys: pytest.CaptureFixture[str]) -> None:
         "ratio_vs_iterative",
         "floor_ns_per_target",
         "ratio_to_floor",
+        "single_call_read_us",
+        "first_call_s",
+        "first_batch_call_s",
     ):
         assert math.isfinite(figures[key]) and figures[key] > 0, key
     assert figures["n"] == 2000 and figures["iterative_converged"] == 5

@@ -254,3 +254,20 @@ def test_the_lazy_result_reads_pickles_and_copies_as_a_closed_form_result() -> N
     ]
     with pytest.raises(dataclasses.FrozenInstanceError):
         a.omega = 0.0  # type: ignore[misc]
+
+
+def test_the_solver_lookup_forgets_a_freed_hand_and_takes_a_truthy_flag() -> None:
+    import gc
+
+    from graspopt.solvers import closed_form as cf
+
+    hand = load_hand("prototype")
+    qs, points, omegas = targets(hand, "A", 1, seed=7)
+    res = closed_form(hand, "A", points[0], omegas[0], q_near=qs[0], respect_limits=1)  # any truthy value, as before
+    assert res.solution.q.tolist() == closed_form(hand, "A", points[0], omegas[0], q_near=qs[0]).solution.q.tolist()
+    assert closed_form_batch(hand, "A", points, omegas, respect_limits=0).reachable.shape == (1,)
+    key = (id(hand), "A")
+    assert cf._BY_ID[key][1] is _solver(hand, "A")
+    del hand, res
+    gc.collect()
+    assert key not in cf._BY_ID

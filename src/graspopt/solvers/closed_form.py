@@ -33,6 +33,7 @@ import math
 import os
 import threading
 import weakref
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -46,7 +47,7 @@ from ..model.hand import Finger, Hand
 from ..model.kinematics import tape as kinematic_tape
 from . import closed_form_core as core
 from .closed_form_core import ACOS_TOLERANCE, MAX_COORDINATE
-from .polish import check, polish
+from .polish import FK_TOLERANCE, check, polish
 
 __all__ = [
     "ACOS_TOLERANCE",
@@ -229,6 +230,11 @@ class _Solver:
         self.q_cols = slice(i0, i0 + 4) if self.q_idx == list(range(i0, i0 + 4)) else self.q_idx
         self.lower_f = [lo for lo, _ in self.limits_f]
         self.upper_f = [hi for _, hi in self.limits_f]
+        #: Per branch, the fields of its FingerSolution that do not depend on the target.
+        self.solution_fields = [
+            {"finger": finger.name, "joint_names": finger.joint_names, "q": None, "reach": r, "elbow": e}
+            for r, e in BRANCHES
+        ]
         self.no_rows = np.empty((0, self.nq))  # a batch's q_near when none is given
         self.no_rows.setflags(write=False)
 
@@ -240,7 +246,33 @@ class _Solver:
 _SOLVERS: weakref.WeakKeyDictionary[Hand, dict[str, _Solver]] = weakref.WeakKeyDictionary()
 
 
+#: The solvers by ``(id(hand), finger name)`` with a weak reference to the hand: a plain dict
+#: lookup (a WeakKeyDictionary's is ~0.3 µs of a 4 µs call); an entry leaves with its hand.
+_BY_ID: dict[tuple[int, str], tuple[weakref.ref, _Solver]] = {}
+
+
+def _forget(key: tuple[int, str]) -> Callable[[weakref.ref], None]:
+    def forget(ref: weakref.ref) -> None:
+        entry = _BY_ID.get(key)
+        if entry is not None and entry[0] is ref:
+            del _BY_ID[key]
+
+    return forget
+
+
 def _solver(hand: Hand, finger: str | Finger) -> _Solver:
+    if type(finger) is str:
+        hit = _BY_ID.get((id(hand), finger))
+        if hit is not None and hit[0]() is hand:
+            return hit[1]
+    solver = _solver_of(hand, finger)
+    if type(finger) is str:
+        key = (id(hand), finger)
+        _BY_ID[key] = (weakref.ref(hand, _forget(key)), solver)
+    return solver
+
+
+def _solver_of(hand: Hand, finger: str | Finger) -> _Solver:
     try:
         per_hand = _SOLVERS.get(hand)
     except TypeError:  # not weak-referenceable or unhashable: not a Hand
@@ -438,7 +470,7 @@ def closed_form_batch(
     chunks = [slice(a, min(n, a + _CHUNK)) for a in range(0, n, _CHUNK)]
 
     def work(sl: slice) -> int:
-        return _chunk(s, sl, p, w, qn, respect_limits, out)
+        return _chunk(s, sl, p, w, qn, True if respect_limits else False, out)
 
     if len(chunks) > 1 and _WORKERS > 1:
         # The kernel releases the GIL (nogil): chunks run in parallel on the cores.
@@ -523,17 +555,12 @@ def _unreachable(s: _Solver, point: object, distance: float, om: float) -> Unrea
 
 def _branch(s: _Solver, out: np.ndarray, b: int) -> FingerSolution:
     """Branch ``b`` of the core's output ``out`` as a :class:`FingerSolution` (its q a view of ``out``)."""
-    reach, elbow = BRANCHES[b]
     at = core.BRANCH_Q + 4 * b
+    fields = s.solution_fields[b].copy()  # finger, joint_names, reach, elbow
+    fields["q"] = out[at : at + 4]
+    fields["within_limits"] = out.item(core.INSIDE + b) != 0.0
     sol = object.__new__(FingerSolution)
-    sol.__dict__.update(
-        finger=s.finger.name,
-        joint_names=s.finger.joint_names,
-        q=out[at : at + 4],
-        reach=reach,
-        elbow=elbow,
-        within_limits=out.item(core.INSIDE + b) != 0.0,
-    )
+    object.__setattr__(sol, "__dict__", fields)
     return sol
 
 
@@ -605,31 +632,52 @@ def unchecked_solution(
     return FingerSolution._trusted(s.finger.name, s.finger.joint_names, np.array(q), reach, elbow, within)
 
 
-_LAZY = frozenset({"solution", "branches", "point"})
+class _Made:
+    """A field of :class:`_Result` made from the core's output on first read, then an instance attribute.
+
+    A non-data descriptor: once the value is in the instance's ``__dict__`` it is read from there.
+    """
+
+    __slots__ = ("make", "name")
+
+    def __init__(self, make: Callable[[dict], object]) -> None:
+        self.make = make
+        self.name = make.__name__.removeprefix("_made_")
+
+    def __get__(self, obj: object, cls: type | None = None) -> object:
+        if obj is None:
+            return self
+        d = obj.__dict__
+        value = d[self.name] = self.make(d)  # two threads may both make it: equal values, either is kept
+        return value
+
+
+def _made_solution(d: dict) -> FingerSolution:
+    built = d.get("branches")
+    if built is not None:
+        return built[d["_chosen"]]
+    out = d["_out"]
+    return _branch(d["_solver"], out, int(out.item(core.BRANCH)))
+
+
+def _made_branches(d: dict) -> tuple[FingerSolution, ...]:
+    out, s, chosen = d["_out"], d["_solver"], d.get("solution")
+    b = int(out.item(core.BRANCH))
+    reaching = [i for i in range(4) if out.item(core.REACH + i) != 0.0]
+    d["_chosen"] = reaching.index(b)
+    return tuple(chosen if i == b and chosen is not None else _branch(s, out, i) for i in reaching)
+
+
+def _made_point(d: dict) -> np.ndarray:
+    return d["_out"][core.TARGET : core.TARGET + 3]
 
 
 class _Result(ClosedFormResult):
     """A :class:`ClosedFormResult` whose point, solution and branches are made from the core's output on first read."""
 
-    def __getattr__(self, name: str) -> object:
-        d = self.__dict__
-        if name not in _LAZY or "_out" not in d:  # (copy and pickle look up their hooks before the state is set)
-            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        out = d["_out"]
-        if name == "solution":
-            b = int(out.item(core.BRANCH))
-            built = d.get("branches")
-            value = _branch(d["_solver"], out, b) if built is None else built[d["_chosen"]]
-        elif name == "branches":
-            chosen, s = d.get("solution"), d["_solver"]
-            b = int(out.item(core.BRANCH))
-            reaching = [i for i in range(4) if out.item(core.REACH + i) != 0.0]
-            value = tuple(chosen if i == b and chosen is not None else _branch(s, out, i) for i in reaching)
-            d["_chosen"] = reaching.index(b)
-        else:
-            value = out[core.TARGET : core.TARGET + 3]  # the point
-        d[name] = value  # two threads may both make it: equal values, either is kept
-        return value
+    point = _Made(_made_point)
+    solution = _Made(_made_solution)
+    branches = _Made(_made_branches)
 
     def __repr__(self) -> str:
         return ClosedFormResult.__repr__(self).replace(type(self).__qualname__, ClosedFormResult.__qualname__, 1)
@@ -638,6 +686,17 @@ class _Result(ClosedFormResult):
         """Pickled and copied as the plain :class:`ClosedFormResult` it reads as."""
         fields = (self.point, self.omega, self.solution, self.branches, self.residual, self.newton_steps)
         return ClosedFormResult._trusted, fields
+
+
+_F8 = np.dtype(np.float64)
+_ONE = None  # core.ONE compiled, once loaded
+
+
+def _compiled() -> Callable[..., int]:
+    """:data:`core.ONE` compiled (or loaded from the cache) on the first single call."""
+    global _ONE
+    _ONE = core.ONE.get()
+    return _ONE
 
 
 _NO_Q = np.empty(0)  # closed_form's q_near when none is given
@@ -675,10 +734,10 @@ def closed_form(
     s = _solver(hand, finger)
     if (
         type(point) is np.ndarray
-        and point.dtype == np.float64
+        and point.dtype is _F8  # numpy's own float64 descriptor (any other: the full checks)
         and point.shape == (3,)
         and (type(omega) is float or type(omega) is np.float64)
-        and (q_near is None or (type(q_near) is np.ndarray and q_near.dtype == np.float64 and q_near.shape == (s.nq,)))
+        and (q_near is None or (type(q_near) is np.ndarray and q_near.dtype is _F8 and q_near.shape == (s.nq,)))
     ):
         p, om, qn = point, float(omega), _NO_Q if q_near is None else q_near
         if not -math.pi <= om <= math.pi and math.isfinite(om):
@@ -687,11 +746,12 @@ def closed_form(
         p, _, om, _ = _inputs(hand, s, point, omega, q_near)
         qn = _NO_Q if q_near is None else checks.array("q_near", q_near, "")
     out = np.empty(core.OUT)
-    status = core.ONE.get()(s.k, s.tape, p, om, qn, respect_limits, out)
+    status = (_ONE or _compiled())(s.k, s.tape, p, om, qn, True if respect_limits else False, out)
     if status == core.SOLVED:
         if s.exact:
-            residual = float(out[core.RESIDUAL])
-            check(residual, s.finger, p, 0)
+            residual = out.item(core.RESIDUAL)
+            if not residual <= FK_TOLERANCE:
+                check(residual, s.finger, p, 0)  # raises SolverFailed
             result = object.__new__(_Result)
             object.__setattr__(
                 result, "__dict__", {"omega": om, "residual": residual, "newton_steps": 0, "_out": out, "_solver": s}

@@ -160,25 +160,25 @@ def remainder_2pi(x):  # noqa: ANN001, ANN201
     """``math.remainder(x, 2π)`` for a finite ``x``, bit for bit (numba has no ``math.remainder``).
 
     ``|x| <= π``: x itself. ``π < |x| <= 4π``: ``|x| − 2π`` (exact by Sterbenz's lemma) and, when
-    that exceeds π, 2π less again (exact too); at exactly π the even multiple wins (−π).
-    Beyond 4π: CPython's own algorithm (``m_remainder``, ``fmod`` as ``%`` of non-negative
-    operands, which is exact).
+    that exceeds π, 2π less again (exact too); at exactly π the even multiple wins (−π). Both
+    candidates are computed and one is selected (no branch on the data: a mispredicted branch
+    costs more than two subtractions). Beyond 4π: CPython's own algorithm (``m_remainder``,
+    ``fmod`` as ``%`` of non-negative operands, which is exact).
     """
-    if -_PI <= x <= _PI:
-        return x
     ax = abs(x)
     if ax <= _FOUR_PI:
         d = ax - _TWO_PI
-        r = d if d < _PI else d - _TWO_PI
-    else:
-        m = ax % _TWO_PI
-        c = _TWO_PI - m
-        if m < c:
-            r = m
-        elif m > c:
-            r = -c
-        else:  # half-way: the even multiple
-            r = m - 2.0 * ((0.5 * (ax - m)) % _TWO_PI)
+        e = d - _TWO_PI
+        r = math.copysign(1.0, x) * (d if d < _PI else e)
+        return x if ax <= _PI else r
+    m = ax % _TWO_PI
+    c = _TWO_PI - m
+    if m < c:
+        r = m
+    elif m > c:
+        r = -c
+    else:  # half-way: the even multiple
+        r = m - 2.0 * ((0.5 * (ax - m)) % _TWO_PI)
     return math.copysign(1.0, x) * r
 
 
@@ -302,7 +302,7 @@ def solve_at(k, p0, p1, p2, omega, c0, c1, c2, c3, respect_limits, out, o):  # n
         base = math.atan2(wv, wu)
         # Each angle's 2π-representative nearest the centre.
         q0 = c0 + remainder_2pi(t1 - c0)
-        inside0 = lo0 <= q0 <= hi0
+        inside0 = (lo0 <= q0) & (q0 <= hi0)  # & on bools: no branch on the data
         e0 = q0 - c0
         cost0 = e0 * e0
         for j in range(2):  # elbow +1 (the paper's branch a: δ = −acos κ < 0), −1
@@ -315,7 +315,7 @@ def solve_at(k, p0, p1, p2, omega, c0, c1, c2, c3, respect_limits, out, o):  # n
             q1 = c1 + remainder_2pi(t2 - c1)
             q2 = c2 + remainder_2pi(t3 - c2)
             q3 = c3 + remainder_2pi(t4 - c3)
-            inside = inside0 and lo1 <= q1 <= hi1 and lo2 <= q2 <= hi2 and lo3 <= q3 <= hi3
+            inside = inside0 & (lo1 <= q1) & (q1 <= hi1) & (lo2 <= q2) & (q2 <= hi2) & (lo3 <= q3) & (q3 <= hi3)
             e1, e2, e3 = q1 - c1, q2 - c2, q3 - c3
             cost = cost0 + e1 * e1 + e2 * e2 + e3 * e3
             out[o + BRANCH_Q + 4 * b] = q0
@@ -324,10 +324,13 @@ def solve_at(k, p0, p1, p2, omega, c0, c1, c2, c3, respect_limits, out, o):  # n
             out[o + BRANCH_Q + 4 * b + 3] = q3
             out[o + REACH + b] = 1.0
             out[o + INSIDE + b] = 1.0 if inside else 0.0
-            if near < 0 or cost < near_cost:
-                near, near_cost = b, cost
-            if (inside or not respect_limits) and (best < 0 or cost < best_cost):
-                best, best_cost = b, cost
+            # the first of the smallest cost: selected, not branched on
+            nearer = (near < 0) | (cost < near_cost)
+            near = b if nearer else near
+            near_cost = cost if nearer else near_cost
+            better = (inside | (not respect_limits)) & ((best < 0) | (cost < best_cost))
+            best = b if better else best
+            best_cost = cost if better else best_cost
     if near < 0:
         status = UNREACHABLE
         out[o + BRANCH] = 0.0
