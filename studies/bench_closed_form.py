@@ -2,8 +2,9 @@
 
 Prints, for one finger (default: the prototype's finger A):
 
-- ns per finger-solution of ``closed_form_batch`` on a batch of ``--n`` reachable targets
-  (default 10^6), each solved on all four branches (θ1 × elbow), checked against the joint
+- ns per finger-solution of ``closed_form_batch`` (on the module's threads, ``workers``, and
+  on one: ``batch_ns_per_solution_one_thread``, ``ratio_to_floor_one_thread``) on a batch of
+  ``--n`` reachable targets (default 10^6), each solved on all four branches (θ1 × elbow), checked against the joint
   limits, and the branch nearest a per-target ``q_near`` chosen: the planner's use
   (``batch_ns_per_solution``); and the same with every branch's joints returned as well
   (``branches=True``, 128 more bytes of output a target: ``batch_ns_per_solution_with_branch_q``);
@@ -17,8 +18,10 @@ Prints, for one finger (default: the prototype's finger A):
 - the ratio of the iterative time per solution to the batch time per solution;
 - the machine's floor for the batch: ns per target of the 11 transcendental passes the kernel
   needs (3 ``np.sqrt``, 7 ``np.arctan2``, 1 ``np.tan``), vectorised by numpy on arrays of the
-  solver's chunk size, and ``ratio_to_floor`` = batch / floor (issue 12's goal: <= 3).
-
+  solver's chunk size, and ``ratio_to_floor`` = batch / floor (issue 12's goal: <= 3). The
+  floor is kept as it was defined for the numpy kernel: the compiled one calls ``sin`` and
+  ``cos`` of ω where that one took a tangent, and the FK check's four ``cos`` and ``sin`` a
+  target are not in it;
 - the first call of a fresh interpreter less its second, single and batch: numba's import and
   the kernels' compilation (``first_call_cold_s``, ``first_batch_call_cold_s``: the child's
   ``NUMBA_CACHE_DIR`` an empty temporary directory) or their cache load (``first_call_s``,
@@ -297,6 +300,13 @@ def run(args: argparse.Namespace) -> dict[str, object]:
         closed_form_batch(hand, finger, P, W, q_near=Q, branches=True)
 
     t_batch = best_time(batch, args.repeat)
+    cf_module = import_module("graspopt.solvers.closed_form")
+    workers = cf_module._WORKERS
+    cf_module._WORKERS = 1  # the same batch on one thread (the floor's passes run on one)
+    try:
+        t_batch_one = best_time(batch, args.repeat)
+    finally:
+        cf_module._WORKERS = workers
     floor_ns = transcendental_floor_ns(args.n, args.repeat, args.seed)
     t_batch_bq = best_time(batch_with_branch_q, args.repeat)
     out = result["out"]
@@ -343,6 +353,9 @@ def run(args: argparse.Namespace) -> dict[str, object]:
         "batch_ns_per_solution_with_branch_q": t_batch_bq / args.n * 1e9,
         "floor_ns_per_target": floor_ns,
         "ratio_to_floor": batch_ns / floor_ns,
+        "workers": workers,
+        "batch_ns_per_solution_one_thread": t_batch_one / args.n * 1e9,
+        "ratio_to_floor_one_thread": t_batch_one / args.n * 1e9 / floor_ns,
         "batch_reachable_fraction": reachable,
         "batch_max_joint_error_rad": recovered,
         "single_call_us": single_us,
@@ -365,8 +378,13 @@ def run(args: argparse.Namespace) -> dict[str, object]:
 def table(fig: dict[str, object]) -> str:
     rows = [
         (
-            f"batch, {fig['n']:,} targets (4 branches, limits, nearest)",
+            f"batch, {fig['n']:,} targets (4 branches, limits, nearest), {fig['workers']} thread(s)",
             f"{fig['batch_ns_per_solution']:.1f} ns / solution",
+        ),
+        (
+            "  same on one thread",
+            f"{fig['batch_ns_per_solution_one_thread']:.1f} ns / solution; "
+            f"batch / floor = {fig['ratio_to_floor_one_thread']:.2f}",
         ),
         ("  same, every branch's joints returned", f"{fig['batch_ns_per_solution_with_branch_q']:.1f} ns / solution"),
         (

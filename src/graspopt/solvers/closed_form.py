@@ -353,19 +353,31 @@ def _check_q_near(hand: Hand, s: _Solver, q_near: object, n: int | None, *, fini
 _CHUNK = 12288
 
 
-def _usable_cpus() -> int:
-    """Logical CPUs this process may run on."""
+def _physical_cores() -> int:
+    """Physical cores this process may run on: its CPUs' distinct hyperthread sibling sets (Linux sysfs).
+
+    Where the topology cannot be read, two hardware threads a core (as on most x86 machines).
+    """
     try:
-        return len(os.sched_getaffinity(0))
+        cpus = os.sched_getaffinity(0)
     except (AttributeError, OSError):  # pragma: no cover - not Linux
-        return os.cpu_count() or 1
+        return max(1, (os.cpu_count() or 1) // 2)
+    siblings = set()
+    for cpu in cpus:
+        try:
+            with open(f"/sys/devices/system/cpu/cpu{cpu}/topology/thread_siblings_list") as f:
+                siblings.add(f.read().strip())
+        except OSError:  # pragma: no cover - no sysfs topology
+            return max(1, len(cpus) // 2)
+    return max(1, len(siblings))
 
 
-#: Threads the batch solver spreads its chunks over: one per physical core, taking two
-#: hardware threads per core as on most x86 machines. The kernel is SIMD-bound numpy code,
-#: which gains nothing from a core's second hardware thread: on the 2-vCPU benchmark machine
-#: two threads were 12 % slower than one (studies/bench_closed_form.py).
-_WORKERS = max(1, min(4, _usable_cpus() // 2))
+#: Threads the batch solver spreads its chunks over: one per physical core (at most 4). The
+#: kernel is compiled scalar code bound by libm's atan2 and sin/cos, and releases the GIL: on
+#: the benchmark machine (2 vCPUs reported as 2 cores of 1 thread) two threads ran a 500 000
+#: target batch in 318-321 ns a target against 469-489 for one (02:45 UTC, load 1.4; the numpy
+#: kernel before it was 12 % slower on two threads, its SIMD passes sharing a core's units).
+_WORKERS = min(4, _physical_cores())
 _POOL: ThreadPoolExecutor | None = None
 _POOL_LOCK = threading.Lock()
 
