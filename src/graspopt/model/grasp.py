@@ -31,6 +31,7 @@ __all__ = [
     "assemble_grasp",
     "beta",
     "beta_of_floats",
+    "beta_parts",
     "beta_of_tip",
     "check_grasp",
     "check_hand",
@@ -88,14 +89,25 @@ def beta_of_floats(c: list[float], d: list[float], n: list[float], m: list[float
     Raises:
         InvalidInput: ``m`` within :data:`COINCIDENT_COM` of ``c`` (β is undefined).
     """
-    u0, u1, u2 = m[0] - c[0], m[1] - c[1], m[2] - c[2]
-    length = math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
+    length, value = beta_parts(c, d, n, m)
     if length < COINCIDENT_COM:
         raise InvalidInput(
             f"com: expected a centre of mass away from finger {finger!r}'s contact, got one "
             f"{length:.3g} m from it; β (the angle of the contact-to-COM vector) is undefined"
         )
-    return math.atan2(-(n[0] * u0 + n[1] * u1 + n[2] * u2), d[0] * u0 + d[1] * u1 + d[2] * u2)
+    return value
+
+
+def beta_parts(c, d, n, m):  # noqa: ANN001, ANN201 - floats in CPython, compiled by numba too
+    """``(|m − c| [m], β [rad])`` of :func:`beta_of_floats`, unchecked: its arithmetic, plain Python.
+
+    The planner's compiled step (:mod:`graspopt.planning.step_kernel`) runs it too; ``c``,
+    ``d``, ``n``, ``m`` are 3 numbers each (lists, tuples or arrays). β is meaningless when the
+    distance is below :data:`COINCIDENT_COM`.
+    """
+    u0, u1, u2 = m[0] - c[0], m[1] - c[1], m[2] - c[2]
+    length = math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
+    return length, math.atan2(-(n[0] * u0 + n[1] * u1 + n[2] * u2), d[0] * u0 + d[1] * u1 + d[2] * u2)
 
 
 def distal_angle_keeping_beta(
@@ -123,7 +135,8 @@ def omega_keeping_beta(
     centre of mass [m].
 
     The one computation of ω (the public function converts and calls it; the planner's step
-    calls it with values prepared once per plan). Each dot product is summed left to right.
+    calls it with values prepared once per plan, and its compiled step,
+    :mod:`graspopt.planning.step_kernel`, with tuples). Each dot product is summed left to right.
     """
     (x0, x1, x2), (y0, y1, y2), (z0, z1, z2) = axes
     r0, r1, r2 = c[0] - base[0], c[1] - base[1], c[2] - base[2]

@@ -29,6 +29,7 @@ from ..model.grasp import Grasp, check_grasp, hand_of
 from ..model.hand import Hand
 from ..model.objects import Displacement
 from .domain import Theta1Domain, analytic_domain
+from .step_kernel import CompiledSteps
 from .stepping import PlanSteps
 
 __all__ = [
@@ -454,8 +455,35 @@ def plan(
             why, outcome[1] = f"{why}; with min-beta-change: {result.message}", result
         return None, why, None, best
 
+    def recorded(k, s, q, com, targets, branches, frames, rule):  # noqa: ANN001, ANN202 - the reference record
+        if frames is None:
+            frames = kit.frames(q)
+        # one FK pass at q (this thread's, in frames): contacts, β and the equilibrium from the same frames
+        if pair is not None:
+            eq = pair(frames)
+        else:
+            placed = grasp.obj._moved_trusted(com)  # noqa: SLF001 - the plan's checked object, at its step's com
+            eq = equilibrium(hand, q, contact, fingers=grasp.fingers, wrench=wrench, obj=placed)
+        contacts, beta_error, in_domain = kit.measures(frames, com, q)
+        return PlanStep._trusted(
+            index=k,
+            fraction=s,
+            q=q,
+            com=com,
+            targets=MappingProxyType(targets),
+            contacts=MappingProxyType(contacts),
+            beta_error=MappingProxyType(beta_error),
+            branch=MappingProxyType(branches),
+            equilibrium=eq,
+            theta1_in_domain=MappingProxyType(in_domain),
+            redundancy=rule,
+        )
+
     pair = PairAfterFK(hand, contact, grasp.fingers) if wrench is None and len(grasp.fingers) == 2 else None
     kit = PlanSteps(hand, grasp, displacement, domains, chosen == "closed-form")
+    # two fingers, no load: each step one compiled call (its failures rerun below by the reference path)
+    solve = chosen == "closed-form" and first == "fixed-beta"
+    fast = CompiledSteps(kit, contact, PlanStep, solve) if CompiledSteps.applies(kit, wrench, solve) else None
     q = grasp.q.copy()
     solved: list[PlanStep] = []
     failed, reason, partial, lost = None, None, None, False
@@ -466,67 +494,55 @@ def plan(
         if 1.0 - s < 1e-12:
             s = 1.0
         k = len(solved) + 1
-        com, targets = kit.at(s)
-        q_new, branches, frames, rule = solve_step(targets, com, q)
-        if q_new is None:
-            attempts, streak = attempts + 1, 0
-            capped = attempts >= MAX_FAILED_ATTEMPTS
-            if adaptive and halvings < MAX_HALVINGS and not capped:
-                size, halvings = 0.5 * size, halvings + 1
-                continue
-            failed, partial, reason = k, rule, branches
-            com_at = grasp.com + displacement.fraction(reached).translation
-            cause, note = _stop_cause(hand, grasp, displacement, q, com_at, reached, outcome)
-            reason += note
-            if capped and adaptive:
-                cause = "work-cap"
-                reason += (
-                    f" (the plan spent its MAX_FAILED_ATTEMPTS = {MAX_FAILED_ATTEMPTS} failed step attempts; "
-                    f"it stopped at {100 * reached:.2f} % of the motion)"
-                )
-            elif adaptive:
-                reason += (
-                    f" (the step from {100 * reached:.2f} % of the motion failed at every size down to "
-                    f"1/{2**MAX_HALVINGS} of the nominal step)"
-                )
-            break
+        # the compiled step, or None: the reference path below (which also raises its errors)
+        step = fast.step(k, s, q) if fast is not None and solve else None
+        if step is None:
+            com, targets = kit.at(s)
+            q_new, branches, frames, rule = solve_step(targets, com, q)
+            if q_new is None:
+                attempts, streak = attempts + 1, 0
+                capped = attempts >= MAX_FAILED_ATTEMPTS
+                if adaptive and halvings < MAX_HALVINGS and not capped:
+                    size, halvings = 0.5 * size, halvings + 1
+                    continue
+                failed, partial, reason = k, rule, branches
+                com_at = grasp.com + displacement.fraction(reached).translation
+                cause, note = _stop_cause(hand, grasp, displacement, q, com_at, reached, outcome)
+                reason += note
+                if capped and adaptive:
+                    cause = "work-cap"
+                    reason += (
+                        f" (the plan spent its MAX_FAILED_ATTEMPTS = {MAX_FAILED_ATTEMPTS} failed step attempts; "
+                        f"it stopped at {100 * reached:.2f} % of the motion)"
+                    )
+                elif adaptive:
+                    reason += (
+                        f" (the step from {100 * reached:.2f} % of the motion failed at every size down to "
+                        f"1/{2**MAX_HALVINGS} of the nominal step)"
+                    )
+                break
+            step = fast.record(k, s, q_new, com, targets, rule) if fast is not None and frames is None else None
+            if step is None:
+                step = recorded(k, s, q_new, com, targets, branches, frames, rule)
         halvings, streak = 0, streak + 1
         if streak >= GROW_AFTER:  # grow back only after GROW_AFTER successes in a row at this size
             size, streak = min(nominal, 2.0 * size), 0
-        if frames is None:
-            frames = kit.frames(q_new)
-        # one FK pass at q_new (this thread's, in frames): contacts, β and the equilibrium from the same frames
-        if pair is not None:
-            eq = pair(frames)
-        else:
-            placed = grasp.obj._moved_trusted(com)  # noqa: SLF001 - the plan's checked object, at its step's com
-            eq = equilibrium(hand, q_new, contact, fingers=grasp.fingers, wrench=wrench, obj=placed)
-        contacts, beta_error, in_domain = kit.measures(frames, com, q_new)
-        solved.append(
-            PlanStep._trusted(
-                index=k,
-                fraction=s,
-                q=q_new,
-                com=com,
-                targets=MappingProxyType(targets),
-                contacts=MappingProxyType(contacts),
-                beta_error=MappingProxyType(beta_error),
-                branch=MappingProxyType(branches),
-                equilibrium=eq,
-                theta1_in_domain=MappingProxyType(in_domain),
-                redundancy=rule,
-            )
-        )
-        q = q_new
+        solved.append(step)
+        q = step.q
         reached = s
-        eq = solved[-1].equilibrium
-        if eq.wrench is not None and len(grasp.fingers) >= 3:
-            corners[0] = eq.wrench.corners
-        if not bool(eq.holds):
+        verdict = step.__dict__.get("_eq")  # a compiled step's (margin, holds, best line): its record is lazy
+        if verdict is None:
+            eq = step.equilibrium
+            if eq.wrench is not None and len(grasp.fingers) >= 3:
+                corners[0] = eq.wrench.corners
+            margin, holds, loaded = float(eq.margin), bool(eq.holds), eq.wrench is not None
+        else:
+            margin, holds, loaded = verdict[0], verdict[1], False
+        if not holds:
             # The object would drop here: later steps would plan a motion nobody can execute.
             failed, lost, cause = k, True, "equilibrium-lost"
-            why = "no line lies in both friction cones" if eq.wrench is None else "no forces in the cones hold the load"
-            reason = f"equilibrium lost at step {k}: {why} (margin {math.degrees(float(eq.margin)):.3f} deg)"
+            why = "no forces in the cones hold the load" if loaded else "no line lies in both friction cones"
+            reason = f"equilibrium lost at step {k}: {why} (margin {math.degrees(margin):.3f} deg)"
             break
     if problems:
         from ..solvers.nlp import cache

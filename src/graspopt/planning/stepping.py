@@ -31,7 +31,7 @@ from ..solvers.closed_form import closed_form, finger_solver, nearest_branch
 from ..solvers.polish import check
 from .domain import Theta1Domain
 
-__all__ = ["PlanSteps"]
+__all__ = ["PlanSteps", "reach_of"]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -80,10 +80,18 @@ class PlanSteps:
         ``displacement.fraction(s)``, in the arithmetic of :meth:`Displacement.apply`.
         """
         t = self.translation * s
-        rotation_t = np.array(pin.exp3(self.rotation_vector * s)).T
+        rotation = self.rotation_at(s)
         m = self.com0
-        targets = {f: m + rel @ rotation_t + t for f, rel in zip(self.names, self.relative0, strict=True)}
+        targets = {f: m + rotation.dot(rel) + t for f, rel in zip(self.names, self.relative0, strict=True)}
         return m + t, targets
+
+    def rotation_at(self, s: float) -> np.ndarray:
+        """The object's rotation at the fraction ``s``, ``exp3`` of the rotation vector times s (a fresh (3, 3) array).
+
+        ``rotation.dot(c − m)`` is :meth:`Displacement.apply`'s ``(c − m) @ R.T`` bit for bit
+        (the same BLAS product; tested).
+        """
+        return pin.exp3(self.rotation_vector * s)
 
     def closed_form(
         self, targets: Mapping[str, np.ndarray], com: np.ndarray, q_prev: np.ndarray
@@ -107,14 +115,7 @@ class PlanSteps:
         for i, (f, s) in enumerate(zip(self.names, self.solvers, strict=True)):
             target = targets[f]
             c = target.tolist()
-            # Keep the reach branch of the previous step (θ1 continuity): the target in front of
-            # the finger plane at the previous θ1, or behind it.
-            theta1 = previous[s.q_idx[0]]
-            (x0, x1, x2), (y0, y1, y2), _ = s.axes_f
-            ct, st = math.cos(theta1), math.sin(theta1)
-            b0, b1, b2 = s.base_f
-            ahead = (c[0] - b0) * (ct * x0 + st * y0) + (c[1] - b1) * (ct * x1 + st * y1)
-            reach = 1 if ahead + (c[2] - b2) * (ct * x2 + st * y2) >= 0.0 else -1
+            reach = reach_of(s.axes_f, s.base_f, c, previous[s.q_idx[0]])  # θ1 continuity
             omega = omega_keeping_beta(s.axes_f, s.base_f, c, m, self.betas[i], reach)
             if s.exact:
                 if not -math.pi <= omega <= math.pi:
@@ -162,3 +163,17 @@ class PlanSteps:
         values = q.tolist()
         in_domain = {f: d.sub_contains(values[j] - start) for f, j, start, d in self.domains}
         return contacts, beta_error, in_domain
+
+
+def reach_of(axes, base, c, theta1):  # noqa: ANN001, ANN201
+    """The reach branch (+1 / -1) that keeps θ1 continuous: ``c`` in front of the finger plane at ``theta1``, or behind.
+
+    ``axes``: the finger's e_x, e_y, e_z at θ1 = 0 (world); ``base`` [m]; ``c`` the target [m];
+    ``theta1`` the previous θ1 [rad]. The one computation: :meth:`PlanSteps.closed_form` and the
+    compiled step (:mod:`graspopt.planning.step_kernel`) call it.
+    """
+    (x0, x1, x2), (y0, y1, y2), _ = axes
+    ct, st = math.cos(theta1), math.sin(theta1)
+    b0, b1, b2 = base
+    ahead = (c[0] - b0) * (ct * x0 + st * y0) + (c[1] - b1) * (ct * x1 + st * y1)
+    return 1 if ahead + (c[2] - b2) * (ct * x2 + st * y2) >= 0.0 else -1
