@@ -16,6 +16,11 @@
   run: ``tasks_casadi_ipopt_s``, ``plan_step_casadi_ipopt_us``. CPU times (of the thread) are
   printed beside the wall times (``*_cpu_s``, ``*_cpu_us``): the machine is shared.
 
+The compiled step (:mod:`graspopt.planning.step_kernel`, numba): a fresh interpreter's
+compilation of its kernel (``step_kernel_first_call_cold_s``, the cache emptied first into a
+temporary ``NUMBA_CACHE_DIR`` of the child only) or its cache load (``step_kernel_first_call_s``),
+numba's import (``numba_import_s``) timed apart, before it.
+
 ``--old REV``: the closed-form and the CasADi plan step of the package at git revision REV
 (``studies/old_code.py``) and of this one, interleaved in this process, CPU time of the thread
 (the step as above), medians: ``old_plan_step_closed_form_us`` / ``new_plan_step_closed_form_us``,
@@ -41,11 +46,14 @@ import functools
 import json
 import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Iterator
 from importlib import import_module
 
+import numpy as np
 import pinocchio as pin
 
 from graspopt.contact.materials import materials, resolve_contact
@@ -147,20 +155,64 @@ def old_and_new_step_us(rev: str, k: int, repeat: int) -> dict:
     return out
 
 
-def step_shares_us(hand, grasp, n: int = 2000, repeat: int = 5) -> tuple[float, float]:  # noqa: ANN001
-    """(FK pass + two contact frames, the pair's 16-line test from them) [µs of thread CPU time], medians."""
+_FIRST_STEP = """
+import time
+t0 = time.perf_counter()
+import numba
+t1 = time.perf_counter()
+from graspopt.planning import step_kernel
+t2 = time.perf_counter()
+step_kernel.KERNEL.get()
+print(t1 - t0, time.perf_counter() - t2)
+"""
+
+
+def first_step_s(cold: bool) -> tuple[float, float]:
+    """(numba's import, the step kernel's compile or cache load) in a fresh interpreter [s, wall]."""
+    env = dict(os.environ)
+    with tempfile.TemporaryDirectory() as cache:
+        if cold:  # the child's cache only: an empty directory of its own
+            env["NUMBA_CACHE_DIR"] = cache
+        done = subprocess.run([sys.executable, "-c", _FIRST_STEP], capture_output=True, text=True, env=env, check=True)
+    numba_s, kernel_s = (float(v) for v in done.stdout.split()[-2:])
+    return numba_s, kernel_s
+
+
+def step_shares_us(hand, grasp, n: int = 2000, repeat: int = 5) -> dict[str, float]:  # noqa: ANN001
+    """Parts of one step at the start [µs of thread CPU time, medians]: the reference path's and the compiled one's.
+
+    ``step_fk_us``: the reference path's FK pass and two contact frames; ``step_equilibrium_us``:
+    its 16-line test of the pair from them (PairAfterFK); ``step_kernel_us``: the compiled step's
+    kernel call alone (closed form, FK, β, domain, 16 lines); ``step_compiled_us``: the compiled
+    step with its targets and record (:meth:`CompiledSteps.step`).
+    """
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from old_code import thread_us
 
     from graspopt.contact.equilibrium import PairAfterFK
     from graspopt.contact.fingertips import columns_at
+    from graspopt.planning.domain import analytic_domain
+    from graspopt.planning.planner import PlanStep
+    from graspopt.planning.step_kernel import O_TARGETS, CompiledSteps
+    from graspopt.planning.stepping import PlanSteps
 
-    pair = PairAfterFK(hand, "ecoflex-00-30", grasp.fingers)
+    contact = resolve_contact("ecoflex-00-30")
+    pair = PairAfterFK(hand, contact, grasp.fingers)
     q = grasp.q
     frames = columns_at(hand, q, grasp.fingers)
-    fk = [thread_us(lambda: columns_at(hand, q, grasp.fingers), n) for _ in range(repeat)]
-    eq = [thread_us(lambda: pair(frames), n) for _ in range(repeat)]
-    return statistics.median(fk), statistics.median(eq)
+    motion = Displacement(translation=(0.0, 0.0, 0.010), rotation_vector=(0.0, 0.26, 0.0))  # task d
+    domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers}
+    steps = CompiledSteps(PlanSteps(hand, grasp, motion, domains, True), contact, PlanStep, True)
+    out = np.empty(steps.size)
+    rotation = steps.kit.rotation_at(0.01)
+    out[O_TARGETS : O_TARGETS + 3], out[O_TARGETS + 3 : O_TARGETS + 6] = (rotation.dot(r) for r in steps.relative)
+    parts = {
+        "step_fk_us": lambda: columns_at(hand, q, grasp.fingers),
+        "step_equilibrium_us": lambda: pair(frames),
+        "step_kernel_us": lambda: steps.kernel(steps.k, steps.tape, q, 0.01, True, out),
+        "step_compiled_us": lambda: steps.step(1, 0.01, q),
+    }
+    return {k: statistics.median(thread_us(fn, n) for _ in range(repeat)) for k, fn in parts.items()}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -169,6 +221,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--boundaries", type=int, default=5, help="continuation boundaries timed per solver")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--old", metavar="REV", default=None, help="also time the step of the package at git REV")
+    parser.add_argument(
+        "--first-call",
+        choices=("both", "warm", "none"),
+        default="both",
+        help="the step kernel in a fresh interpreter: cold cache (compile) and warm (cache load), warm only, or none",
+    )
     args = parser.parse_args(argv)
 
     hand = load_hand("prototype")
@@ -184,7 +242,7 @@ def main(argv: list[str] | None = None) -> int:
     step_nl_us, step_nl_cpu = plan_step_us(hand, grasps["sphere"], "casadi", 100, 2 * args.repeat + 1)
     with ipopt_alone():
         step_old_us, step_old_cpu = plan_step_us(hand, grasps["sphere"], "casadi", 20, args.repeat + 1)
-    share_fk_us, share_eq_us = step_shares_us(hand, grasps["sphere"])
+    shares = step_shares_us(hand, grasps["sphere"])
 
     # Baseline: one Pinocchio FK pass per planned step (both fingers), same process.
     data = hand.model.createData()
@@ -222,8 +280,7 @@ def main(argv: list[str] | None = None) -> int:
         "plan_step_closed_form_cpu_us": step_cf_cpu,
         "plan_step_casadi_cpu_us": step_nl_cpu,
         "plan_step_casadi_ipopt_cpu_us": step_old_cpu,
-        "step_fk_us": share_fk_us,
-        "step_equilibrium_us": share_eq_us,
+        **shares,
         "baseline_fk_per_step_s": fk_s,
         "continuation_boundary_ms": boundary_ms["auto"],
         "continuation_boundary_ms_auto": boundary_ms["auto"],
@@ -243,8 +300,9 @@ def main(argv: list[str] | None = None) -> int:
         f"{step_old_cpu:.1f} us)"
     )
     print(
-        f"of one step, CPU: the FK pass and two contact frames {share_fk_us:.1f} us, the pair's 16-line test from "
-        f"them {share_eq_us:.1f} us"
+        f"of one step, CPU: the compiled step {shares['step_compiled_us']:.2f} us, of which its kernel call "
+        f"{shares['step_kernel_us']:.2f} us; the reference path's FK pass and two contact frames "
+        f"{shares['step_fk_us']:.1f} us, its 16-line test from them {shares['step_equilibrium_us']:.1f} us"
     )
     print(
         f"baseline: one Pinocchio FK pass per step = {fk_s * 1e3:.2f} ms "
@@ -254,6 +312,17 @@ def main(argv: list[str] | None = None) -> int:
         f"one continuation boundary at 0.01 deg: default (SQP, IPOPT fallback) {boundary_ms['auto']:.1f} ms "
         f"(goal <= 20 ms); IPOPT only {boundary_ms['ipopt']:.1f} ms, SQP only {boundary_ms['sqp']:.1f} ms"
     )
+    if args.first_call != "none":
+        if args.first_call == "both":
+            _, summary["step_kernel_first_call_cold_s"] = first_step_s(cold=True)
+        summary["numba_import_s"], summary["step_kernel_first_call_s"] = first_step_s(cold=False)
+        cold = summary.get("step_kernel_first_call_cold_s")
+        print(
+            "the compiled step's kernel in a fresh interpreter (wall): "
+            + (f"cold cache (compile) {cold:.2f} s, " if cold is not None else "")
+            + f"warm cache (load) {summary['step_kernel_first_call_s']:.2f} s, after numba's import "
+            f"{summary['numba_import_s']:.2f} s"
+        )
     if args.old:
         summary["old_and_new"] = ab = old_and_new_step_us(args.old, 100, 2 * args.repeat + 1)
         print(

@@ -52,7 +52,8 @@ def test_table1_reports_both_methods(tmp_path, capsys) -> None:
 
 
 def test_bench_plan_prints_its_figures(capsys) -> None:
-    code, out = run_study("bench_plan.py", ["--repeat", "1", "--boundaries", "1", "--json"], capsys)
+    args = ["--repeat", "1", "--boundaries", "1", "--first-call", "warm", "--json"]
+    code, out = run_study("bench_plan.py", args, capsys)
     summary = json.loads(out.strip().splitlines()[-1])
     assert code == 0 and summary["tasks_all_ok_closed_form"] and summary["tasks_all_ok_casadi"]
     for key in ("tasks_closed_form_s", "tasks_casadi_s", "tasks_casadi_ipopt_s", "continuation_boundary_ms"):
@@ -60,6 +61,8 @@ def test_bench_plan_prints_its_figures(capsys) -> None:
     for key in ("plan_step_closed_form_us", "plan_step_casadi_us", "plan_step_casadi_ipopt_us"):  # differences
         assert math.isfinite(summary[key]), key
     assert summary["step_fk_us"] > 0 and summary["step_equilibrium_us"] > 0
+    assert 0 < summary["step_kernel_us"] < summary["step_compiled_us"]
+    assert summary["step_kernel_first_call_s"] > 0 and summary["numba_import_s"] > 0
 
 
 @pytest.mark.parametrize(
