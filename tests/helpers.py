@@ -109,3 +109,24 @@ def run_threads(work: Callable[[int], None], n: int) -> None:
             th.join()
     finally:
         sys.setswitchinterval(old)
+
+
+def plan_starts(hand, grasp, rng: np.random.Generator, near: int = 6, anywhere: int = 0) -> list[np.ndarray]:  # noqa: ANN001
+    """Configurations to start a plan step from: the grasp's q, each of its fingers' joints at each limit,
+    straight fingers (L2, L3, L4 in line), ``near`` random ones within 0.3 rad of the grasp's and
+    ``anywhere`` uniform within the limits (other branches, θ1 turned away from the target)."""
+    out = [grasp.q.copy()]
+    for f in grasp.fingers:
+        for j in hand.finger(f).q_indices:
+            for bound in (hand.lower[j], hand.upper[j]):
+                q = grasp.q.copy()
+                q[j] = bound
+                out.append(q)
+    straight = grasp.q.copy()
+    for f in grasp.fingers:
+        straight[list(hand.finger(f).q_indices[1:])] = 0.0
+    out.append(straight)
+    out.extend(np.clip(grasp.q + rng.uniform(-0.3, 0.3, (near, hand.nq)), hand.lower, hand.upper))
+    if anywhere:
+        out.extend(rng.uniform(hand.lower, hand.upper, (anywhere, hand.nq)))
+    return out

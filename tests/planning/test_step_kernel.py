@@ -27,21 +27,13 @@ from graspopt.planning.planner import PlanStep, plan
 from graspopt.planning.step_kernel import O_Q, CompiledSteps
 from graspopt.planning.stepping import PlanSteps
 
+from helpers import plan_starts
+
 MATERIAL = "ecoflex-00-30"
 
 
 @pytest.fixture(scope="module")
-def hand() -> go.Hand:
-    return go.load_hand("prototype")
-
-
-@pytest.fixture(scope="module")
-def starts(hand: go.Hand) -> dict[str, go.Grasp]:
-    return {"sphere": go.initial_grasp(hand, go.Sphere()), "cube": go.initial_grasp(hand, go.Cube())}
-
-
-@pytest.fixture(scope="module")
-def grasps(hand: go.Hand, starts: dict) -> list[go.Grasp]:
+def grasps(starts: dict) -> list[go.Grasp]:
     """The prototype's two grasps and one of a hand whose joints turn ±3.5 rad (every branch within its limits)."""
     wide = go.load_hand(HandParameters(name="wide", limits=((-3.5, 3.5),) * 4))
     return [starts["sphere"], starts["cube"], go.initial_grasp(wide, go.Sphere())]
@@ -51,24 +43,6 @@ def _kit(hand: go.Hand, grasp: go.Grasp, disp: go.Displacement) -> PlanSteps:
     contact = go.resolve_contact(MATERIAL)
     domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers}
     return PlanSteps(hand, grasp, disp, domains, True)
-
-
-def _starts_from(hand: go.Hand, grasp: go.Grasp, rng: np.random.Generator) -> list[np.ndarray]:
-    """The grasp's q, every joint at each limit, straight fingers (L2, L3, L4 in line), random starts."""
-    out = [grasp.q.copy()]
-    for f in grasp.fingers:
-        for j in hand.finger(f).q_indices:
-            for bound in (hand.lower[j], hand.upper[j]):
-                q = grasp.q.copy()
-                q[j] = bound
-                out.append(q)
-    straight = grasp.q.copy()
-    for f in grasp.fingers:
-        straight[list(hand.finger(f).q_indices[1:])] = 0.0
-    out.append(straight)
-    out.extend(np.clip(grasp.q + rng.uniform(-0.3, 0.3, (4, hand.nq)), hand.lower, hand.upper))
-    out.extend(rng.uniform(hand.lower, hand.upper, (4, hand.nq)))  # anywhere: other branches, θ1 behind the target
-    return out
 
 
 def _reference(kit: PlanSteps, pair: PairAfterFK, s: float, q_prev: np.ndarray):  # noqa: ANN202
@@ -126,7 +100,7 @@ def test_the_compiled_step_is_the_reference_path(grasps: list) -> None:
     for grasp in grasps:
         hand = grasp.hand
         pair = PairAfterFK(hand, MATERIAL, grasp.fingers)
-        for q_prev in _starts_from(hand, grasp, rng):
+        for q_prev in plan_starts(hand, grasp, rng, near=4, anywhere=4):
             # small steps; the large ones reach the workspace's edge, a limit, and beyond
             for scale in (1e-4, 1e-3, 3e-3, 0.02, 0.08, 0.3):
                 axis = grasp.contacts["B"] - grasp.contacts["A"]
@@ -158,7 +132,7 @@ def test_the_kernel_is_its_python_source_bit_for_bit(grasps: list) -> None:
     statuses = set()
     for grasp in grasps:
         hand = grasp.hand
-        for q_prev in _starts_from(hand, grasp, rng)[::2]:
+        for q_prev in plan_starts(hand, grasp, rng, near=4, anywhere=4)[::2]:
             disp = go.Displacement(translation=rng.uniform(-0.05, 0.05, 3), rotation_vector=(0.0, 0.3, -0.2))
             steps = CompiledSteps(_kit(hand, grasp, disp), go.resolve_contact(MATERIAL), PlanStep, True)
             for s, solve in ((0.1, True), (1.0, True), (0.5, False)):
@@ -185,7 +159,7 @@ def test_the_record_of_an_nlp_step_is_the_reference_record(grasps: list) -> None
         kit = _kit(hand, grasp, go.Displacement(translation=(0.004, -0.002, 0.006), rotation_vector=(0.0, 0.2, 0.1)))
         steps = CompiledSteps(kit, go.resolve_contact(MATERIAL), PlanStep, False)
         pair = PairAfterFK(hand, MATERIAL, grasp.fingers)
-        qs = _starts_from(hand, grasp, rng)
+        qs = plan_starts(hand, grasp, rng, near=4, anywhere=4)
         for _, j, start, domain in kit.domains:  # θ1 at its sub domain's bounds, inside and outside the tolerance
             for bound in domain.sub or ():
                 for ulps in (-3e-12, -1e-12, -5e-13, 0.0, 5e-13, 1e-12, 3e-12):

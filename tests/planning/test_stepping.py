@@ -24,7 +24,7 @@ from graspopt.planning.planner import plan
 from graspopt.planning.stepping import PlanSteps
 from graspopt.solvers.closed_form import closed_form
 
-from helpers import run_threads
+from helpers import plan_starts, run_threads
 
 
 @pytest.fixture(scope="module")
@@ -72,23 +72,6 @@ def _fast_step(kit: PlanSteps, targets: dict, com: np.ndarray, q_prev: np.ndarra
     return q, branches
 
 
-def _starts_from(hand: go.Hand, grasp: go.Grasp, rng: np.random.Generator) -> list[np.ndarray]:
-    """The grasp's q, a joint at each limit, straight fingers (L2, L3, L4 in line)."""
-    out = [grasp.q.copy()]
-    for f in grasp.fingers:
-        for j in hand.finger(f).q_indices:
-            for bound in (hand.lower[j], hand.upper[j]):
-                q = grasp.q.copy()
-                q[j] = bound
-                out.append(q)
-    straight = grasp.q.copy()
-    for f in grasp.fingers:
-        straight[list(hand.finger(f).q_indices[1:])] = 0.0
-    out.append(straight)
-    out.extend(np.clip(grasp.q + rng.uniform(-0.3, 0.3, (6, hand.nq)), hand.lower, hand.upper))
-    return out
-
-
 def test_targets_are_the_displacements_bit_for_bit(hand: go.Hand, starts: dict) -> None:
     rng = np.random.default_rng(1)
     for grasp in starts.values():
@@ -108,7 +91,7 @@ def test_the_closed_form_step_is_the_public_calls(hand: go.Hand, starts: dict) -
     rng = np.random.default_rng(7)
     solved = failed = 0
     for grasp in starts.values():
-        for q_prev in _starts_from(hand, grasp, rng):
+        for q_prev in plan_starts(hand, grasp, rng):
             prev = dict(zip(grasp.fingers, hand.tip_geometry(q_prev, grasp.fingers).values(), strict=True))
             # small steps; the large ones reach the workspace's edge, a limit, and beyond
             for scale in (1e-4, 1e-4, 1e-3, 1e-3, 3e-3, 0.05, 0.3):
@@ -134,7 +117,7 @@ def test_the_record_is_tip_geometry_and_beta_of_tip(hand: go.Hand, starts: dict)
     rng = np.random.default_rng(3)
     for grasp in starts.values():
         kit = _kit(hand, grasp, go.Displacement(translation=(0.0, 0.0, 0.01)))
-        for q in _starts_from(hand, grasp, rng):
+        for q in plan_starts(hand, grasp, rng):
             com = grasp.com + rng.uniform(-0.01, 0.01, 3)
             contacts, beta_error, in_domain = kit.measures(kit.frames(q), com, q)
             tips = hand.tip_geometry(q, grasp.fingers)
