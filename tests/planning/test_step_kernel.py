@@ -20,7 +20,7 @@ import graspopt as go
 from graspopt.contact.equilibrium import PairAfterFK
 from graspopt.errors import GraspoptError
 from graspopt.model.generator import HandParameters
-from graspopt.model.grasp import omega_keeping_beta
+from graspopt.model.grasp import assemble_grasp, omega_keeping_beta
 from graspopt.planning import step_kernel
 from graspopt.planning.domain import analytic_domain
 from graspopt.planning.planner import PlanStep, plan
@@ -41,8 +41,8 @@ def grasps(starts: dict) -> list[go.Grasp]:
 
 def _kit(hand: go.Hand, grasp: go.Grasp, disp: go.Displacement) -> PlanSteps:
     contact = go.resolve_contact(MATERIAL)
-    domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers}
-    return PlanSteps(hand, grasp, disp, domains, True)
+    domains = {f: analytic_domain(hand, grasp, contact, f) for f in grasp.fingers if hand.is_paper_structured(f)}
+    return PlanSteps(hand, grasp, disp, domains, all(hand.is_paper_structured(f) for f in grasp.fingers))
 
 
 def _reference(kit: PlanSteps, pair: PairAfterFK, s: float, q_prev: np.ndarray):  # noqa: ANN202
@@ -150,11 +150,17 @@ def test_the_kernel_is_its_python_source_bit_for_bit(grasps: list) -> None:
     assert {step_kernel.OK, step_kernel.UNREACHABLE} <= statuses, statuses
 
 
-def test_the_record_of_an_nlp_step_is_the_reference_record(grasps: list) -> None:
-    """The kernel's second half at a given q (the CasADi step): contacts, β, θ1 in domain (at its bounds), the pair."""
+def test_the_record_of_an_nlp_step_is_the_reference_record(grasps: list, allegro: go.Hand) -> None:
+    """The kernel's second half at a given q (the CasADi step): contacts, β, θ1 in domain (at its bounds), the pair.
+
+    Also on the Allegro's index (paper-structured, an empty sub domain) and thumb (not: no domain).
+    """
     rng = np.random.default_rng(8)
+    q = rng.uniform(allegro.lower, allegro.upper)
+    c = allegro.contact_points(q)
+    obj = go.Sphere().moved_to(0.5 * (c["index"] + c["thumb"]))
     flags = set()
-    for grasp in grasps:
+    for grasp in [*grasps, assemble_grasp(allegro, obj, q, ("index", "thumb"))]:
         hand = grasp.hand
         kit = _kit(hand, grasp, go.Displacement(translation=(0.004, -0.002, 0.006), rotation_vector=(0.0, 0.2, 0.1)))
         steps = CompiledSteps(kit, go.resolve_contact(MATERIAL), PlanStep, False)
