@@ -454,3 +454,18 @@ def test_bench_nlp_study_smoke():
     ):
         assert summary[key] > 0
     assert summary["max_joint_diff_rad"] <= 1e-8
+
+
+def test_iterations_of_a_problem_ipopt_refuses_before_iterating_is_zero() -> None:
+    # An overconstrained NLP (three equalities on one variable): IPOPT returns
+    # Not_Enough_Degrees_Of_Freedom without iterating, and CasADi's iter_count is unset memory.
+    from graspopt.solvers.nlp.program import iterations_of
+
+    x = ca.SX.sym("x", 1)
+    options = {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes"}
+    solver = ca.nlpsol("s", "ipopt", {"x": x, "f": x**2, "g": ca.vertcat(x, x - 1, 2 * x)}, options)
+    solver(x0=0, lbg=0, ubg=0)
+    stats = solver.stats()
+    assert stats["return_status"] == "Not_Enough_Degrees_Of_Freedom"
+    assert iterations_of(stats) == 0
+    assert iterations_of({"return_status": "Solve_Succeeded", "iter_count": 7}) == 7

@@ -55,6 +55,20 @@ CONTINUATION_STEPS = 4
 #: points of the constraints; sqpmethod ends so when the multipliers of an ill-conditioned
 #: constraint Jacobian (near a fold) cannot reach ``tol_du``.
 _STATIONARY = frozenset({"Search_Direction_Becomes_Too_Small"})
+#: IPOPT's return statuses of a problem it refuses before its first iteration: CasADi's
+#: ``iter_count`` is then never written and reads as whatever memory held (measured: casadi
+#: 3.8.2, "Not_Enough_Degrees_Of_Freedom" gave -665891408, 1108299184, 1374622640 in three runs).
+PRE_ITERATION = frozenset(
+    {"Not_Enough_Degrees_Of_Freedom", "Invalid_Problem_Definition", "Invalid_Option", "Insufficient_Memory"}
+)
+
+
+def iterations_of(stats: dict) -> int:
+    """The iterations a CasADi solve made, from its ``stats()``: 0 where IPOPT refused the problem first."""
+    if str(stats.get("return_status", "")) in PRE_ITERATION:
+        return 0
+    return int(stats.get("iter_count", 0))
+
 
 #: An iterate this far outside the bounds [rad] has diverged (an SQP whose QP failed, seen at
 #: 1e12 rad; it may even report success): a failure, and not reported as "the best point
@@ -287,7 +301,7 @@ class _Program(_Builder):
         elapsed = time.perf_counter() - t0
         stats = solver.stats()
         status = str(stats.get("return_status", "unknown"))
-        iterations = int(stats.get("iter_count", 0))
+        iterations = iterations_of(stats)
         x = np.array(out[0].elements())
         aux = None
         if self._aux_start.size:
