@@ -5,8 +5,10 @@ start (:func:`graspopt.initial_grasp` with the 70 mm sphere; every joint drawn u
 within ±``--spread`` rad of the start and inside its limits):
 
 - ``with_fk``: ``graspopt.equilibrium(hand, Q, material)`` — forward kinematics of the
-  contact frames (:func:`graspopt.contact.fingertips.contact_frames`) and the 16-line test, the whole
-  batch in one call;
+  contact frames and the 16-line test, the whole batch in one call: **wall time, the batch in
+  chunks on every usable CPU** (``threads``: :data:`graspopt.model.workers.WORKERS`, 2 on the
+  development machine); ``with_fk_one_thread``: the same kernel in one chunk on the calling
+  thread (``pair_fk.Prepared.batch(Q, threads=1)``), printed beside it;
 - ``contact_frames``: the FK part alone;
 - ``without_fk``: the array-level :func:`graspopt.contact.cones.pair_equilibrium` on the
   precomputed contact frames;
@@ -58,8 +60,10 @@ import pinocchio as pin
 
 import graspopt
 from graspopt.contact.cones import pair_equilibrium
+from graspopt.contact.equilibrium import _pair
 from graspopt.contact.fingertips import contact_frames
 from graspopt.contact.frames import ContactFrame
+from graspopt.model import workers
 from graspopt.model.hand import Hand
 from graspopt.model.structure import joint_axis
 
@@ -133,8 +137,6 @@ def first_call_s(cold: bool, single: bool = False) -> float:
 
 def single_call_parts(hand: Hand, q: np.ndarray, contact: object, n: int = 2000) -> dict[str, float]:
     """The compiled call of one ``equilibrium(hand, q, contact)`` alone, and an empty Python call [µs, best of 5]."""
-    from graspopt.contact.equilibrium import _pair
-
     p = _pair(hand, contact, None)
     out = np.empty(96)
     args = (p.tape, q, p.lam_f, p.r, 1e-18, -5e-324, out)
@@ -155,6 +157,20 @@ def single_call_parts(hand: Hand, q: np.ndarray, contact: object, n: int = 2000)
     return {"single_call_kernel_us": per_call(p.kernel), "single_call_empty_us": per_call(nothing)}
 
 
+def process_us(fn: Callable[[], object]) -> float:
+    """CPU time of the process (every thread: the batch's workers too) of one call of ``fn`` [µs]."""
+    t0 = time.process_time()
+    fn()
+    return (time.process_time() - t0) * 1e6
+
+
+def wall_us(fn: Callable[[], object]) -> float:
+    """Wall time of one call of ``fn`` [µs]."""
+    t0 = time.perf_counter()
+    fn()
+    return (time.perf_counter() - t0) * 1e6
+
+
 def old_and_new(rev: str, n: int, repeat: int, spread: float, seed: int, material: str) -> dict:
     """Single call and batch with FK of the package at ``rev`` and of this one, interleaved (thread CPU time)."""
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -171,10 +187,13 @@ def old_and_new(rev: str, n: int, repeat: int, spread: float, seed: int, materia
             lambda: go.equilibrium(h, q, c), 1000
         )
         figures[f"{tag}_us_per_grasp_with_fk"] = lambda go=go, h=hand, Q=Q, c=contact: (
-            old_code.thread_us(lambda: go.equilibrium(h, Q, c), 1) / len(Q)
+            process_us(lambda: go.equilibrium(h, Q, c)) / len(Q)
+        )
+        figures[f"{tag}_us_per_grasp_with_fk_wall"] = lambda go=go, h=hand, Q=Q, c=contact: (
+            wall_us(lambda: go.equilibrium(h, Q, c)) / len(Q)
         )
     out = old_code.interleaved(figures, repeat)
-    for key in ("single_call_us", "us_per_grasp_with_fk"):
+    for key in ("single_call_us", "us_per_grasp_with_fk", "us_per_grasp_with_fk_wall"):
         out[f"old_over_new_{key}"] = out[f"old_{key}"] / out[f"new_{key}"]
     out["old_rev"] = rev
     return out
@@ -190,6 +209,9 @@ def run(n: int, repeat: int, baseline_n: int, spread: float, seed: int, material
     a, b = (f.name for f in hand.fingers)
 
     t_with = best_time(lambda: graspopt.equilibrium(hand, Q, contact), repeat)
+    prepared = _pair(hand, contact, None)
+    t_with_1 = best_time(lambda: prepared.batch(Q, threads=1), repeat)
+    t_with_n = best_time(lambda: prepared.batch(Q), repeat)
     t_frames = best_time(lambda: contact_frames(hand, Q), repeat)
     frames = contact_frames(hand, Q)
     t_without = best_time(lambda: pair_equilibrium(frames[a], frames[b], mu, r), repeat)
@@ -228,7 +250,10 @@ def run(n: int, repeat: int, baseline_n: int, spread: float, seed: int, material
         "friction_coefficient": mu,
         "clearance_radius_m": r,
         "holds_fraction": float(np.mean(batch.holds)),
-        "us_per_grasp_with_fk": with_fk,
+        "us_per_grasp_with_fk": with_fk,  # wall, on `threads` threads
+        "threads": workers.WORKERS,
+        "us_per_grasp_with_fk_one_thread": t_with_1 / n * us,  # the kernel in one chunk, calling thread
+        "us_per_grasp_with_fk_kernel_threads": t_with_n / n * us,  # the same, default threads (no checks)
         "us_per_grasp_without_fk": t_without / n * us,
         "us_per_grasp_contact_frames": t_frames / n * us,
         "baseline_n": m,
@@ -277,8 +302,14 @@ def main(argv: list[str] | None = None) -> int:
         f"{res['holds_fraction']:.1%} hold"
     )
     print(
-        f"  with FK (equilibrium(hand, Q, material)):   {res['us_per_grasp_with_fk']:8.3f} µs/grasp"
-        f"  (goal <= {GOAL_US_WITH_FK:g}: {'met' if res['meets_goal'] else 'NOT met'})"
+        f"  with FK (equilibrium(hand, Q, material)):   {res['us_per_grasp_with_fk']:8.3f} µs/grasp wall on "
+        f"{res['threads']} threads  (goal <= {GOAL_US_WITH_FK:g}: {'met' if res['meets_goal'] else 'NOT met'}; "
+        f"issue 12: <= 0.3)"
+    )
+    print(
+        f"    the same kernel on one thread:            {res['us_per_grasp_with_fk_one_thread']:8.3f} µs/grasp"
+        f"  (on {res['threads']} threads: {res['us_per_grasp_with_fk_kernel_threads']:.3f}; "
+        f"{res['us_per_grasp_with_fk_one_thread'] / res['us_per_grasp_with_fk_kernel_threads']:.2f}x)"
     )
     print(f"    of which contact_frames(hand, Q):         {res['us_per_grasp_contact_frames']:8.3f} µs/grasp")
     print(f"  without FK (pair_equilibrium on frames):    {res['us_per_grasp_without_fk']:8.3f} µs/grasp")
@@ -314,8 +345,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  first single call of a process, warm cache: {res['first_single_call_s']:.2f} s")
     if args.old:
         res["old_and_new"] = ab = old_and_new(args.old, args.n, args.repeat, args.spread, args.seed, args.material)
-        print(f"  old ({args.old}) against new, same process, thread CPU time, medians of {args.repeat}:")
-        for key, unit in (("single_call_us", "µs/call"), ("us_per_grasp_with_fk", "µs/grasp with FK")):
+        print(
+            f"  old ({args.old}) against new, same process, medians of {args.repeat}: the single call in thread "
+            f"CPU time, the batch in CPU time of all threads and in wall time:"
+        )
+        for key, unit in (
+            ("single_call_us", "µs/call"),
+            ("us_per_grasp_with_fk", "µs/grasp with FK, CPU"),
+            ("us_per_grasp_with_fk_wall", "µs/grasp with FK, wall"),
+        ):
             print(
                 f"    {key:24s} old {ab['old_' + key]:9.3f}  new {ab['new_' + key]:9.3f} {unit}"
                 f"  ({ab['old_over_new_' + key]:.2f}x)"

@@ -147,8 +147,11 @@ def test_bench_smoke(capsys) -> None:  # noqa: ANN001
         "us_per_grasp_contact_frames",
         "us_per_grasp_baseline_pinocchio_loop",
         "single_call_us",
+        "us_per_grasp_with_fk_one_thread",
+        "us_per_grasp_with_fk_kernel_threads",
     ):
         assert res[key] > 0.0
+    assert res["threads"] >= 1
     assert res["n"] == 300 and res["baseline_n"] == 20
     assert res["baseline_agrees"] is True
     # issue 12: the fresh interpreter's first batch call (numba: import, cache load) is printed

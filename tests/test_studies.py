@@ -232,3 +232,11 @@ def test_domains_any_hand_smoke(capsys) -> None:  # noqa: ANN001
         a, c = r["analytic"], r["continuation"]
         assert a["applicable"] and a["main"][0] <= c["main"][0] < 0.0 < c["main"][1] <= a["main"][1]
         assert [e["reason"] for e in c["ends"]] == ["equilibrium", "equilibrium"]
+
+
+def test_cmp_equilibrium_old_smoke(capsys) -> None:  # noqa: ANN001
+    """Two fingers' equilibrium of this package against HEAD's, four hands: no bit differs."""
+    code, out = run_study("cmp_equilibrium_old.py", ["--old", "HEAD", "--n", "64", "--single", "3", "--json"], capsys)
+    res = json.loads(out.strip().splitlines()[-1])
+    assert code == 0 and res["differ"] == 0 and len(res["rows"]) == 4
+    assert all(r["errors"][0].startswith("InvalidInput: q: expected finite values") for r in res["rows"])

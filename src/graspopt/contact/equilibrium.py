@@ -12,7 +12,7 @@ two-finger, no-load path is the 16-line test unchanged.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,7 +23,14 @@ from ..model.grasp import check_hand
 from ..model.hand import Hand
 from ..model.objects import GraspedObject
 from . import pair_fk
-from .cones import PairEquilibrium, PairwiseEquilibrium, pair_equilibrium, pairwise_equilibrium, prepared_pair
+from .cones import (
+    _NEG_TINY,
+    PairEquilibrium,
+    PairwiseEquilibrium,
+    pair_equilibrium,
+    pairwise_equilibrium,
+    prepared_pair,
+)
 from .fingertips import columns_after_fk, contact_frames
 from .materials import DEFAULT_OBJECT_MASS, Material, SoftContact, resolve_contact
 from .wrench import DEFAULT_GRAVITY_DIRECTION, WrenchEquilibrium, gravity_wrench, object_mass, wrench_equilibrium
@@ -182,51 +189,130 @@ def _arguments(
     return contact, names
 
 
-def _pair(hand: Hand, material: str | Material | SoftContact, fingers: Sequence[str] | None) -> pair_fk.Prepared | None:
-    """The call's checked two-finger part, built once per hand, fingers and material (None: not two fingers).
+class _OneGrasp(GraspEquilibrium):
+    """One configuration's two-finger result, its ``pair`` made on first read from the kernel's output.
 
-    Keyed by the material's name, or by the identity of a (frozen) Material or SoftContact,
-    which the entry keeps alive; also None when ``fingers`` is neither None, a list nor a
-    tuple (the call is then checked in full each time).
+    :func:`_single` makes one subclass per kept call whose class attributes are the fields
+    that do not change from call to call (fingers, contact, ``pairwise`` and ``wrench`` None,
+    λ): an instance holds four entries (``holds``, ``margin`` and the kernel's output and
+    best line). Printed, pickled and copied as a :class:`GraspEquilibrium`.
     """
+
+    def __getattr__(self, name: str) -> PairEquilibrium:
+        d = self.__dict__
+        if name != "pair" or "_out" not in d:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        # two threads may both make it: equal read-only pairs, either is kept
+        pair = d["pair"] = pair_fk.one_pair(d["_out"], d["margin"], d["holds"], d["_best"], self._lam)
+        return pair
+
+    def __repr__(self) -> str:
+        return "GraspEquilibrium" + GraspEquilibrium.__repr__(self)[len(type(self).__qualname__) :]
+
+    def __reduce__(self) -> tuple:
+        return GraspEquilibrium, (self.fingers, self.contact, self.holds, self.margin, self.pair, None, None)
+
+
+def _pair(hand: Hand, material: str | Material | SoftContact, fingers: Sequence[str] | None) -> pair_fk.Prepared | None:
+    """The call's checked two-finger part, built once per hand, fingers and material (None: not two fingers)."""
+    found = _kept(hand, material, fingers)
+    return None if found is None else found[1]
+
+
+def _key(material: str | Material | SoftContact, fingers: Sequence[str] | None) -> tuple | None:
+    """The cache key of a call's material and fingers (None: ``fingers`` neither None, a list nor a tuple)."""
+    mk = material if type(material) is str else id(material)
     if fingers is None or type(fingers) is tuple:
-        names = fingers
-    elif type(fingers) is list:
-        names = tuple(fingers)
-    else:
+        return mk, fingers
+    if type(fingers) is list:
+        return mk, tuple(fingers)
+    return None
+
+
+def _kept(hand: Hand, material: str | Material | SoftContact, fingers: Sequence[str] | None) -> tuple | None:
+    """``(material, Prepared, one)`` kept for the call (built and kept now if new), None where not two fingers.
+
+    ``one`` is :func:`_single` of the Prepared. Keyed by the material's name, or by the
+    identity of a (frozen) Material or SoftContact, which the entry keeps alive; None also
+    when ``fingers`` is neither None, a list nor a tuple (the call is then checked in full
+    each time).
+    """
+    key = _key(material, fingers)
+    if key is None:
         return None
-    key = (material if type(material) is str else id(material), names)
     try:
         found = pair_fk.kept(hand, key)
         if found is None:
             contact, checked = _arguments(hand, material, fingers)
-            p = pair_fk.build(hand, checked, contact) if len(checked) == 2 else False  # type: ignore[arg-type]
-            found = pair_fk.keep(hand, key, (material, p))
+            if len(checked) == 2:
+                p = pair_fk.build(hand, checked, contact)  # type: ignore[arg-type]
+                # the caller's own SoftContact object, as resolve_contact gives it back
+                found = (material, p, _single(p, material if type(material) is SoftContact else contact))
+            else:
+                found = (material, None, None)
+            found = pair_fk.keep(hand, key, found)
     except TypeError:  # a finger name that is not hashable: the full checks name it
         return None
-    if found[0] is not material:  # an id reused by another object: not kept, checked in full
+    if found[0] is not material or found[1] is None:  # an id reused by another object: not kept, checked in full
         return None
-    return found[1] or None
+    return found
+
+
+def _single(p: pair_fk.Prepared, contact: SoftContact) -> Callable[[np.ndarray], GraspEquilibrium | None]:
+    """``equilibrium(hand, q, contact, fingers=p.names)`` for a float array ``q`` ``(nq,)``, the constants bound.
+
+    None for another dtype or length or a non-finite ``q`` (the full checks then name it).
+    """
+    kernel, tape, lam_f, r, nq = p.kernel, p.tape, p.lam_f, p.r, p.nq
+    fixed = {"fingers": p.names, "contact": contact, "pairwise": None, "wrench": None, "_lam": p.lam}
+    grasp = type(_OneGrasp.__name__, (_OneGrasp,), {"__qualname__": _OneGrasp.__qualname__, **fixed})
+    new, empty, floats = object.__new__, np.empty, _FLOAT
+
+    def one(q: np.ndarray) -> GraspEquilibrium | None:
+        if q.dtype is not floats or q.shape[0] != nq:
+            return None
+        out = empty(96)
+        bad, x, h, bi = kernel(tape, q, lam_f, r, pair_fk._SHORTEST, _NEG_TINY, out)
+        if bad != -1:
+            if bad == -2:
+                return None
+            raise p._short(out, bad)
+        g = new(grasp)
+        d = g.__dict__
+        d["holds"], d["margin"], d["_out"], d["_best"] = h, x, out, bi
+        return g
+
+    return one
 
 
 def _one_configuration(
     hand: Hand, q: np.ndarray, material: str | Material | SoftContact, fingers: Sequence[str] | None
 ) -> GraspEquilibrium | None:
-    """``equilibrium(hand, q, material, fingers=fingers)`` for a float array ``q`` of one configuration.
+    """``equilibrium(hand, q, material, fingers=fingers)`` for an array ``q`` of one configuration.
 
     None where the lean path does not apply (not two fingers, ``fingers`` not a list or tuple,
-    another shape or dtype, a non-finite ``q``): the full checks then run and name what is wrong.
+    another length or dtype, a non-finite ``q``): the full checks then run and name what is wrong.
+    A hand is found in the cache only if it was checked (its entry is made by :func:`_kept`).
     """
-    if q.dtype is not _FLOAT or not isinstance(hand, Hand):
+    mk = material if type(material) is str else id(material)
+    if fingers is None or type(fingers) is tuple:
+        key = mk, fingers
+    elif type(fingers) is list:
+        key = mk, tuple(fingers)
+    else:
         return None
-    p = _pair(hand, material, fingers)
-    if p is None or q.shape[0] != p.nq:
+    entry = pair_fk._CACHE.get(id(hand))
+    try:
+        found = entry[1].get(key) if entry is not None and entry[0]() is hand else None
+    except TypeError:  # a finger name that is not hashable
         return None
-    got = p.one(q)
-    if got is None:
+    if found is None:
+        found = _kept(hand, material, fingers)
+        if found is None:
+            return None
+    elif found[0] is not material or found[2] is None:
         return None
-    contact = material if type(material) is SoftContact else p.contact  # the caller's own, as resolve_contact
-    return GraspEquilibrium._trusted(p.names, contact, *got)
+    return found[2](q)
 
 
 class PairAfterFK:

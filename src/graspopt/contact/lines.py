@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from ..model import kinematics
+from ..model import kinematics, workers
 from ..model.jit import Kernel, source_stamp
 from ..model.kinematics import COLUMNS, columns_rows, frame_columns_at
 
@@ -54,6 +54,7 @@ def grasp_lines(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, r, shortest, neg_tiny, 
     """The 16-line test of one grasp: the one implementation, run by CPython or compiled by numba.
 
     Every vector is 3 numbers in the world frame: floats in CPython, array views when compiled.
+    :func:`lines_at` with cos² λ and every output written.
 
     Args:
         ca: A's contact point [m].
@@ -80,7 +81,19 @@ def grasp_lines(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, r, shortest, neg_tiny, 
         whether it holds, the best line (the first of equal ones, as ``np.argmax``).
     """
     ck = math.cos(lam)
-    k2 = ck * ck  # cos² λ
+    return lines_at(
+        ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, ck * ck, r, shortest, neg_tiny, pa, pb, ina, inb, hold, True
+    )
+
+
+def lines_at(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, k2, r, shortest, neg_tiny, pa, pb, ina, inb, hold, flags):  # noqa: ANN001, ANN201, PLR0913
+    """:func:`grasp_lines` given ``k2`` = cos² λ; the per-line flags written only if ``flags``.
+
+    ``pa``, ``pb`` are always written (the lines are read from them). Without ``flags`` each
+    line takes one division instead of two: ``min(a², b²) / |d|²`` is ``min(a² / |d|², b² /
+    |d|²)`` bit for bit (a correctly rounded division by the same positive number is monotone),
+    so margin, verdict and best line are the same numbers either way.
+    """
     for i in range(3):  # interval points (-,-), (-,+), (+,-), (+,+) on (t1, t2), corner-major
         u, v = r * t1a[i], r * t2a[i]
         lo, hi = ca[i] - u, ca[i] + u
@@ -102,13 +115,18 @@ def grasp_lines(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, r, shortest, neg_tiny, 
             if not (len2 >= shortest and len2 < math.inf):
                 return k, 0.0, False, 0
             qa = d0 * na0 + d1 * na1 + d2 * na2
-            qa = qa * qa / len2
+            qa = qa * qa
             qb = d0 * nb0 + d1 * nb1 + d2 * nb2
-            qb = qb * qb / len2
-            ina[k] = qa >= k2
-            inb[k] = qb >= k2
-            hold[k] = qa >= k2 and qb >= k2
-            worst = qa if qa <= qb else qb  # cos² of the larger angle (np.minimum)
+            qb = qb * qb
+            if flags:
+                qa = qa / len2
+                qb = qb / len2
+                ina[k] = qa >= k2
+                inb[k] = qb >= k2
+                hold[k] = qa >= k2 and qb >= k2
+                worst = qa if qa <= qb else qb  # cos² of the larger angle (np.minimum)
+            else:
+                worst = (qa if qa <= qb else qb) / len2  # the same number (see above)
             if worst > best:  # the first of equal maxima, as np.argmax
                 best, bi = worst, k
                 b0, b1, b2 = d0, d1, d2
@@ -207,11 +225,10 @@ def _fk_kernels(stamp: int):  # noqa: ANN202
     def one_fk(tape, q, lam, r, shortest, neg_tiny, out):  # noqa: ANN001, ANN202, PLR0913
         if stamp < 0:  # never: the stamp is >= 0 (it only keys numba's cache)
             return -3, 0.0, False, 0
-        q2 = np.empty((1, q.shape[0]))  # one row of a batch, whatever the layout of q
         for i in range(q.shape[0]):
             if not math.isfinite(q[i]):
                 return -2, 0.0, False, 0
-            q2[0, i] = q[i]
+        q2 = q[None, :]  # one row of a batch (a view, whatever the layout of q)
         s0 = 0  # the two columns rows (no allocation: 1 grasp)
         while tape[s0, 0] != COLUMNS:
             s0 += 1
@@ -229,27 +246,34 @@ def _fk_kernels(stamp: int):  # noqa: ANN202
             lam, r, shortest, neg_tiny, out[24:36], out[36:48], out[48:64], out[64:80], out[80:96],
         )  # fmt: skip
 
-    def batch_fk(tape, q, lam, r, shortest, neg_tiny, full, normals, pa, pb, ina, inb, hold, mg, hd, bl):  # noqa: ANN001, ANN202, PLR0913
+    def batch_fk(tape, q, lam, r, shortest, neg_tiny, full, start, stop, normals, pa, pb, ina, inb, hold, mg, hd, bl):  # noqa: ANN001, ANN202, PLR0913
         if stamp < 0:  # never, as above
             return -3, -1
         stops = columns_rows(tape)
         bad_line, bad_col = 16, -1
-        m = q.shape[0]
-        scratch = pa[0], pb[0], ina[0], inb[0], hold[0]  # not full: the per-line outputs of every grasp
-        for s in range(0, m, _BLOCK):
-            for g in range(s, min(m, s + _BLOCK)):
+        ck = math.cos(lam)
+        k2 = ck * ck  # cos² λ, as grasp_lines computes it
+        # not full: the interval points of one grasp at a time (the lines are read from them), no flags
+        spa, spb, sfl = np.empty(12), np.empty(12), np.empty(16, dtype=np.bool_)
+        for s in range(start, stop, _BLOCK):
+            for g in range(s, min(stop, s + _BLOCK)):
                 a = frame_columns_at(tape, 0, stops[0], q, g)
                 b = frame_columns_at(tape, stops[0] + 1, stops[1], q, g)
-                rows = (pa[g], pb[g], ina[g], inb[g], hold[g]) if full else scratch
                 if full:
                     for i in range(3):
                         normals[0, g, i] = a[6 + i]
                         normals[1, g, i] = b[6 + i]
-                bad, x, h, bi = grasp_lines(
-                    (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),
-                    (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
-                    lam, r, shortest, neg_tiny, rows[0], rows[1], rows[2], rows[3], rows[4],
-                )  # fmt: skip
+                    bad, x, h, bi = lines_at(
+                        (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),
+                        (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
+                        lam, k2, r, shortest, neg_tiny, pa[g], pb[g], ina[g], inb[g], hold[g], True,
+                    )  # fmt: skip
+                else:
+                    bad, x, h, bi = lines_at(
+                        (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),
+                        (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
+                        lam, k2, r, shortest, neg_tiny, spa, spb, sfl, sfl, sfl, False,
+                    )  # fmt: skip
                 bad_line, bad_col = kept_at(g, bad, x, h, bi, mg, hd, bl, bad_line, bad_col)
             if bad_col >= 0:
                 return bad_line, bad_col
@@ -274,7 +298,7 @@ def _batch_fk_signature():  # noqa: ANN202
     q = t.Array(t.float64, 2, "A", readonly=True)
     out = (t.float64[:, :, ::1],) + (t.float64[:, ::1],) * 2 + (t.boolean[:, ::1],) * 3
     out += (t.float64[::1], t.boolean[::1], t.intp[::1])
-    return t.UniTuple(t.int64, 2)(tape, q, *(t.float64,) * 4, t.boolean, *out)
+    return t.UniTuple(t.int64, 2)(tape, q, *(t.float64,) * 4, t.boolean, t.intp, t.intp, *out)
 
 
 def _compiled():  # noqa: ANN202
@@ -284,8 +308,8 @@ def _compiled():  # noqa: ANN202
     return _KERNEL
 
 
-_HELPERS = (grasp_lines, kept_at, *kinematics.HELPERS)
-_BATCH = Kernel(_batch, _signature, (grasp_lines, kept_at))
+_HELPERS = (grasp_lines, lines_at, kept_at, *kinematics.HELPERS)
+_BATCH = Kernel(_batch, _signature, (grasp_lines, lines_at, kept_at))
 _ONE_FK, _BATCH_FK = (
     Kernel(fn, sig, _HELPERS)
     for fn, sig in zip(_fk_kernels(source_stamp([kinematics])), (_one_fk_signature, _batch_fk_signature), strict=True)
@@ -402,13 +426,25 @@ def one_fk_kernel():  # noqa: ANN201
 
 
 def evaluate_fk(
-    tape: np.ndarray, q: np.ndarray, lam: float, r: float, shortest: float, neg_tiny: float, full: bool
+    tape: np.ndarray,
+    q: np.ndarray,
+    lam: float,
+    r: float,
+    shortest: float,
+    neg_tiny: float,
+    full: bool,
+    threads: int | None = None,
 ) -> tuple[np.ndarray, ...] | tuple[int, int]:
     """:func:`evaluate_one_fk` on a batch ``q`` ``(m, nq)`` (checked), one μ and one r.
 
     ``full``: also the per-grasp points, normals and per-line flags (else only margin, holds
     and best line: the rest is 290 of 305 bytes a grasp, and writing fresh memory costs about
     110 ns a grasp on the development machine, more than a third of the kernel).
+
+    A batch of more than :data:`CHUNK` grasps runs in chunks of whole blocks on up to
+    ``threads`` threads (default :data:`graspopt.model.workers.WORKERS`; 1: one chunk, the
+    calling thread): every grasp's numbers are the same whatever the chunks, and the short line
+    named is the first block's (the chunks are whole blocks, the lowest chunk that has one wins).
 
     Returns:
         ``(margin (m,), holds (m,), best_line (m,))`` and, if ``full``, ``normals (2, m, 3),
@@ -419,9 +455,25 @@ def evaluate_fk(
     rows = m if full else 1
     normals = np.empty((2, rows, 3))
     pa, pb, flags, mg, hd, bl = _outputs(rows, m)
-    line, col = _BATCH_FK(tape, q, lam, r, shortest, neg_tiny, full, normals, pa, pb, *flags, mg, hd, bl)
-    if col >= 0:
-        return line, col
+    kernel = _BATCH_FK.get()
+
+    def work(span: tuple[int, int]) -> tuple[int, int]:
+        return kernel(tape, q, lam, r, shortest, neg_tiny, full, *span, normals, pa, pb, *flags, mg, hd, bl)
+
+    one = threads == 1 or (threads is None and workers.WORKERS == 1)
+    for line, col in workers.run(work, [(0, m)] if one else chunks(m), threads):
+        if col >= 0:
+            return line, col
     if not full:
         return mg, hd, bl
     return mg, hd, bl, normals, pa.reshape(m, 4, 3), pb.reshape(m, 4, 3), flags[0], flags[1], flags[2]
+
+
+#: Grasps per chunk of a threaded batch: one block (about 1 ms of one thread's work; the
+#: threads take chunks in turn, so they finish within a chunk of each other).
+CHUNK = _BLOCK
+
+
+def chunks(m: int) -> list[tuple[int, int]]:
+    """A batch of ``m`` grasps as ``(start, stop)`` chunks of :data:`CHUNK` (whole blocks)."""
+    return [(s, min(m, s + CHUNK)) for s in range(0, m, CHUNK)]

@@ -35,7 +35,7 @@ from .fingertips import hand_tape
 from .frames import ContactFrame
 from .materials import SoftContact
 
-__all__ = ["Prepared", "build", "keep", "kept"]
+__all__ = ["Prepared", "build", "keep", "kept", "one_pair"]
 
 _SHORTEST = MIN_LINE_LENGTH**2
 
@@ -85,6 +85,14 @@ class _OnePair(PairEquilibrium):
         return value
 
 
+def one_pair(out: np.ndarray, margin: float, holds: bool, best: int, lam: np.ndarray) -> PairEquilibrium:
+    """One grasp's :class:`PairEquilibrium` from :func:`graspopt.contact.lines.evaluate_one_fk`'s output and result."""
+    pair = object.__new__(_OnePair)
+    fields = {"_out": out, "_margin": margin, "_holds": holds, "_best": best, "friction_angle": lam}
+    object.__setattr__(pair, "__dict__", fields)
+    return pair
+
+
 @dataclass(frozen=True, eq=False)
 class Prepared:
     """The checked, constant part of ``equilibrium(hand, ·, contact, fingers=names)`` for two fingers.
@@ -119,35 +127,36 @@ class Prepared:
             return None
         if bad >= 0:
             raise self._short(out, bad)
-        pair = object.__new__(_OnePair)
-        fields = {"_out": out, "_margin": x, "_holds": h, "_best": bi, "friction_angle": self.lam}
-        object.__setattr__(pair, "__dict__", fields)
-        return h, x, pair
+        return h, x, one_pair(out, x, h, bi, self.lam)
 
     def _short(self, out: np.ndarray, line: int) -> Exception:
         a, b = out[:12].reshape(4, 3), out[12:24].reshape(4, 3)  # rows c, t1, n, t2
         fa, fb = (ContactFrame._trusted(f[0], f[2], f[1], f[3]) for f in (a, b))
         return _short_line(fa, fb, np.array([self.r]), (), line, 0)
 
-    def batch(self, q: np.ndarray) -> PairEquilibrium:
+    def batch(self, q: np.ndarray, threads: int | None = None) -> PairEquilibrium:
         """The pair result for a checked batch ``q`` ``(N, nq)`` [rad].
 
         Margin, holds and best line are computed now; the other fields on first access, by
-        the same kernel on a private copy of ``q`` (the same numbers).
+        the same kernel on a private copy of ``q`` (the same numbers). ``threads``: see
+        :func:`graspopt.contact.lines.evaluate_fk` (default: every usable CPU; 1: one chunk on
+        the calling thread), for the lazy fields too.
         """
         q = np.array(q, dtype=float)  # private: the lazy fields read it later
         q.setflags(write=False)
-        out = self._kernel(q, False)
+        out = self._kernel(q, False, threads)
         pair = object.__new__(_BatchPair)
         margin, holds, best = out
         friction = np.full(q.shape[0], self.lam_f)
         for a in (margin, holds, best, friction):
             a.setflags(write=False)
-        pair.__dict__.update(margin=margin, holds=holds, best_line=best, friction_angle=friction, _redo=(self, q))
+        pair.__dict__.update(
+            margin=margin, holds=holds, best_line=best, friction_angle=friction, _redo=(self, q, threads)
+        )
         return pair
 
-    def _kernel(self, q: np.ndarray, full: bool) -> tuple[np.ndarray, ...]:
-        out = lines.evaluate_fk(self.tape, q, self.lam_f, self.r, _SHORTEST, _NEG_TINY, full)
+    def _kernel(self, q: np.ndarray, full: bool, threads: int | None) -> tuple[np.ndarray, ...]:
+        out = lines.evaluate_fk(self.tape, q, self.lam_f, self.r, _SHORTEST, _NEG_TINY, full, threads)
         if len(out) == 2:
             raise _short_line(*contact_frames_of(self, q), np.array([self.r]), (q.shape[0],), *out)
         return out
@@ -160,8 +169,8 @@ class _BatchPair(PairEquilibrium):
         if name not in _LAZY_BATCH:
             raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
         d = self.__dict__
-        p, q = d["_redo"]
-        out = p._kernel(q, True)[3:]
+        p, q, threads = d["_redo"]
+        out = p._kernel(q, True, threads)[3:]
         normals, pa, pb, in_a, in_b, holding = out
         for a in out:
             a.setflags(write=False)
