@@ -24,9 +24,11 @@ one configuration <= 5 µs).
 
 - ``single_call_us``: one ``graspopt.equilibrium(hand, q, material)`` (the loop of single
   calls above, per call), and ``single_call_kernel_us``: the compiled call it makes (forward
-  kinematics of both fingers and the 16 lines, :func:`graspopt.contact.lines.evaluate_one_fk`)
-  alone, with ``single_call_empty_us``, a Python call of a function that does nothing, for the
-  floor of the interpreter;
+  kinematics of both fingers and the 16 lines for margin, verdict and best line,
+  :func:`graspopt.contact.lines.one_fk_lean_kernel`; the result's pair is made on first read)
+  alone, with ``single_call_empty_us``, a Python call of a function that does nothing (as many
+  arguments), for the floor of the interpreter; ``single_call_full_kernel_us``: the kernel that
+  also writes the points and per-line flags (:func:`graspopt.contact.lines.evaluate_one_fk`);
 - ``first_call_s``: a fresh interpreter's first batch call, less its second: numba's import
   and the kernels' compilation (``first_call_cold_s``, the cache emptied first into a
   temporary ``NUMBA_CACHE_DIR`` of the child only) or their cache load (``first_call_s``);
@@ -139,12 +141,12 @@ def single_call_parts(hand: Hand, q: np.ndarray, contact: object, n: int = 2000)
     """The compiled call of one ``equilibrium(hand, q, contact)`` alone, and an empty Python call [µs, best of 5]."""
     p = _pair(hand, contact, None)
     out = np.empty(96)
-    args = (p.tape, q, p.lam_f, p.r, 1e-18, -5e-324, out)
+    full = (p.tape, q, p.lam_f, p.r, 1e-18, -5e-324, out)
 
     def nothing(*_: object) -> None:
         return None
 
-    def per_call(fn: Callable[..., object]) -> float:
+    def per_call(fn: Callable[..., object], args: tuple) -> float:
         best = math.inf
         for _ in range(5):
             t0 = time.perf_counter()
@@ -153,8 +155,12 @@ def single_call_parts(hand: Hand, q: np.ndarray, contact: object, n: int = 2000)
             best = min(best, time.perf_counter() - t0)
         return best / n * 1e6
 
-    per_call(p.kernel)  # warm
-    return {"single_call_kernel_us": per_call(p.kernel), "single_call_empty_us": per_call(nothing)}
+    per_call(p.lean_kernel, (p.packed, q))  # warm
+    return {
+        "single_call_kernel_us": per_call(p.lean_kernel, (p.packed, q)),
+        "single_call_full_kernel_us": per_call(p.kernel, full),
+        "single_call_empty_us": per_call(nothing, (p.packed, q)),
+    }
 
 
 def process_us(fn: Callable[[], object]) -> float:
@@ -326,7 +332,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  single configuration, equilibrium(hand, q, material): {res['single_call_us']:8.3f} µs/call (goal <= 5)")
     print(
         f"    of which the compiled FK + 16 lines:       {res['single_call_kernel_us']:8.3f} µs/call"
-        f" (an empty Python call: {res['single_call_empty_us']:.3f} µs)"
+        f" (an empty Python call: {res['single_call_empty_us']:.3f} µs; the kernel writing points and flags:"
+        f" {res['single_call_full_kernel_us']:.3f})"
     )
     print(
         f"  baseline agrees with the batch: {res['baseline_agrees']} "

@@ -235,3 +235,24 @@ def test_threads_share_one_hand(hands) -> None:
 
     run_threads(work, 4)
     assert bad == []
+
+
+def test_a_single_result_keeps_its_configuration_and_prints_copies_as_grasp_equilibrium(hands) -> None:
+    """The pair of a single call is made on first read, from the configuration of the call."""
+    import copy
+
+    hand, fingers = hands["allegro-right"]
+    q = _configurations(hand, 8, seed=21)[5].copy()
+    want = go.equilibrium(hand, q.copy(), "ecoflex-00-30", fingers=fingers)
+    want_points = want.pair.points_a.copy()
+    one = go.equilibrium(hand, q, "ecoflex-00-30", fingers=fingers)
+    q[:] = hand.lower  # the caller's array changes before the pair is read
+    assert np.array_equal(one.pair.points_a, want_points) and one.pair is one.pair
+    assert float(one.pair.margin) == one.margin == want.margin and isinstance(one, go.GraspEquilibrium)
+    assert repr(one).startswith("GraspEquilibrium(fingers=") and repr(one) == repr(want).replace(
+        repr(want.pair), repr(one.pair)
+    )
+    back = copy.copy(go.equilibrium(hand, q, "ecoflex-00-30", fingers=fingers))
+    assert type(back) is go.GraspEquilibrium and back.pairwise is None and back.wrench is None
+    assert np.array_equal(back.pair.holding, go.equilibrium(hand, q, "ecoflex-00-30", fingers=fingers).pair.holding)
+    assert back.as_json() == go.equilibrium(hand, q, "ecoflex-00-30", fingers=fingers).as_json()

@@ -24,7 +24,6 @@ from ..model.hand import Hand
 from ..model.objects import GraspedObject
 from . import pair_fk
 from .cones import (
-    _NEG_TINY,
     PairEquilibrium,
     PairwiseEquilibrium,
     pair_equilibrium,
@@ -142,6 +141,17 @@ def equilibrium(
         UnknownMaterial: an unknown material name (the message lists the known ones).
     """
     if wrench is None and type(q) is np.ndarray and q.ndim == 1:  # one configuration: checks done once
+        # _one_configuration's lookup, inlined (a call less: 0.1 µs of 3): the kept entry's one(q)
+        entry = pair_fk._CACHE.get(id(hand))
+        if entry is not None and (fingers is None or type(fingers) is tuple) and entry[0]() is hand:
+            try:
+                found = entry[1].get((material if type(material) is str else id(material), fingers))
+            except TypeError:  # a finger name that is not hashable: the full checks name it
+                found = None
+            if found is not None and found[0] is material and found[2] is not None:
+                fast = found[2](q)
+                if fast is not None:
+                    return fast
         fast = _one_configuration(hand, q, material, fingers)
         if fast is not None:
             return fast
@@ -190,20 +200,23 @@ def _arguments(
 
 
 class _OneGrasp(GraspEquilibrium):
-    """One configuration's two-finger result, its ``pair`` made on first read from the kernel's output.
+    """One configuration's two-finger result, its ``pair`` made on first read.
 
     :func:`_single` makes one subclass per kept call whose class attributes are the fields
     that do not change from call to call (fingers, contact, ``pairwise`` and ``wrench`` None,
-    λ): an instance holds four entries (``holds``, ``margin`` and the kernel's output and
-    best line). Printed, pickled and copied as a :class:`GraspEquilibrium`.
+    and how to make the pair): an instance holds four entries (``holds``, ``margin``, the best
+    line and the configuration's bytes). The pair is the full kernel's on those bytes: the
+    same numbers. Printed, pickled and copied as a :class:`GraspEquilibrium`.
     """
 
     def __getattr__(self, name: str) -> PairEquilibrium:
         d = self.__dict__
-        if name != "pair" or "_out" not in d:
+        if name != "pair" or "_q" not in d:
             raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        out = np.empty(96)
+        self._full(self._packed, np.frombuffer(d["_q"]), out)
         # two threads may both make it: equal read-only pairs, either is kept
-        pair = d["pair"] = pair_fk.one_pair(d["_out"], d["margin"], d["holds"], d["_best"], self._lam)
+        pair = d["pair"] = pair_fk.one_pair(out, d["margin"], d["holds"], d["_best"], self._lam)
         return pair
 
     def __repr__(self) -> str:
@@ -262,24 +275,28 @@ def _single(p: pair_fk.Prepared, contact: SoftContact) -> Callable[[np.ndarray],
     """``equilibrium(hand, q, contact, fingers=p.names)`` for a float array ``q`` ``(nq,)``, the constants bound.
 
     None for another dtype or length or a non-finite ``q`` (the full checks then name it).
+    The lean kernel gives margin, verdict and best line; the result keeps ``q``'s bytes (the
+    caller may change ``q``) for its pair, made on first read.
     """
-    kernel, tape, lam_f, r, nq = p.kernel, p.tape, p.lam_f, p.r, p.nq
+    lean, packed, nq = p.lean_kernel, p.packed, p.nq
     fixed = {"fingers": p.names, "contact": contact, "pairwise": None, "wrench": None, "_lam": p.lam}
+    fixed.update(_packed=packed, _full=staticmethod(p.packed_kernel))
     grasp = type(_OneGrasp.__name__, (_OneGrasp,), {"__qualname__": _OneGrasp.__qualname__, **fixed})
-    new, empty, floats = object.__new__, np.empty, _FLOAT
+    new, floats = object.__new__, _FLOAT
 
     def one(q: np.ndarray) -> GraspEquilibrium | None:
         if q.dtype is not floats or q.shape[0] != nq:
             return None
-        out = empty(96)
-        bad, x, h, bi = kernel(tape, q, lam_f, r, pair_fk._SHORTEST, _NEG_TINY, out)
+        bad, x, h, bi = lean(packed, q)  # λ, r and the bounds are the tape's last row
         if bad != -1:
             if bad == -2:
                 return None
+            out = np.empty(96)
+            p.packed_kernel(packed, q, out)  # the frames, for the message
             raise p._short(out, bad)
         g = new(grasp)
         d = g.__dict__
-        d["holds"], d["margin"], d["_out"], d["_best"] = h, x, out, bi
+        d["holds"], d["margin"], d["_best"], d["_q"] = h, x, bi, q.tobytes()
         return g
 
     return one

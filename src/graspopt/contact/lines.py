@@ -215,6 +215,45 @@ def _signature():  # noqa: ANN202
     return t.UniTuple(t.int64, 2)(*((vec_in,) * 8 + scalars_in + out))
 
 
+def one_fk_at(tape, q, lam, r, shortest, neg_tiny, out, full):  # noqa: ANN001, ANN201, PLR0913
+    """:func:`evaluate_one_fk`'s work (plain Python, compiled into its kernels): see there.
+
+    Not ``full``: ``out`` is 24 numbers of scratch (the interval points), no flags, margin,
+    verdict and best line the same numbers (:func:`lines_at`).
+    """
+    for i in range(q.shape[0]):
+        if not math.isfinite(q[i]):
+            return -2, 0.0, False, 0
+    q2 = q[None, :]  # one row of a batch (a view, whatever the layout of q)
+    s0 = 0  # the two columns rows (no allocation: 1 grasp)
+    while tape[s0, 0] != COLUMNS:
+        s0 += 1
+    s1 = s0 + 1
+    while tape[s1, 0] != COLUMNS:
+        s1 += 1
+    a = frame_columns_at(tape, 0, s0, q2, 0)  # columns c, t1, n, t2
+    b = frame_columns_at(tape, s0 + 1, s1, q2, 0)
+    if not full:
+        ck = math.cos(lam)
+        return lines_at(
+            (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),
+            (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
+            lam, ck * ck, r, shortest, neg_tiny, out[:12], out[12:24], out, out, out, False,
+        )  # fmt: skip
+    for i in range(12):
+        out[i] = a[i]
+        out[12 + i] = b[i]
+    return grasp_lines(
+        (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),
+        (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
+        lam, r, shortest, neg_tiny, out[24:36], out[36:48], out[48:64], out[64:80], out[80:96],
+    )  # fmt: skip
+
+
+#: The kind of a tape's last row for :func:`one_fk_packed_kernel`: ``[PARAMS, λ, r, shortest, neg_tiny, 0...]``.
+PARAMS = 4.0
+
+
 def _fk_kernels(stamp: int):  # noqa: ANN202
     """The kernels that run the fingers' forward kinematics (graspopt.model.kinematics) and the 16 lines.
 
@@ -225,26 +264,19 @@ def _fk_kernels(stamp: int):  # noqa: ANN202
     def one_fk(tape, q, lam, r, shortest, neg_tiny, out):  # noqa: ANN001, ANN202, PLR0913
         if stamp < 0:  # never: the stamp is >= 0 (it only keys numba's cache)
             return -3, 0.0, False, 0
-        for i in range(q.shape[0]):
-            if not math.isfinite(q[i]):
-                return -2, 0.0, False, 0
-        q2 = q[None, :]  # one row of a batch (a view, whatever the layout of q)
-        s0 = 0  # the two columns rows (no allocation: 1 grasp)
-        while tape[s0, 0] != COLUMNS:
-            s0 += 1
-        s1 = s0 + 1
-        while tape[s1, 0] != COLUMNS:
-            s1 += 1
-        a = frame_columns_at(tape, 0, s0, q2, 0)  # columns c, t1, n, t2
-        b = frame_columns_at(tape, s0 + 1, s1, q2, 0)
-        for i in range(12):
-            out[i] = a[i]
-            out[12 + i] = b[i]
-        return grasp_lines(
-            (a[0], a[1], a[2]), (a[3], a[4], a[5]), (a[9], a[10], a[11]), (a[6], a[7], a[8]),
-            (b[0], b[1], b[2]), (b[3], b[4], b[5]), (b[9], b[10], b[11]), (b[6], b[7], b[8]),
-            lam, r, shortest, neg_tiny, out[24:36], out[36:48], out[48:64], out[64:80], out[80:96],
-        )  # fmt: skip
+        return one_fk_at(tape, q, lam, r, shortest, neg_tiny, out, True)
+
+    def one_fk_packed(tape, q, out):  # noqa: ANN001, ANN202
+        if stamp < 0:  # never, as above
+            return -3, 0.0, False, 0
+        i = tape.shape[0] - 1  # the PARAMS row: λ, r, shortest, neg_tiny
+        return one_fk_at(tape, q, tape[i, 1], tape[i, 2], tape[i, 3], tape[i, 4], out, True)
+
+    def one_fk_lean(tape, q):  # noqa: ANN001, ANN202
+        if stamp < 0:  # never, as above
+            return -3, 0.0, False, 0
+        i = tape.shape[0] - 1
+        return one_fk_at(tape, q, tape[i, 1], tape[i, 2], tape[i, 3], tape[i, 4], np.empty(24), False)
 
     def batch_fk(tape, q, lam, r, shortest, neg_tiny, full, start, stop, normals, pa, pb, ina, inb, hold, mg, hd, bl):  # noqa: ANN001, ANN202, PLR0913
         if stamp < 0:  # never, as above
@@ -279,7 +311,7 @@ def _fk_kernels(stamp: int):  # noqa: ANN202
                 return bad_line, bad_col
         return -1, -1
 
-    return one_fk, batch_fk
+    return one_fk, batch_fk, one_fk_packed, one_fk_lean
 
 
 def _one_fk_signature():  # noqa: ANN202
@@ -308,11 +340,31 @@ def _compiled():  # noqa: ANN202
     return _KERNEL
 
 
-_HELPERS = (grasp_lines, lines_at, kept_at, *kinematics.HELPERS)
+def _packed_signature():  # noqa: ANN202
+    from numba import types as t
+
+    tape = t.Array(t.float64, 2, "C", readonly=True)
+    q = t.Array(t.float64, 1, "A", readonly=True)
+    return t.Tuple((t.int64, t.float64, t.boolean, t.int64))(tape, q, t.float64[::1])
+
+
+def _lean_signature():  # noqa: ANN202
+    from numba import types as t
+
+    tape = t.Array(t.float64, 2, "C", readonly=True)
+    q = t.Array(t.float64, 1, "A", readonly=True)
+    return t.Tuple((t.int64, t.float64, t.boolean, t.int64))(tape, q)
+
+
+_HELPERS = (grasp_lines, lines_at, kept_at, one_fk_at, *kinematics.HELPERS)
 _BATCH = Kernel(_batch, _signature, (grasp_lines, lines_at, kept_at))
-_ONE_FK, _BATCH_FK = (
+_ONE_FK, _BATCH_FK, _ONE_FK_PACKED, _ONE_FK_LEAN = (
     Kernel(fn, sig, _HELPERS)
-    for fn, sig in zip(_fk_kernels(source_stamp([kinematics])), (_one_fk_signature, _batch_fk_signature), strict=True)
+    for fn, sig in zip(
+        _fk_kernels(source_stamp([kinematics])),
+        (_one_fk_signature, _batch_fk_signature, _packed_signature, _lean_signature),
+        strict=True,
+    )
 )
 
 
@@ -423,6 +475,37 @@ def evaluate_one_fk(
 def one_fk_kernel():  # noqa: ANN201
     """The compiled :func:`evaluate_one_fk` itself (compiled or loaded now), for a caller that calls it often."""
     return _ONE_FK.get()
+
+
+def packed(tape: np.ndarray, lam: float, r: float, shortest: float, neg_tiny: float) -> np.ndarray:
+    """``tape`` and a last row of the other arguments of :func:`evaluate_one_fk` (read-only).
+
+    For :func:`one_fk_packed_kernel`.
+    """
+    last = np.zeros((1, tape.shape[1]))
+    last[0, :5] = PARAMS, lam, r, shortest, neg_tiny
+    out = np.concatenate([tape, last])
+    out.setflags(write=False)
+    return out
+
+
+def one_fk_packed_kernel():  # noqa: ANN201
+    """:func:`evaluate_one_fk` compiled as ``kernel(packed(tape, lam, r, shortest, neg_tiny), q, out)``.
+
+    The same work and numbers; three arguments instead of seven (numba's dispatch of four
+    floats cost about 0.1 µs a call on the development machine, a tenth of the call).
+    """
+    return _ONE_FK_PACKED.get()
+
+
+def one_fk_lean_kernel():  # noqa: ANN201
+    """``kernel(packed(tape, lam, r, shortest, neg_tiny), q)``: ``(bad, margin, holds, best)`` alone.
+
+    No output array: the same margin, verdict and best line (one division a line, no flags:
+    :func:`lines_at`); a caller that wants the points and flags runs :func:`one_fk_packed_kernel`
+    on the same ``q``.
+    """
+    return _ONE_FK_LEAN.get()
 
 
 def evaluate_fk(

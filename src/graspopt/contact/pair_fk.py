@@ -108,6 +108,9 @@ class Prepared:
         r: The clearance radius [m].
         nq: The hand's number of coordinates.
         kernel: The compiled :func:`graspopt.contact.lines.evaluate_one_fk`.
+        packed: The tape and the kernel's other arguments in one array (:func:`graspopt.contact.lines.packed`).
+        packed_kernel: The same kernel on ``packed`` (:func:`graspopt.contact.lines.one_fk_packed_kernel`).
+        lean_kernel: Its margin, verdict and best line alone (:func:`graspopt.contact.lines.one_fk_lean_kernel`).
     """
 
     names: tuple[str, str]
@@ -118,6 +121,9 @@ class Prepared:
     r: float
     nq: int
     kernel: Callable = field(repr=False)  # lines.evaluate_one_fk compiled
+    packed: np.ndarray | None = field(default=None, repr=False)  # lines.packed(tape, λ, r, ...)
+    packed_kernel: Callable | None = field(default=None, repr=False)  # lines.one_fk_packed_kernel()
+    lean_kernel: Callable | None = field(default=None, repr=False)  # lines.one_fk_lean_kernel()
 
     def one(self, q: np.ndarray) -> tuple[bool, float, PairEquilibrium] | None:
         """``(holds, margin [rad], pair)`` at one configuration, a float array ``(nq,)``; None if it is not finite."""
@@ -241,4 +247,6 @@ def build(hand: Hand, names: tuple[str, str], contact: SoftContact) -> Prepared:
     lam = friction_angle(contact.friction_coefficient)
     r = float(contact.clearance_radius)
     tape = hand_tape(hand, names)
-    return Prepared(names, contact, tape, lam, float(lam), r, hand.nq, lines.one_fk_kernel())
+    kernels = lines.one_fk_kernel(), lines.one_fk_packed_kernel(), lines.one_fk_lean_kernel()
+    packed = lines.packed(tape, float(lam), r, _SHORTEST, _NEG_TINY)
+    return Prepared(names, contact, tape, lam, float(lam), r, hand.nq, kernels[0], packed, *kernels[1:])
