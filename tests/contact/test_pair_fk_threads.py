@@ -161,3 +161,21 @@ def test_several_threads_run_the_threaded_batch_on_one_hand(hands) -> None:
 
     run_threads(work, 3)
     assert bad == []
+
+
+def test_a_kernel_that_lists_grasp_lines_alone_compiles_in_a_fresh_interpreter() -> None:
+    """grasp_lines calls lines_at: jit.Kernel registers a helper's own helpers (kernel_helpers)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import numpy as np\nfrom graspopt.contact import lines\nfrom graspopt.model.jit import Kernel\n"
+        "def k(x):\n    p, f = np.empty(12), np.empty(16, dtype=np.bool_)\n"
+        "    return lines.grasp_lines((x, 0., 0.), (0., 1., 0.), (0., 0., 1.), (1., 0., 0.), (-x, 0., 0.),"
+        " (0., 1., 0.), (0., 0., 1.), (-1., 0., 0.), 0.5, 1e-3, 1e-18, -5e-324, p, p.copy(), f, f, f)\n"
+        "def sig():\n    from numba import types as t\n"
+        "    return t.Tuple((t.int64, t.float64, t.boolean, t.int64))(t.float64)\n"
+        "print(Kernel(k, sig, (lines.grasp_lines,))(0.03) == k(0.03))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False, timeout=300)
+    assert done.returncode == 0 and done.stdout.strip() == "True", done.stderr[-2000:]

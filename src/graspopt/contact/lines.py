@@ -146,6 +146,9 @@ def lines_at(ca, t1a, t2a, na, cb, t1b, t2b, nb, lam, k2, r, shortest, neg_tiny,
     return -1, x, h, bi
 
 
+grasp_lines.kernel_helpers = (lines_at,)  # a kernel that lists grasp_lines gets lines_at registered too
+
+
 def kept_at(g, bad, x, h, bi, mg, hd, bl, bad_line, bad_col):  # noqa: ANN001, ANN201, PLR0913
     """Grasp ``g``'s result into ``mg, hd, bl``, or its short line into the first one (``(bad_line, bad_col)``)."""
     if bad >= 0:

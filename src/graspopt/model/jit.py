@@ -53,7 +53,8 @@ class Kernel:
         signature: Returns the kernel's one numba signature (called with numba imported).
         helpers: Plain-Python functions the kernel calls (``numba.extending.register_jitable``;
             they stay callable from Python), each alone or as ``(function, "always")`` to be
-            inlined into its callers' numba IR (else LLVM decides).
+            inlined into its callers' numba IR (else LLVM decides). A helper's attribute
+            ``kernel_helpers`` (a tuple) names the helpers it calls itself: registered with it.
     """
 
     def __init__(
@@ -83,11 +84,14 @@ class Kernel:
         import numba  # lazily: `import graspopt` and single calls that need no kernel never load it
         import numba.extending
 
-        for entry in self.helpers:
+        todo = list(self.helpers)
+        while todo:  # a helper's own helpers (its ``kernel_helpers``) too: a caller need not know them
+            entry = todo.pop()
             helper, inline = entry if isinstance(entry, tuple) else (entry, "never")
             if id(helper) not in _REGISTERED:
                 numba.extending.register_jitable(inline=inline)(helper)
                 _REGISTERED.add(id(helper))
+            todo.extend(getattr(helper, "kernel_helpers", ()))
         options = {"nogil": True, "error_model": "numpy"}
         sig = self.signature()
         try:
