@@ -84,6 +84,16 @@ def error_of(fn) -> str:  # noqa: ANN001
     return "no error"
 
 
+def compare_fields(a, b, row: dict) -> None:  # noqa: ANN001 - two PairEquilibrium
+    """Count into ``row`` the fields of ``a``, ``b`` that differ, and their entries that differ in bits."""
+    for f in FIELDS:
+        x, y = getattr(a, f), getattr(b, f)
+        row["fields"] += 1
+        if x.shape != y.shape or x.dtype != y.dtype or not np.array_equal(x, y):
+            row["hard"] += 1
+        row["field_bits_differ"] += int(np.count_nonzero(bits(x) != bits(y)))
+
+
 def compare(old_rev: str, n: int, single: int, seed: int) -> dict:
     """Every hand, both materials: the batch's and ``single`` single calls' answers, old against new."""
     old = import_module(old_code.load(old_rev).__name__)
@@ -97,24 +107,14 @@ def compare(old_rev: str, n: int, single: int, seed: int) -> dict:
             for key in ("holds", "margin"):
                 row["hard"] += int(np.count_nonzero(bits(getattr(a, key)) != bits(getattr(b, key))))
             row["hard"] += int(np.count_nonzero(a.pair.best_line != b.pair.best_line))
-            for f in FIELDS:
-                x, y = getattr(a.pair, f), getattr(b.pair, f)
-                row["fields"] += 1
-                if x.shape != y.shape or x.dtype != y.dtype or not np.array_equal(x, y):
-                    row["hard"] += 1
-                row["field_bits_differ"] += int(np.count_nonzero(bits(x) != bits(y)))
+            compare_fields(a.pair, b.pair, row)
             for k in range(single):
                 one_a = graspopt.equilibrium(h_new, Q[k], material, fingers=pair)
                 one_b = old.equilibrium(h_old, Q[k], material, fingers=pair)
                 same = one_a.holds is one_b.holds and bits(np.float64(one_a.margin)) == bits(np.float64(one_b.margin))
                 same = same and type(one_a.margin) is type(one_b.margin) and one_a.fingers == one_b.fingers
                 row["hard"] += 0 if same else 1
-                for f in FIELDS:
-                    x, y = getattr(one_a.pair, f), getattr(one_b.pair, f)
-                    row["fields"] += 1
-                    if x.shape != y.shape or x.dtype != y.dtype or not np.array_equal(x, y):
-                        row["hard"] += 1
-                    row["field_bits_differ"] += int(np.count_nonzero(bits(x) != bits(y)))
+                compare_fields(one_a.pair, one_b.pair, row)
         bad_q = Q[:5].copy()
         bad_q[3, 1] = np.nan
         errors = []
