@@ -11,6 +11,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -125,6 +127,15 @@ def test_the_lean_pass_is_the_full_16_lines_on_the_same_frames(hands) -> None:
         assert (
             np.array_equal(_bits(mg[rows]), _bits(m2)) and np.array_equal(hd[rows], h2) and np.array_equal(bl[rows], b2)
         )
+        ck = math.cos(p.lam_f)  # the lean pass itself in CPython floats (one division a line, no flags)
+        k2 = ck * ck
+        for g in range(10):
+            va, vb = ([v[:, g].tolist() for v in vectors[s : s + 4]] for s in (0, 4))
+            scratch = [0.0] * 12, [0.0] * 12, [False] * 16
+            lean = lines.lines_at(
+                *va, *vb, p.lam_f, k2, p.r, pair_fk._SHORTEST, _NEG_TINY, *scratch, *scratch[2:], [], False
+            )
+            assert lean[1:] == (mg[g], hd[g], bl[g]) and scratch[2] == [False] * 16
         assert 0 < np.count_nonzero(hd) < len(Q), name
 
 
