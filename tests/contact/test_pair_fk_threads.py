@@ -19,7 +19,7 @@ import pytest
 import graspopt as go
 from graspopt.contact import lines, pair_fk
 from graspopt.contact.cones import _NEG_TINY
-from graspopt.contact.fingertips import contact_frames
+from graspopt.contact.fingertips import contact_frames, hand_tape
 from graspopt.model import workers
 from graspopt.model.generator import HandParameters
 
@@ -190,3 +190,16 @@ def test_a_kernel_that_lists_grasp_lines_alone_compiles_in_a_fresh_interpreter()
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False, timeout=300)
     assert done.returncode == 0 and done.stdout.strip() == "True", done.stderr[-2000:]
+
+
+def test_contact_frames_of_a_threaded_batch_are_its_rows_one_chunk_at_a_time(hands) -> None:
+    """kinematics.frames runs batches of more than workers.CHUNK on the threads: the same bits."""
+    from graspopt.model import kinematics
+
+    for name, (hand, fingers) in hands.items():
+        Q = _configurations(hand, N, seed=30 + len(name))
+        tape = hand_tape(hand, fingers)
+        whole = kinematics.frames(tape, Q)
+        parts = [kinematics.frames(tape, Q[s:e]) for s, e in workers.spans(N, 1000)]  # each on one thread
+        assert np.array_equal(_bits(whole), _bits(np.concatenate(parts, axis=-1))), name
+        assert len(workers.spans(N, workers.CHUNK)) > 1

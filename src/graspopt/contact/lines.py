@@ -555,11 +555,11 @@ def evaluate_fk(
     return mg, hd, bl, normals, pa.reshape(m, 4, 3), pb.reshape(m, 4, 3), flags[0], flags[1], flags[2]
 
 
-#: Grasps per chunk of a threaded batch: one block (about 1 ms of one thread's work; the
-#: threads take chunks in turn, so they finish within a chunk of each other).
+#: Grasps per chunk of a threaded batch: one block (:data:`graspopt.model.workers.CHUNK`).
 CHUNK = _BLOCK
+assert workers.CHUNK % _BLOCK == 0  # whole blocks: the first short line is the first block's
 
 
 def chunks(m: int) -> list[tuple[int, int]]:
     """A batch of ``m`` grasps as ``(start, stop)`` chunks of :data:`CHUNK` (whole blocks)."""
-    return [(s, min(m, s + CHUNK)) for s in range(0, m, CHUNK)]
+    return workers.spans(m, CHUNK)

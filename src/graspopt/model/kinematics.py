@@ -38,6 +38,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import InvalidInput
+from . import workers
 from .chain import FixedStep, FrameChain
 from .jit import Kernel
 
@@ -306,9 +307,9 @@ def _poses(tape, q, rot, pos, jac, joints):  # noqa: ANN001, ANN202, D103 - comp
             jac[g, 2, v] += c2 * tape[i, 3]
 
 
-def _frames(tape, q, out):  # noqa: ANN001, ANN202, D103 - compiled by _FRAMES
+def _frames(tape, q, out, first, stop):  # noqa: ANN001, ANN202, D103 - compiled by _FRAMES
     stops = columns_rows(tape)
-    for g in range(q.shape[0]):
+    for g in range(first, stop):
         start = 0
         for f in range(stops.shape[0]):
             v = frame_columns_at(tape, start, stops[f], q, g)
@@ -331,7 +332,7 @@ def _frames_signature():  # noqa: ANN202
 
     tape_t = t.Array(t.float64, 2, "C", readonly=True)
     q_t = t.Array(t.float64, 2, "A", readonly=True)
-    return t.void(tape_t, q_t, t.float64[:, :, :, ::1])
+    return t.void(tape_t, q_t, t.float64[:, :, :, ::1], t.intp, t.intp)
 
 
 #: The helpers the kernels call (compiled inline where LLVM sees fit). One loop runs a chain: a
@@ -351,11 +352,15 @@ def frames(tape_: np.ndarray, q: np.ndarray) -> np.ndarray:
 
     Returns:
         Per frame f, column k (the point, then the three vectors), component i: ``out[f, k, i]``
-        over the batch, in W.
+        over the batch, in W. A batch of more than :data:`graspopt.model.workers.CHUNK`
+        configurations runs in chunks on the worker threads (the same numbers).
     """
     n_frames = int(np.count_nonzero(tape_[:, 0] == COLUMNS))
-    out = np.empty((n_frames, 4, 3, q.shape[0]))
-    _FRAMES(tape_, q, out)
+    n = q.shape[0]
+    out = np.empty((n_frames, 4, 3, n))
+    kernel = _FRAMES.get()
+    # chunks of configurations on the worker threads (each writes its own columns of out)
+    workers.run(lambda span: kernel(tape_, q, out, *span), workers.spans(n, workers.CHUNK))
     return out
 
 

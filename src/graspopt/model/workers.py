@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
 
-__all__ = ["WORKERS", "pool", "run", "usable_cpus"]
+__all__ = ["CHUNK", "WORKERS", "pool", "run", "spans", "usable_cpus"]
 
 T = TypeVar("T")
 C = TypeVar("C")
@@ -36,6 +36,16 @@ def usable_cpus() -> int:
 WORKERS = max(1, min(8, usable_cpus()))
 _POOL: ThreadPoolExecutor | None = None
 _LOCK = threading.Lock()
+
+
+#: Rows per chunk of a batch kernel: 2048 (about 1 ms of the two-finger equilibrium's kernel;
+#: threads take chunks in turn, so they finish within a chunk of each other).
+CHUNK = 2048
+
+
+def spans(m: int, per: int) -> list[tuple[int, int]]:
+    """``(start, stop)`` of the chunks of ``per`` rows of a batch of ``m`` (the last one shorter)."""
+    return [(s, min(m, s + per)) for s in range(0, m, per)]
 
 
 def pool() -> ThreadPoolExecutor:
