@@ -10,6 +10,7 @@ compared are
 - verdicts (``holds``), best lines and margins, as bits (``float64`` viewed as ``int64``);
 - the per-grasp fields read after the call (points, normals, per-line flags, friction angle):
   equal (``np.array_equal``) and, where not bit-identical, how many entries differ in bits;
+- the batch's contact frames (``contact_frames(hand, Q, pair)``), as bits;
 - a batch with a NaN row and a configuration with a NaN: the error's type and message.
 
 Prints one line per hand and the totals; ``--json`` adds a JSON object on the last line.
@@ -33,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 import graspopt
+from graspopt.contact.fingertips import contact_frames
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import old_code  # noqa: E402
@@ -115,6 +117,13 @@ def compare(old_rev: str, n: int, single: int, seed: int) -> dict:
                 same = same and type(one_a.margin) is type(one_b.margin) and one_a.fingers == one_b.fingers
                 row["hard"] += 0 if same else 1
                 compare_fields(one_a.pair, one_b.pair, row)
+        fa = contact_frames(h_new, Q, pair)  # the batch FK, threaded
+        fb = import_module(f"{old.__name__}.contact.fingertips").contact_frames(h_old, Q, pair)
+        for f in pair:
+            for v in ("point", "normal", "tangent1", "tangent2"):
+                x, y = getattr(fa[f], v), getattr(fb[f], v)
+                row["fields"] += 1
+                row["hard"] += 0 if x.shape == y.shape and np.array_equal(bits(x), bits(y)) else 1
         bad_q = Q[:5].copy()
         bad_q[3, 1] = np.nan
         errors = []
