@@ -46,7 +46,7 @@ from ..contact.cones import _NEG_TINY, MIN_LINE_LENGTH, friction_angle
 from ..contact.equilibrium import GraspEquilibrium
 from ..contact.fingertips import hand_tape
 from ..contact.materials import SoftContact
-from ..contact.pair_fk import _OnePair
+from ..contact.pair_fk import one_pair
 from ..model import grasp as grasp_model
 from ..model import kinematics
 from ..model.grasp import COINCIDENT_COM, beta_parts, omega_keeping_beta
@@ -362,7 +362,4 @@ class CompiledSteps:
             flags = dict(zip(names, out[O_DOMAIN : O_DOMAIN + 2].tolist(), strict=True))
             return MappingProxyType({f: flags[f] == 1.0 for f in self.domain_names})
         x, h, bi = d["_eq"]  # the equilibrium: the pair's arrays are views of the kernel's output
-        pair = object.__new__(_OnePair)
-        fields = {"_out": out, "_margin": x, "_holds": h, "_best": bi, "friction_angle": self.lam}
-        object.__setattr__(pair, "__dict__", fields)
-        return GraspEquilibrium._trusted(names, self.contact, h, x, pair)
+        return GraspEquilibrium._trusted(names, self.contact, h, x, one_pair(out, x, h, bi, self.lam))
