@@ -640,3 +640,33 @@ def test_benchmark_script_smoke(capsys: pytest.CaptureFixture[str]) -> None:
     assert figures["n"] == 2000 and figures["iterative_converged"] == 5
     ab = figures["old_and_new"]  # the package at HEAD beside this one, interleaved in one process
     assert ab["old_rev"] == "HEAD" and ab["old_single_call_us"] > 0 and ab["new_single_call_us"] > 0
+
+
+def test_a_batch_in_a_forked_child_does_not_wait_for_the_parents_threads() -> None:
+    """A child forked after a threaded batch has no pool threads: its batch runs and equals the parent's.
+
+    The closed form's own ThreadPoolExecutor before graspopt.model.workers hung here (the child's
+    executor believed its copied, dead threads would take the chunks).
+    """
+    import subprocess
+    import sys
+
+    script = """
+import os, sys
+import numpy as np
+from graspopt import closed_form_batch, load_hand
+hand = load_hand()
+rng = np.random.default_rng(0)
+P = np.array([0.0, 0.03, 0.14]) + 0.01 * rng.standard_normal((40000, 3))
+W = rng.uniform(-1.0, 1.0, 40000)
+parent = closed_form_batch(hand, "A", P, W)
+pid = os.fork()
+if pid == 0:
+    child = closed_form_batch(hand, "A", P, W)
+    same = np.array_equal(child.q, parent.q) and np.array_equal(child.reachable, parent.reachable)
+    os._exit(0 if same else 3)
+_, status = os.waitpid(pid, 0)
+sys.exit(os.waitstatus_to_exitcode(status))
+"""
+    done = subprocess.run([sys.executable, "-c", script], timeout=240, capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr

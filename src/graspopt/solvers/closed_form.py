@@ -30,17 +30,15 @@ Branches: ``elbow = +1`` is the paper's branch *a* (eq. (4), L3 flexed with resp
 from __future__ import annotations
 
 import math
-import os
-import threading
 import weakref
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
 from .. import checks
 from ..errors import InvalidInput, OutsideJointLimits, UnreachableTarget
+from ..model import workers
 from ..model.chain import frame_chain
 from ..model.grasp import check_hand
 from ..model.hand import Finger, Hand
@@ -353,42 +351,12 @@ def _check_q_near(hand: Hand, s: _Solver, q_near: object, n: int | None, *, fini
 _CHUNK = 12288
 
 
-def _physical_cores() -> int:
-    """Physical cores this process may run on: its CPUs' distinct hyperthread sibling sets (Linux sysfs).
-
-    Where the topology cannot be read, two hardware threads a core (as on most x86 machines).
-    """
-    try:
-        cpus = os.sched_getaffinity(0)
-    except (AttributeError, OSError):  # pragma: no cover - not Linux
-        return max(1, (os.cpu_count() or 1) // 2)
-    siblings = set()
-    for cpu in cpus:
-        try:
-            with open(f"/sys/devices/system/cpu/cpu{cpu}/topology/thread_siblings_list") as f:
-                siblings.add(f.read().strip())
-        except OSError:  # pragma: no cover - no sysfs topology
-            return max(1, len(cpus) // 2)
-    return max(1, len(siblings))
-
-
-#: Threads the batch solver spreads its chunks over: one per physical core (at most 4). The
-#: kernel is compiled scalar code bound by libm's atan2 and sin/cos, and releases the GIL: on
-#: the benchmark machine (2 vCPUs reported as 2 cores of 1 thread) two threads ran a 500 000
-#: target batch in 318-321 ns a target against 469-489 for one (02:45 UTC, load 1.4; the numpy
-#: kernel before it was 12 % slower on two threads, its SIMD passes sharing a core's units).
-_WORKERS = min(4, _physical_cores())
-_POOL: ThreadPoolExecutor | None = None
-_POOL_LOCK = threading.Lock()
-
-
-def _thread_pool() -> ThreadPoolExecutor:
-    """The batch solver's worker threads, started on first use and kept for the next batches."""
-    global _POOL
-    with _POOL_LOCK:
-        if _POOL is None:
-            _POOL = ThreadPoolExecutor(_WORKERS, thread_name_prefix="graspopt-closed-form")
-        return _POOL
+#: Threads the batch solver spreads its chunks over: the worker threads of the compiled batch
+#: kernels (:data:`graspopt.model.workers.WORKERS`, one per usable CPU). The kernel is compiled
+#: scalar code bound by libm's atan2 and sin/cos, and releases the GIL: on the benchmark machine
+#: (2 vCPUs) two threads ran a 500 000 target batch in 318-321 ns a target against 469-489 for
+#: one (02:45 UTC, load 1.4), and no faster than one when another job held a core.
+_WORKERS = workers.WORKERS
 
 
 def _chunk(
@@ -484,11 +452,8 @@ def closed_form_batch(
     def work(sl: slice) -> int:
         return _chunk(s, sl, p, w, qn, True if respect_limits else False, out)
 
-    if len(chunks) > 1 and _WORKERS > 1:
-        # The kernel releases the GIL (nogil): chunks run in parallel on the cores.
-        worst = list(_thread_pool().map(work, chunks))
-    else:
-        worst = [work(sl) for sl in chunks]
+    # The kernel releases the GIL (nogil): chunks run in parallel on the cores.
+    worst = workers.run(work, chunks, threads=_WORKERS)
     if -1 in worst:
         _check_targets(p, w)
         if rows is not None:
