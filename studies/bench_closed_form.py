@@ -9,7 +9,8 @@ Prints, for one finger (default: the prototype's finger A):
   (``batch_ns_per_solution``); and the same with every branch's joints returned as well
   (``branches=True``, 128 more bytes of output a target: ``batch_ns_per_solution_with_branch_q``);
 - µs per single ``closed_form`` call with ``q_near`` (``single_call_us``), and the same call with
-  its ``solution.q`` read (``single_call_read_us``: the result's branches are made on first read);
+  its ``solution.q`` read (``single_call_read_us``: the solution is made with the result, the other
+  branches on first read);
 - µs per solution of a Pinocchio iterative IK baseline on ``--n-iterative`` of the same
   targets: damped least squares on the contact frame with the 4-D task (contact position,
   distal angle ω), ``pin.computeFrameJacobian`` (which runs the forward kinematics) per
@@ -31,7 +32,8 @@ Prints, for one finger (default: the prototype's finger A):
 and of this one on the same targets, interleaved in this process, CPU time of the thread,
 medians: ``old_single_call_us`` / ``new_single_call_us`` (and ``*_read_us``, reading
 ``solution.q`` too), and ``kernel_call_us``: the compiled call each new call makes (the numeric
-checks, the core, the FK check of the answer), the share of a call that is not Python.
+checks, the core, the FK check of the answer: ``core.SINGLE`` through its entry point, as
+``closed_form`` calls it), the share of a call that is not Python.
 
 Targets: ``--n-unique`` (default 20 000) configurations drawn uniformly within the joint limits
 (seed ``--seed``) give, through Pinocchio FK, contact points and distal angles; the batch tiles
@@ -264,7 +266,9 @@ def old_and_new_single_us(rev: str, args: argparse.Namespace, n_calls: int) -> d
     hand = load_hand(args.hand)
     finger = hand.finger(args.finger or hand.fingers[0].name)
     qs, points, omegas = make_targets(hand, finger.name, n_calls, args.seed)
-    s, one, buf = _solver(hand, finger), core.ONE.get(), np.empty(core.OUT)
+    single = core.SINGLE.get()
+    one = single.get_overload(single.signatures[0])  # as closed_form calls it: no argument typing
+    s, buf = _solver(hand, finger), np.empty(core.OUT)
 
     def kernel_calls() -> float:
         t0 = time.thread_time()

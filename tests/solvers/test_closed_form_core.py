@@ -13,6 +13,7 @@ are compared with the interpreted core too. Correctness against the model itself
 from __future__ import annotations
 
 import math
+import re
 from functools import cache
 
 import numpy as np
@@ -271,3 +272,102 @@ def test_the_solver_lookup_forgets_a_freed_hand_and_takes_a_truthy_flag() -> Non
     del hand, res
     gc.collect()
     assert key not in cf._BY_ID
+
+
+@pytest.mark.parametrize(("source", "name"), CASES)
+def test_compiled_single_code_is_the_interpreted_one(source: str, name: str) -> None:
+    """core.SINGLE (what closed_form runs) = single_at in CPython: one_at's output, its answer encoded in the code."""
+    hand = hand_of(source)
+    s = _solver(hand, name)
+    qs, points, omegas = targets(hand, name, 90, seed=9)
+    single = core.SINGLE.get()
+    codes = set()
+    for i in range(len(qs)):
+        om = reduce_angle(float(omegas[i]))
+        for q_near, respect in ((qs[i], True), (core.np.empty(0), False)):
+            want, got = np.zeros(core.OUT), np.zeros(core.OUT)
+            code = core.single_at(s.k, s.tape, points[i], om, q_near, respect, want)
+            assert single(s.k, s.tape, points[i], om, q_near, respect, got) == code
+            assert np.array_equal(bits(got), bits(want))
+            status = core.one_at(s.k, s.tape, points[i], om, q_near, respect, np.zeros(core.OUT))
+            if code >= core.ACCEPTED:
+                b = int(want[core.BRANCH])
+                assert status == core.SOLVED and want[core.RESIDUAL] <= 1e-9
+                assert code == core.ACCEPTED + 2 * b + (want[core.INSIDE + b] != 0.0)
+            else:
+                assert code == status != core.SOLVED
+            codes.add(code)
+            # the dispatcher's path (a list and a float: the full checks) gives the same result
+            q_or_none = q_near if respect else None
+            try:
+                fast = closed_form(hand, name, points[i], omegas[i], q_or_none, respect_limits=respect)
+            except Exception as exc:  # noqa: BLE001 - compared with the other path's
+                with pytest.raises(type(exc), match="^" + re.escape(str(exc)) + "$"):
+                    closed_form(hand, name, points[i].tolist(), float(omegas[i]), q_or_none,
+                                respect_limits=respect)  # fmt: skip
+                continue
+            slow = closed_form(hand, name, points[i].tolist(), float(omegas[i]), q_or_none,
+                               respect_limits=respect)  # fmt: skip
+            assert repr(slow) == repr(fast) and slow.residual == fast.residual == want[core.RESIDUAL]
+    assert {core.UNREACHABLE, core.OUTSIDE_LIMITS} <= codes and len([c for c in codes if c >= core.ACCEPTED]) >= 4
+
+
+def _outcome(hand: Hand, name: str, p: np.ndarray, om: float, q_near: np.ndarray) -> tuple:
+    try:
+        res = closed_form(hand, name, p, om, q_near=q_near)
+    except Exception as exc:  # noqa: BLE001 - an error is an answer too
+        return (type(exc).__name__, str(exc)), None
+    return _read(res), res
+
+
+def _read(res: ClosedFormResult) -> tuple:
+    sol = res.solution
+    branches = [(b.reach, b.elbow, b.within_limits, bits(b.q).tolist()) for b in res.branches]
+    return (bits(sol.q).tolist(), sol.reach, sol.elbow, sol.within_limits, res.point.tolist(), res.omega,
+            res.residual, branches)  # fmt: skip
+
+
+def test_threads_calling_closed_form_by_name_on_two_hands_get_their_own_answers() -> None:
+    """Eight threads, a 1 µs switch interval, one finger name on two hands with other lengths, alternating.
+
+    Every answer (and error) equals the one computed before in one thread, read at once and
+    again when every thread has finished: no scratch shared between calls, no solver of the
+    other hand (closed_form remembers the last solver it found by name).
+    """
+    import dataclasses
+
+    from graspopt.model.generator import HandParameters
+
+    from helpers import run_threads
+
+    longer = HandParameters()
+    hands = [hand_of("prototype"), load_hand(dataclasses.replace(longer, l2=longer.l2 * 1.25))]
+    jobs = []
+    for h, hand in enumerate(hands):
+        for name in ("A", "B"):
+            qs, points, omegas = targets(hand, name, 27, seed=10 + h)
+            jobs += [(h, name, points[i], omegas[i], qs[i]) for i in range(len(qs))]
+    rng = np.random.default_rng(12)
+    order = [rng.permutation(len(jobs)) for _ in range(8)]
+    expected = [_outcome(hands[h], name, p, om, q)[0] for h, name, p, om, q in jobs]
+    assert len({e for e in expected if len(e) == 2}) >= 2  # errors among the answers
+    assert expected[0] != _outcome(hands[1], *jobs[0][1:])[0]  # the hands answer differently
+    wrong: list[str] = []
+    kept: list[list[tuple[int, ClosedFormResult]]] = [[] for _ in order]
+
+    def work(t: int) -> None:
+        try:
+            for j in order[t]:
+                h, name, p, om, q = jobs[j]
+                got, res = _outcome(hands[h], name, p, om, q)
+                if got != expected[j]:
+                    wrong.append(f"thread {t}, job {j}: {got} != {expected[j]}")
+                if res is not None:
+                    kept[t].append((j, res))
+        except BaseException as exc:  # noqa: BLE001 - reported below
+            wrong.append(f"thread {t}: {exc!r}")
+
+    run_threads(work, len(order))
+    assert not wrong, f"{len(wrong)} wrong, first: {wrong[0]}"
+    late = [j for row in kept for j, res in row if _read(res) != expected[j]]
+    assert not late, f"{len(late)} results changed after they were returned"

@@ -45,7 +45,7 @@ from ..model.hand import Finger, Hand
 from ..model.kinematics import tape as kinematic_tape
 from . import closed_form_core as core
 from .closed_form_core import ACOS_TOLERANCE, MAX_COORDINATE
-from .polish import FK_TOLERANCE, check, polish
+from .polish import check, polish
 
 __all__ = [
     "ACOS_TOLERANCE",
@@ -193,6 +193,10 @@ class ClosedFormBatch:
 _NEAREST = "q_near clipped to the joint limits"
 
 
+#: Where branch b's q lies in the core's output (a slice per branch).
+_BRANCH_Q = tuple(slice(core.BRANCH_Q + 4 * b, core.BRANCH_Q + 4 * b + 4) for b in range(4))
+
+
 class _Solver:
     """Constants of one finger's closed form, read once from the model.
 
@@ -223,6 +227,7 @@ class _Solver:
         self.axes_f = self.k[core.AXES : core.AXES + 9].reshape(3, 3).tolist()
         self.q_idx = idx
         self.nq = hand.nq
+        self.q_shape = (hand.nq,)  # q_near's shape
         # The finger's columns of q: a slice when they are consecutive (a view, not a copy).
         i0 = self.q_idx[0]
         self.q_cols = slice(i0, i0 + 4) if self.q_idx == list(range(i0, i0 + 4)) else self.q_idx
@@ -232,6 +237,11 @@ class _Solver:
         self.solution_fields = [
             {"finger": finger.name, "joint_names": finger.joint_names, "q": None, "reach": r, "elbow": e}
             for r, e in BRANCHES
+        ]
+        #: Per code of core.single_at (ACCEPTED + 2 * branch + within): the chosen branch's
+        #: FingerSolution fields but q (None), and where its q lies in the core's output.
+        self.accepted = [None] * core.ACCEPTED + [
+            ({**self.solution_fields[b], "within_limits": w}, _BRANCH_Q[b]) for b in range(4) for w in (False, True)
         ]
         self.no_rows = np.empty((0, self.nq))  # a batch's q_near when none is given
         self.no_rows.setflags(write=False)
@@ -258,10 +268,17 @@ def _forget(key: tuple[int, str]) -> Callable[[weakref.ref], None]:
     return forget
 
 
+#: The last ``(weak reference to the hand, finger name, solver)`` found by name: the single call
+#: of a loop over one finger checks it first (a tuple, replaced whole: threads read one whole).
+_LAST: tuple[Callable[[], object], object, _Solver | None] = (lambda: None, object(), None)
+
+
 def _solver(hand: Hand, finger: str | Finger) -> _Solver:
+    global _LAST
     if type(finger) is str:
         hit = _BY_ID.get((id(hand), finger))
         if hit is not None and hit[0]() is hand:
+            _LAST = (hit[0], finger, hit[1])
             return hit[1]
     solver = _solver_of(hand, finger)
     if type(finger) is str:
@@ -530,14 +547,16 @@ def _unreachable(s: _Solver, point: object, distance: float, om: float) -> Unrea
     return UnreachableTarget(s.finger.name, point, distance, f"distal angle {om:.6f} rad = {math.degrees(om):.3f} deg")
 
 
+_NEW = object.__new__
+
+
 def _branch(s: _Solver, out: np.ndarray, b: int) -> FingerSolution:
     """Branch ``b`` of the core's output ``out`` as a :class:`FingerSolution` (its q a view of ``out``)."""
-    at = core.BRANCH_Q + 4 * b
-    fields = s.solution_fields[b].copy()  # finger, joint_names, reach, elbow
-    fields["q"] = out[at : at + 4]
+    sol = _NEW(FingerSolution)
+    fields = sol.__dict__  # filled in place: no frozen __init__, no second dict
+    fields.update(s.solution_fields[b])  # finger, joint_names, q (None), reach, elbow
+    fields["q"] = out[_BRANCH_Q[b]]
     fields["within_limits"] = out.item(core.INSIDE + b) != 0.0
-    sol = object.__new__(FingerSolution)
-    object.__setattr__(sol, "__dict__", fields)
     return sol
 
 
@@ -629,32 +648,29 @@ class _Made:
         return value
 
 
-def _made_solution(d: dict) -> FingerSolution:
-    built = d.get("branches")
-    if built is not None:
-        return built[d["_chosen"]]
-    out = d["_out"]
-    return _branch(d["_solver"], out, int(out.item(core.BRANCH)))
-
-
 def _made_branches(d: dict) -> tuple[FingerSolution, ...]:
-    out, s, chosen = d["_out"], d["_solver"], d.get("solution")
+    out, s, chosen = d["_out"], d["_solver"], d["solution"]
     b = int(out.item(core.BRANCH))
-    reaching = [i for i in range(4) if out.item(core.REACH + i) != 0.0]
-    d["_chosen"] = reaching.index(b)
-    return tuple(chosen if i == b and chosen is not None else _branch(s, out, i) for i in reaching)
+    return tuple(chosen if i == b else _branch(s, out, i) for i in range(4) if out.item(core.REACH + i) != 0.0)
 
 
 def _made_point(d: dict) -> np.ndarray:
     return d["_out"][core.TARGET : core.TARGET + 3]
 
 
+def _made_residual(d: dict) -> float:
+    return d["_out"].item(core.RESIDUAL)
+
+
 class _Result(ClosedFormResult):
-    """A :class:`ClosedFormResult` whose point, solution and branches are made from the core's output on first read."""
+    """A :class:`ClosedFormResult` whose point, branches and residual are made from the core's output on first read.
+
+    Its solution is made with it (what callers read).
+    """
 
     point = _Made(_made_point)
-    solution = _Made(_made_solution)
     branches = _Made(_made_branches)
+    residual = _Made(_made_residual)
 
     def __repr__(self) -> str:
         return ClosedFormResult.__repr__(self).replace(type(self).__qualname__, ClosedFormResult.__qualname__, 1)
@@ -666,16 +682,32 @@ class _Result(ClosedFormResult):
 
 
 _F8 = np.dtype(np.float64)
-_ONE = None  # core.ONE compiled, once loaded
+_SINGLE = None  # core.SINGLE compiled, once loaded
+#: The entry point of core.SINGLE's one compiled signature: the machine code's wrapper, called
+#: without numba's typing of the arguments (~0.4 µs of a 4 µs call). Only for arguments whose
+#: types closed_form checked to be the signature's: plain ndarrays of numpy's own float64
+#: descriptor, 1-D, a Python or numpy float (any other input goes through the dispatcher).
+_ENTRY = None
 
 
 def _compiled() -> Callable[..., int]:
-    """:data:`core.ONE` compiled (or loaded from the cache) on the first single call."""
-    global _ONE
-    _ONE = core.ONE.get()
-    return _ONE
+    """:data:`core.SINGLE` compiled (or loaded from the cache) on the first single call."""
+    global _SINGLE, _ENTRY
+    single = core.SINGLE.get()
+    _ENTRY = single.get_overload(single.signatures[0])
+    _SINGLE = single
+    return single
 
 
+def _entry() -> Callable[..., int]:
+    """:data:`_ENTRY`, loaded with :func:`_compiled` on the first single call."""
+    _compiled()
+    return _ENTRY
+
+
+_PI = math.pi
+_OUT, _RESIDUAL, _SOLVED, _ACCEPTED = core.OUT, core.RESIDUAL, core.SOLVED, core.ACCEPTED
+_NDARRAY, _FLOAT64, _EMPTY, _SHAPE_3 = np.ndarray, np.float64, np.empty, (3,)
 _NO_Q = np.empty(0)  # closed_form's q_near when none is given
 _NO_Q.setflags(write=False)
 
@@ -708,36 +740,60 @@ def closed_form(
         InvalidInput: wrong shapes or types, non-finite values, a coordinate beyond
             :data:`MAX_COORDINATE`.
     """
-    s = _solver(hand, finger)
+    last = _LAST
+    s = last[2] if last[1] is finger and last[0]() is hand else _solver(hand, finger)
     if (
-        type(point) is np.ndarray
+        type(point) is _NDARRAY
         and point.dtype is _F8  # numpy's own float64 descriptor (any other: the full checks)
-        and point.shape == (3,)
-        and (type(omega) is float or type(omega) is np.float64)
-        and (q_near is None or (type(q_near) is np.ndarray and q_near.dtype is _F8 and q_near.shape == (s.nq,)))
+        and point.shape == _SHAPE_3
+        and (type(omega) is float or type(omega) is _FLOAT64)
+        and (q_near is None or (type(q_near) is _NDARRAY and q_near.dtype is _F8 and q_near.shape == s.q_shape))
     ):
-        p, om, qn = point, float(omega), _NO_Q if q_near is None else q_near
-        if not -math.pi <= om <= math.pi and math.isfinite(om):
+        p, om = point, float(omega)
+        if not -_PI <= om <= _PI and math.isfinite(om):
             om = checks.reduce_angle(om)
-    else:  # the checks of other types and shapes, which raise by name
+        out = _EMPTY(_OUT)
+        # the types are the signature's (checked above): the compiled code's entry point directly
+        qn = _NO_Q if q_near is None else q_near
+        code = (_ENTRY or _entry())(s.k, s.tape, p, om, qn, True if respect_limits else False, out)
+    else:  # the checks of other types and shapes, which raise by name; numba's dispatcher types the arrays
         p, _, om, _ = _inputs(hand, s, point, omega, q_near)
         qn = _NO_Q if q_near is None else checks.array("q_near", q_near, "")
-    out = np.empty(core.OUT)
-    status = (_ONE or _compiled())(s.k, s.tape, p, om, qn, True if respect_limits else False, out)
-    if status == core.SOLVED:
-        if s.exact:
-            residual = out.item(core.RESIDUAL)
-            if not residual <= FK_TOLERANCE:
-                check(residual, s.finger, p, 0)  # raises SolverFailed
-            result = object.__new__(_Result)
-            object.__setattr__(
-                result, "__dict__", {"omega": om, "residual": residual, "newton_steps": 0, "_out": out, "_solver": s}
-            )
-            return result
+        out = _EMPTY(_OUT)
+        code = (_SINGLE or _compiled())(s.k, s.tape, p, om, qn, True if respect_limits else False, out)
+    if code >= _ACCEPTED:  # solved, exact finger, FK-checked: the chosen branch's fields by code
+        fields, where = s.accepted[code]
+        sol = _NEW(FingerSolution)
+        d = sol.__dict__
+        d.update(fields)
+        d["q"] = out[where]
+        result = _NEW(_Result)
+        d = result.__dict__
+        d["omega"] = om
+        d["newton_steps"] = 0
+        d["_out"] = out
+        d["_solver"] = s
+        d["solution"] = sol
+        return result
+    status = code
+    if status == _SOLVED:
+        if s.exact:  # refused by the FK check
+            residual = out.item(_RESIDUAL)
+            check(residual, s.finger, p, 0)  # raises SolverFailed
+            return _accepted(s, out, om, residual)  # pragma: no cover - check raised
         return _polished(hand, s, out, p, om, respect_limits)
     if status == core.INVALID:
         _inputs(hand, s, point, omega, q_near)  # raises the documented InvalidInput
     raise _failure(s, status, out, p, om)
+
+
+def _accepted(s: _Solver, out: np.ndarray, om: float, residual: float) -> _Result:
+    """The result of an exact finger's answer (the path of an answer the kernel did not accept)."""
+    result = _NEW(_Result)
+    d = result.__dict__
+    d.update(omega=om, residual=residual, newton_steps=0, _out=out, _solver=s)
+    d["solution"] = _branch(s, out, int(out.item(core.BRANCH)))
+    return result
 
 
 def _polished(

@@ -4,11 +4,12 @@ One implementation of eqs. (2)–(10) (corrected: :mod:`graspopt.solvers.closed_
 target and all four branches, the 2π-representative of each angle nearest a centre, the joint
 limits, the branch costs, the nearest branch and the distance outside the workspace. The same
 functions run in CPython (the reference the tests compare against, bit for bit) and compiled,
-inlined into three kernels:
+inlined into these kernels:
 
 - :data:`SOLVE`: :func:`solve_at` alone (the planner's step, whose inputs are checked once);
 - :data:`ONE`: :func:`one_at`, the single :func:`~graspopt.solvers.closed_form.closed_form`
-  call: its numeric checks, the centre from ``q_near``, the core and the FK check of the answer;
+  call: its numeric checks, the centre from ``q_near``, the core and the FK check of the answer
+  (:data:`SINGLE`, which the call runs, is :func:`one_at` with an accepted answer encoded in its status);
 - :data:`MANY`: :func:`many_at`, a chunk of :func:`~graspopt.solvers.closed_form.closed_form_batch`.
 
 A finger is described by one float64 array of :data:`SIZE` constants (:func:`constants`; the
@@ -32,6 +33,7 @@ import numpy as np
 from ..model.jit import Kernel
 from ..model.kinematics import FIXED, chain_at
 from ..model.kinematics import HELPERS as _FK_HELPERS
+from .polish import FK_TOLERANCE
 
 __all__ = [
     "HELPERS",
@@ -39,6 +41,7 @@ __all__ = [
     "ONE",
     "OUT",
     "SIZE",
+    "SINGLE",
     "SOLVE",
     "centre_at",
     "constants",
@@ -48,6 +51,7 @@ __all__ = [
     "one_at",
     "remainder_2pi",
     "residual_at",
+    "single_at",
     "solve_at",
 ]
 
@@ -101,6 +105,8 @@ UNREACHABLE = 1
 OUTSIDE_LIMITS = 2
 #: :func:`one_at` only: an input is not finite, a coordinate exceeds MAX_COORDINATE or ω is not reduced.
 INVALID = 3
+#: :func:`single_at` only: the first code of an answer ready to return (``ACCEPTED + 2 * branch + within``).
+ACCEPTED = 4
 
 
 def constants(pf, lower, upper, q_idx, exact):  # noqa: ANN001, ANN201
@@ -410,6 +416,22 @@ def one_at(k, tape, p, omega, q_near, respect_limits, out):  # noqa: ANN001, ANN
     return status
 
 
+def single_at(k, tape, p, omega, q_near, respect_limits, out):  # noqa: ANN001, ANN201
+    """:func:`one_at`, with an answer ready to return encoded in the status (the single closed_form call).
+
+    Returns:
+        ``ACCEPTED + 2 * b + w`` when :func:`one_at` solved it, the finger is exact and the FK
+        check's distance ``out[RESIDUAL]`` is within FK_TOLERANCE: ``b`` the chosen branch,
+        ``w`` 1 if it is within the limits (``out[INSIDE + b]``); else :func:`one_at`'s status.
+        ``out`` as :func:`one_at` writes it.
+    """
+    status = one_at(k, tape, p, omega, q_near, respect_limits, out)
+    if status != SOLVED or k[EXACT] == 0.0 or not out[RESIDUAL] <= FK_TOLERANCE:
+        return status
+    b = int(out[BRANCH])
+    return ACCEPTED + 2 * b + (1 if out[INSIDE + b] != 0.0 else 0)
+
+
 def many_at(
     k, tape, p, w, q_near, respect_limits, q, branch, reachable, within, distance, bq, breach, bvalid, residual
 ):  # noqa: ANN001, ANN201, PLR0913, E501
@@ -542,5 +564,7 @@ HELPERS = (*_FK_HELPERS, remainder_2pi, local_at, _row_at, _clip_unit, centre_at
 SOLVE = Kernel(solve_at, _solve_signature, HELPERS)
 #: :func:`one_at` compiled (nogil).
 ONE = Kernel(one_at, _one_signature, HELPERS)
+#: :func:`single_at` compiled (nogil): the single closed_form call.
+SINGLE = Kernel(single_at, _one_signature, (*HELPERS, one_at))
 #: :func:`many_at` compiled (nogil).
 MANY = Kernel(many_at, _many_signature, HELPERS)
