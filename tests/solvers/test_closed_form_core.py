@@ -274,6 +274,20 @@ def test_the_solver_lookup_forgets_a_freed_hand_and_takes_a_truthy_flag() -> Non
     assert key not in cf._BY_ID
 
 
+def test_the_last_solver_by_name_leaves_with_its_hand() -> None:
+    import gc
+
+    from graspopt.solvers import closed_form as cf
+
+    hand = load_hand("prototype")
+    qs, points, omegas = targets(hand, "B", 1, seed=13)
+    closed_form(hand, "B", points[0], omegas[0], q_near=qs[0])
+    assert cf._LAST[0]() is hand and cf._LAST[1] == "B" and cf._LAST[2] is _solver(hand, "B")
+    del hand
+    gc.collect()
+    assert cf._LAST is cf._NO_LAST
+
+
 @pytest.mark.parametrize(("source", "name"), CASES)
 def test_compiled_single_code_is_the_interpreted_one(source: str, name: str) -> None:
     """core.SINGLE (what closed_form runs) = single_at in CPython: one_at's output, its answer encoded in the code."""

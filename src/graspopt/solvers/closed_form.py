@@ -261,16 +261,20 @@ _BY_ID: dict[tuple[int, str], tuple[weakref.ref, _Solver]] = {}
 
 def _forget(key: tuple[int, str]) -> Callable[[weakref.ref], None]:
     def forget(ref: weakref.ref) -> None:
+        global _LAST
         entry = _BY_ID.get(key)
         if entry is not None and entry[0] is ref:
             del _BY_ID[key]
+        if _LAST[0] is ref:  # the freed hand's solver goes with it
+            _LAST = _NO_LAST
 
     return forget
 
 
 #: The last ``(weak reference to the hand, finger name, solver)`` found by name: the single call
 #: of a loop over one finger checks it first (a tuple, replaced whole: threads read one whole).
-_LAST: tuple[Callable[[], object], object, _Solver | None] = (lambda: None, object(), None)
+_NO_LAST: tuple[Callable[[], object], object, _Solver | None] = (lambda: None, object(), None)
+_LAST = _NO_LAST
 
 
 def _solver(hand: Hand, finger: str | Finger) -> _Solver:
@@ -283,7 +287,9 @@ def _solver(hand: Hand, finger: str | Finger) -> _Solver:
     solver = _solver_of(hand, finger)
     if type(finger) is str:
         key = (id(hand), finger)
-        _BY_ID[key] = (weakref.ref(hand, _forget(key)), solver)
+        ref = weakref.ref(hand, _forget(key))
+        _BY_ID[key] = (ref, solver)
+        _LAST = (ref, finger, solver)
     return solver
 
 
