@@ -366,3 +366,33 @@ def test_tip_geometry_is_the_per_quantity_methods(hand: go.Hand, start: go.Grasp
                 assert np.array_equal(d, dd) and np.array_equal(n, nn)
                 u = com - data.oMf[f.contact_frame_id].translation
                 assert go.beta(h, f, q, com) == math.atan2(-float(nn @ u), float(dd @ u))
+
+
+def test_a_kernel_that_calls_another_modules_helpers_is_keyed_to_their_source() -> None:
+    """numba's disk cache keys a kernel to its own file only: one calling helpers of other modules
+    must hold a source stamp in its closure (graspopt.model.jit), or an edit of those helpers (or of a
+    constant they read, such as polish.FK_TOLERANCE) would run stale machine code."""
+    import importlib
+
+    from graspopt.model.jit import Kernel
+
+    names = ("graspopt.model.kinematics", "graspopt.contact.lines", "graspopt.solvers.closed_form_core")
+    kernels = [
+        (f"{name}.{attr}", k)
+        for name in (*names, "graspopt.planning.step_kernel")
+        for attr, k in vars(importlib.import_module(name)).items()
+        if isinstance(k, Kernel)
+    ]
+    assert len(kernels) >= 8
+    for label, k in kernels:
+        own = k.function.__module__
+        todo, called = list(k.helpers), {}
+        while todo:  # the helpers and their own helpers, as Kernel registers them
+            h = todo.pop()
+            h = h[0] if isinstance(h, tuple) else h
+            if id(h) not in called:
+                called[id(h)] = h
+                todo.extend(getattr(h, "kernel_helpers", ()))
+        foreign = {h.__module__ for h in called.values()} - {own}
+        stamped = any(isinstance(c.cell_contents, int) for c in (k.function.__closure__ or ()))
+        assert stamped or not foreign, f"{label}: calls helpers of {sorted(foreign)} without a source stamp"

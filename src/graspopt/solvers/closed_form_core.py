@@ -30,9 +30,11 @@ import math
 
 import numpy as np
 
-from ..model.jit import Kernel
+from ..model import kinematics
+from ..model.jit import Kernel, source_stamp
 from ..model.kinematics import FIXED, chain_at
 from ..model.kinematics import HELPERS as _FK_HELPERS
+from . import polish
 from .polish import FK_TOLERANCE
 
 __all__ = [
@@ -560,11 +562,50 @@ def _many_signature():  # noqa: ANN202
 #: that calls :func:`solve_at` or :func:`residual_at` (registered with numba; LLVM inlines them
 #: where it sees fit: numba's own IR inlining, ``"always"``, warns about its SSA here and compiles slower).
 HELPERS = (*_FK_HELPERS, remainder_2pi, local_at, _row_at, _clip_unit, centre_at, _signed, solve_at, residual_at)
+
+
+def _kernels(stamp: int):  # noqa: ANN202
+    """:func:`solve_at`, :func:`one_at`, :func:`single_at` and :func:`many_at` as the kernels' own functions.
+
+    ``stamp`` (:func:`graspopt.model.jit.source_stamp` of the FK helpers' module and of
+    :mod:`~graspopt.solvers.polish`, whose ``FK_TOLERANCE`` the code holds as a constant) is a
+    closure value: numba hashes it into the cache key, so an edit of either recompiles them
+    (numba's own key is this file only).
+    """
+
+    def solve(k, p0, p1, p2, omega, c0, c1, c2, c3, respect_limits, out, o):  # noqa: ANN001, ANN202, PLR0913
+        if stamp < 0:  # never: the stamp is >= 0 (it only keys numba's cache)
+            return -1
+        return solve_at(k, p0, p1, p2, omega, c0, c1, c2, c3, respect_limits, out, o)
+
+    def one(k, tape, p, omega, q_near, respect_limits, out):  # noqa: ANN001, ANN202
+        if stamp < 0:  # never, as above
+            return -1
+        return one_at(k, tape, p, omega, q_near, respect_limits, out)
+
+    def single(k, tape, p, omega, q_near, respect_limits, out):  # noqa: ANN001, ANN202
+        if stamp < 0:  # never, as above
+            return -1
+        return single_at(k, tape, p, omega, q_near, respect_limits, out)
+
+    def many(
+        k, tape, p, w, q_near, respect_limits, q, branch, reachable, within, distance, bq, breach, bvalid, residual
+    ):  # noqa: ANN001, ANN202, PLR0913, E501
+        if stamp < 0:  # never, as above
+            return -1, -1
+        return many_at(
+            k, tape, p, w, q_near, respect_limits, q, branch, reachable, within, distance, bq, breach, bvalid, residual
+        )  # noqa: E501
+
+    return solve, one, single, many
+
+
+_SOLVE, _ONE, _SINGLE, _MANY = _kernels(source_stamp([kinematics, polish]))
 #: :func:`solve_at` compiled (nogil): ``SOLVE(k, p0, p1, p2, omega, c0, c1, c2, c3, respect_limits, out, o)``.
-SOLVE = Kernel(solve_at, _solve_signature, HELPERS)
+SOLVE = Kernel(_SOLVE, _solve_signature, HELPERS)
 #: :func:`one_at` compiled (nogil).
-ONE = Kernel(one_at, _one_signature, HELPERS)
+ONE = Kernel(_ONE, _one_signature, (*HELPERS, one_at))
 #: :func:`single_at` compiled (nogil): the single closed_form call.
-SINGLE = Kernel(single_at, _one_signature, (*HELPERS, one_at))
+SINGLE = Kernel(_SINGLE, _one_signature, (*HELPERS, one_at, single_at))
 #: :func:`many_at` compiled (nogil).
-MANY = Kernel(many_at, _many_signature, HELPERS)
+MANY = Kernel(_MANY, _many_signature, (*HELPERS, many_at))
