@@ -25,6 +25,7 @@ hashes a function's closure values into its cache key, so an edit of a helper re
 from __future__ import annotations
 
 import hashlib
+import os
 import threading
 from collections.abc import Callable, Sequence
 from types import ModuleType
@@ -33,6 +34,16 @@ from typing import Any
 __all__ = ["Kernel", "source_stamp"]
 
 _LOCK = threading.RLock()
+
+
+def _unlock_in_child() -> None:
+    """After a fork, in the child: a lock another thread held for a compile is copied held; a new one."""
+    global _LOCK
+    _LOCK = threading.RLock()
+
+
+if hasattr(os, "register_at_fork"):  # POSIX
+    os.register_at_fork(after_in_child=_unlock_in_child)
 _REGISTERED: set[int] = set()  # ids of the helpers registered with numba (register_jitable once each)
 
 

@@ -5,7 +5,8 @@ caller passes, so disjoint chunks of one batch run in parallel threads. :func:`r
 list of chunks over the calling thread and the workers of one pool, made on first use
 (:func:`pool`) and kept for the next batches. Nothing else is process-wide: no environment
 variable, no thread count set anywhere; several threads may call :func:`run` at once (each
-call drains its own chunks, the pool's workers help whichever call they take).
+call drains its own chunks, the pool's workers help whichever call they take). A child process
+forked after the pool exists makes a pool of its own on its first batch.
 """
 
 from __future__ import annotations
@@ -36,6 +37,16 @@ def usable_cpus() -> int:
 WORKERS = max(1, min(8, usable_cpus()))
 _POOL: ThreadPoolExecutor | None = None
 _LOCK = threading.Lock()
+
+
+def _forget_in_child() -> None:
+    """After a fork, in the child: forget the parent's pool (no threads here, its lock maybe copied held)."""
+    global _POOL, _LOCK
+    _POOL, _LOCK = None, threading.Lock()
+
+
+if hasattr(os, "register_at_fork"):  # POSIX; as concurrent.futures and threading do for their own state
+    os.register_at_fork(after_in_child=_forget_in_child)
 
 
 #: Rows per chunk of a batch kernel: 2048 (about 1 ms of the two-finger equilibrium's kernel;
