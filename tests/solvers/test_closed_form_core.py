@@ -21,6 +21,7 @@ import pinocchio as pin
 import pytest
 
 from graspopt.checks import reduce_angle
+from graspopt.errors import GraspoptError
 from graspopt.model.hand import Hand, load_hand
 from graspopt.solvers import closed_form_core as core
 from graspopt.solvers.closed_form import BRANCHES, ClosedFormResult, _solver, closed_form, closed_form_batch
@@ -385,3 +386,25 @@ def test_threads_calling_closed_form_by_name_on_two_hands_get_their_own_answers(
     assert not wrong, f"{len(wrong)} wrong, first: {wrong[0]}"
     late = [j for row in kept for j, res in row if _read(res) != expected[j]]
     assert not late, f"{len(late)} results changed after they were returned"
+
+
+@pytest.mark.parametrize(("source", "name"), CASES)
+def test_the_fk_check_is_pinocchios_distance(source: str, name: str) -> None:
+    """The residual of closed_form (the finger's compiled FK tape) is Pinocchio's (polish.fk_residual)
+    to round-off, on seeded reachable targets: the check is against an independent FK."""
+    from graspopt.solvers.polish import fk_residual
+
+    hand = hand_of(source)
+    f = hand.finger(name)
+    qs, points, omegas = targets(hand, name, 90, seed=11)
+    checked = 0
+    for q, p, om in zip(qs, points, omegas, strict=True):
+        try:
+            res = closed_form(hand, name, p, om, q_near=q, respect_limits=False)
+        except GraspoptError:
+            continue
+        other = np.zeros(hand.nq)  # the tape's FK has the other joints at 0, as the check had them
+        other[list(f.q_indices)] = res.solution.q
+        assert abs(res.residual - fk_residual(hand, f, other, p)) <= 1e-15
+        checked += 1
+    assert checked >= 40

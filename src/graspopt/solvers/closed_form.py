@@ -113,13 +113,16 @@ class ClosedFormResult:
         omega: The target distal angle [rad], reduced to [−π, π].
         solution: The chosen branch: within limits (unless limits were not respected) and
             nearest ``q_near`` (or the middle of the joint ranges when no ``q_near`` is given);
-            checked by Pinocchio FK, and for a finger whose axes are parallel only within
+            checked by forward kinematics (the finger's compiled tape,
+            :mod:`graspopt.model.kinematics`; Pinocchio's FK for a polished finger), and for a finger whose axes are parallel only within
             :data:`~graspopt.model.structure.AXIS_ANGLE_TOLERANCE`, polished by Newton steps
             on the true model (:mod:`graspopt.solvers.polish`).
         branches: Every branch that reaches the target, in :data:`BRANCHES` order (the
             closed form's values, unpolished).
-        residual: Distance of the solution's contact point (Pinocchio FK) from ``point`` [m],
-            at most :data:`~graspopt.solvers.polish.FK_TOLERANCE`.
+        residual: Distance of the solution's contact point from ``point`` [m], at most
+            :data:`~graspopt.solvers.polish.FK_TOLERANCE`: by the finger's compiled FK tape
+            (equal to Pinocchio's :func:`~graspopt.solvers.polish.fk_residual` to round-off,
+            ``tests/solvers/test_closed_form_core.py``), by Pinocchio for a polished finger.
         newton_steps: Newton steps taken on the true model (0 for an exact finger).
     """
 
