@@ -256,3 +256,22 @@ def test_a_single_result_keeps_its_configuration_and_prints_copies_as_grasp_equi
     assert type(back) is go.GraspEquilibrium and back.pairwise is None and back.wrench is None
     assert np.array_equal(back.pair.holding, go.equilibrium(hand, q, "ecoflex-00-30", fingers=fingers).pair.holding)
     assert back.as_json() == go.equilibrium(hand, q, "ecoflex-00-30", fingers=fingers).as_json()
+
+
+def test_a_material_name_built_at_run_time_takes_the_kept_entry(monkeypatch: pytest.MonkeyPatch) -> None:
+    """An equal name that is another str object (from "-".join, JSON, argv) finds the kept entry of
+    the literal: no full check a call (before, its identity test sent every call the long way)."""
+    import importlib
+
+    module = importlib.import_module("graspopt.contact.equilibrium")
+    hand = go.load_hand("prototype")
+    start = go.initial_grasp(hand, go.Sphere(diameter=0.070))
+    first = go.equilibrium(hand, start.q, "dragon-skin-30")  # kept now
+    built = "-".join(["dragon", "skin", "30"])
+    assert built == "dragon-skin-30" and built is not "dragon-skin-30"  # noqa: F632 - the point of the test
+    full_checks = []
+    original = module._arguments
+    monkeypatch.setattr(module, "_arguments", lambda *a, **k: full_checks.append(1) or original(*a, **k))
+    again = go.equilibrium(hand, start.q, built)
+    assert full_checks == []
+    assert again.margin == first.margin and again.holds == first.holds

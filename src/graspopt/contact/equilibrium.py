@@ -148,7 +148,7 @@ def equilibrium(
                 found = entry[1].get((material if type(material) is str else id(material), fingers))
             except TypeError:  # a finger name that is not hashable: the full checks name it
                 found = None
-            if found is not None and found[0] is material and found[2] is not None:
+            if found is not None and (found[0] is material or type(material) is str) and found[2] is not None:
                 fast = found[2](q)
                 if fast is not None:
                     return fast
@@ -266,7 +266,9 @@ def _kept(hand: Hand, material: str | Material | SoftContact, fingers: Sequence[
             found = pair_fk.keep(hand, key, found)
     except TypeError:  # a finger name that is not hashable: the full checks name it
         return None
-    if found[0] is not material or found[1] is None:  # an id reused by another object: not kept, checked in full
+    # a key by id(material) found for another object (an id reused): not kept, checked in full; a key by
+    # name is the name itself (an equal string built at run time finds it too)
+    if (found[0] is not material and type(material) is not str) or found[1] is None:
         return None
     return found
 
@@ -327,7 +329,7 @@ def _one_configuration(
         found = _kept(hand, material, fingers)
         if found is None:
             return None
-    elif found[0] is not material or found[2] is None:
+    elif (found[0] is not material and type(material) is not str) or found[2] is None:
         return None
     return found[2](q)
 
