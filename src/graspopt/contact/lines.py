@@ -557,7 +557,8 @@ def evaluate_fk(
 
 #: Grasps per chunk of a threaded batch: one block (:data:`graspopt.model.workers.CHUNK`).
 CHUNK = _BLOCK
-assert workers.CHUNK % _BLOCK == 0  # whole blocks: the first short line is the first block's
+if workers.CHUNK % _BLOCK:  # whole blocks: the first short line is the first block's (not an assert: kept under -O)
+    raise ImportError(f"graspopt.model.workers.CHUNK = {workers.CHUNK} is not a multiple of {_BLOCK}")
 
 
 def chunks(m: int) -> list[tuple[int, int]]:

@@ -4,13 +4,15 @@
 does not change from call to call is checked and built once per hand, finger pair and material
 (:func:`prepared`): the names, μ, r, λ = atan μ and the two fingers' kinematics tape
 (:func:`graspopt.contact.fingertips.hand_tape`). A call then costs the configuration's check
-(shape and dtype in Python, finiteness in the kernel), one compiled call
-(:func:`graspopt.contact.lines.evaluate_one_fk` / :func:`~graspopt.contact.lines.evaluate_fk`)
-and the result.
+(shape and dtype in Python, finiteness in the kernel), one compiled call and the result.
 
-One configuration's :class:`~graspopt.contact.cones.PairEquilibrium` holds the kernel's one
-output array; its fields are read-only views of it made on first access (a result is often
-read for ``holds`` and ``margin`` only). A batch's fields are made at once, as before.
+One configuration: the lean kernel (:func:`graspopt.contact.lines.one_fk_lean_kernel`: margin,
+verdict and best line, on the packed tape) gives the verdict; the result's
+:class:`~graspopt.contact.cones.PairEquilibrium` is made on first read by the full kernel
+(:func:`~graspopt.contact.lines.one_fk_packed_kernel`, the same numbers), its fields read-only
+views of that kernel's one output array. A batch (:func:`~graspopt.contact.lines.evaluate_fk`)
+runs in chunks on the worker threads (:mod:`graspopt.model.workers`); its fields are made when
+first read.
 
 The forward kinematics is the compiled one of :mod:`graspopt.model.kinematics` (the same tape
 as the batch :func:`~graspopt.contact.fingertips.contact_frames`), so one configuration equals

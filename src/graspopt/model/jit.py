@@ -99,10 +99,10 @@ class Kernel:
         while todo:  # a helper's own helpers (its ``kernel_helpers``) too: a caller need not know them
             entry = todo.pop()
             helper, inline = entry if isinstance(entry, tuple) else (entry, "never")
-            if id(helper) not in _REGISTERED:
+            if id(helper) not in _REGISTERED:  # each helper once: a cycle of kernel_helpers ends here
                 numba.extending.register_jitable(inline=inline)(helper)
                 _REGISTERED.add(id(helper))
-            todo.extend(getattr(helper, "kernel_helpers", ()))
+                todo.extend(getattr(helper, "kernel_helpers", ()))
         options = {"nogil": True, "error_model": "numpy"}
         sig = self.signature()
         try:

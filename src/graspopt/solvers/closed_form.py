@@ -114,7 +114,8 @@ class ClosedFormResult:
         solution: The chosen branch: within limits (unless limits were not respected) and
             nearest ``q_near`` (or the middle of the joint ranges when no ``q_near`` is given);
             checked by forward kinematics (the finger's compiled tape,
-            :mod:`graspopt.model.kinematics`; Pinocchio's FK for a polished finger), and for a finger whose axes are parallel only within
+            :mod:`graspopt.model.kinematics`; Pinocchio's FK for a polished finger), and for a
+            finger whose axes are parallel only within
             :data:`~graspopt.model.structure.AXIS_ANGLE_TOLERANCE`, polished by Newton steps
             on the true model (:mod:`graspopt.solvers.polish`).
         branches: Every branch that reaches the target, in :data:`BRANCHES` order (the
@@ -224,8 +225,6 @@ class _Solver:
         # Plain-float copies for the callers' float paths (the planner's step reads them).
         self.limits_f = [(float(self.k[core.LOWER_SLACK + j]), float(self.k[core.UPPER_SLACK + j])) for j in range(4)]
         self.middle_f = self.middle.tolist()
-        self.lower_x = self.lower.tolist()  # exact limits (no slack) as floats: clipping q_near
-        self.upper_x = self.upper.tolist()
         self.base_f = self.k[core.BASE : core.BASE + 3].tolist()
         self.axes_f = self.k[core.AXES : core.AXES + 9].reshape(3, 3).tolist()
         self.q_idx = idx
@@ -422,7 +421,7 @@ def closed_form_batch(
     respect_limits: bool = True,
     branches: bool = False,
 ) -> ClosedFormBatch:
-    """Solve N targets of one finger in one compiled call (chunks on the module's threads).
+    """Solve N targets of one finger in compiled chunks on the worker threads (:mod:`graspopt.model.workers`).
 
     Each target is :func:`closed_form`'s scalar core (:mod:`graspopt.solvers.closed_form_core`):
     row i equals ``closed_form(hand, finger, point[i], omega[i], q_near[i])`` bit for bit, the
