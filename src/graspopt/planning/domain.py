@@ -45,7 +45,15 @@ from ..errors import InvalidInput
 from ..model.grasp import Grasp, check_grasp, grasping_finger
 from ..model.hand import Hand
 
-__all__ = ["ANALYTIC_MAX_TILT", "AnalyticPremise", "Theta1Domain", "analytic_domain", "analytic_premise", "line_gammas"]
+__all__ = [
+    "ANALYTIC_MAX_TILT",
+    "CONTAINS_TOLERANCE",
+    "AnalyticPremise",
+    "Theta1Domain",
+    "analytic_domain",
+    "analytic_premise",
+    "line_gammas",
+]
 
 #: Largest tilt [rad] of the pad normal or of a holding line out of the plane perpendicular to
 #: the yaw axis for which :func:`analytic_domain` is called applicable (15°). With a tilt τ the
@@ -53,6 +61,9 @@ __all__ = ["ANALYTIC_MAX_TILT", "AnalyticPremise", "Theta1Domain", "analytic_dom
 #: to 1/cos τ (3.5 % at 15°, about 1.2° on a 35° cone half-angle): small beside the formula's
 #: own neglect of the contact's travel (the paper's start: analytic ±42° vs continuation ±23.8°).
 ANALYTIC_MAX_TILT = math.radians(15.0)
+#: Slack of :meth:`Theta1Domain.sub_contains` / ``main_contains`` at a domain's ends [rad]
+#: (the round-off of a domain end computed by the formula or by continuation).
+CONTAINS_TOLERANCE = 1e-12
 
 
 @dataclass(frozen=True)
@@ -103,11 +114,11 @@ class Theta1Domain:
         """False for an analytic domain whose premises fail (:class:`AnalyticPremise`); else True."""
         return self.premise is None or self.premise.applicable
 
-    def sub_contains(self, delta: float, tol: float = 1e-12) -> bool:
+    def sub_contains(self, delta: float, tol: float = CONTAINS_TOLERANCE) -> bool:
         """Whether a θ1 change ``delta`` [rad] lies in the sub domain."""
         return self.sub is not None and bool(self.sub[0] - tol <= delta <= self.sub[1] + tol)
 
-    def main_contains(self, delta: float, tol: float = 1e-12) -> bool:
+    def main_contains(self, delta: float, tol: float = CONTAINS_TOLERANCE) -> bool:
         """Whether a θ1 change ``delta`` [rad] lies in the main domain."""
         return self.main is not None and bool(self.main[0] - tol <= delta <= self.main[1] + tol)
 

@@ -56,6 +56,7 @@ from ..solvers import closed_form_core as core
 from ..solvers.closed_form_core import AXES, BASE, BRANCH, Q_IDX, SOLVED, Q, centre_at, remainder_2pi, solve_at
 from ..solvers.polish import FK_TOLERANCE
 from . import stepping
+from .domain import CONTAINS_TOLERANCE
 from .stepping import PlanSteps, reach_of
 
 __all__ = ["CompiledSteps"]
@@ -295,7 +296,10 @@ class CompiledSteps:
                 j, start, d = domains[name]
                 k[b + F_DOMAIN : b + F_DOMAIN + 3] = 1.0, j, start
                 if d.sub is not None:  # sub_contains's bounds with its tolerance: the same two sums
-                    k[b + F_DOMAIN + 3], k[b + F_DOMAIN + 4] = d.sub[0] - 1e-12, d.sub[1] + 1e-12
+                    k[b + F_DOMAIN + 3], k[b + F_DOMAIN + 4] = (
+                        d.sub[0] - CONTAINS_TOLERANCE,
+                        d.sub[1] + CONTAINS_TOLERANCE,
+                    )
                 else:  # empty: nothing is inside
                     k[b + F_DOMAIN + 3], k[b + F_DOMAIN + 4] = math.inf, -math.inf
         k.setflags(write=False)
