@@ -141,17 +141,6 @@ def equilibrium(
         UnknownMaterial: an unknown material name (the message lists the known ones).
     """
     if wrench is None and type(q) is np.ndarray and q.ndim == 1:  # one configuration: checks done once
-        # _one_configuration's lookup, inlined (a call less: 0.1 µs of 3): the kept entry's one(q)
-        entry = pair_fk._CACHE.get(id(hand))
-        if entry is not None and (fingers is None or type(fingers) is tuple) and entry[0]() is hand:
-            try:
-                found = entry[1].get((material if type(material) is str else id(material), fingers))
-            except TypeError:  # a finger name that is not hashable: the full checks name it
-                found = None
-            if found is not None and (found[0] is material or type(material) is str) and found[2] is not None:
-                fast = found[2](q)
-                if fast is not None:
-                    return fast
         fast = _one_configuration(hand, q, material, fingers)
         if fast is not None:
             return fast
@@ -313,16 +302,11 @@ def _one_configuration(
     another length or dtype, a non-finite ``q``): the full checks then run and name what is wrong.
     A hand is found in the cache only if it was checked (its entry is made by :func:`_kept`).
     """
-    mk = material if type(material) is str else id(material)
-    if fingers is None or type(fingers) is tuple:
-        key = mk, fingers
-    elif type(fingers) is list:
-        key = mk, tuple(fingers)
-    else:
+    key = _key(material, fingers)
+    if key is None:
         return None
-    entry = pair_fk._CACHE.get(id(hand))
     try:
-        found = entry[1].get(key) if entry is not None and entry[0]() is hand else None
+        found = pair_fk.kept(hand, key)
     except TypeError:  # a finger name that is not hashable
         return None
     if found is None:
