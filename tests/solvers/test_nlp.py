@@ -469,3 +469,10 @@ def test_iterations_of_a_problem_ipopt_refuses_before_iterating_is_zero() -> Non
     assert stats["return_status"] == "Not_Enough_Degrees_Of_Freedom"
     assert iterations_of(stats) == 0
     assert iterations_of({"return_status": "Solve_Succeeded", "iter_count": 7}) == 7
+
+
+def test_a_problems_weights_are_the_given_ones_and_one_elsewhere(proto, start, contact) -> None:  # noqa: ANN001
+    names = StepProblem(proto, start, contact).joint_names
+    w = StepProblem(proto, start, contact, weights={names[1]: 2.5}).weights
+    assert list(w) == list(names)
+    assert w == {n: 2.5 if n == names[1] else 1.0 for n in names}

@@ -163,6 +163,11 @@ class _Builder:
         self._aux_start = np.zeros(0)
         self._aux_warm: np.ndarray | None = None
 
+    @property
+    def weights(self) -> dict[str, float]:
+        """Joint name -> weight of the objective's squared joint steps (1 where none was given)."""
+        return dict(zip(self.joint_names, self._w.tolist(), strict=True))
+
     def _weights(self, weights: Mapping[str, float] | None) -> np.ndarray:
         w = np.ones(len(self.q_indices))
         if weights is None:

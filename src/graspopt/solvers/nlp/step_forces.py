@@ -179,7 +179,7 @@ class StepForces:
                 solver=problem.solver,
                 fix_beta=problem.fix_beta,
                 cones=False,
-                weights=dict(zip(problem.joint_names, problem._w.tolist(), strict=True)),  # noqa: SLF001
+                weights=problem.weights,
                 tolerance=problem.tolerance,
                 qpsol=problem.qpsol,
                 restart=problem.restart,
